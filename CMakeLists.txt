@@ -1,0 +1,85 @@
+# SPDX-License-Identifier: MIT
+cmake_minimum_required(VERSION 3.20)
+project(magex VERSION 0.1.0 LANGUAGES CXX)
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+option(MAGEX_BUILD_TESTS "Build the GoogleTest suites" ON)
+option(MAGEX_BUILD_BENCH "Build the Google Benchmark binaries" OFF)
+option(MAGEX_WERROR "Treat warnings as errors" OFF)
+option(MAGEX_SANITIZE "Build with address and undefined-behaviour sanitizers" OFF)
+
+find_package(Eigen3 3.3 REQUIRED NO_MODULE)
+find_package(PNG REQUIRED)
+find_package(CLI11 REQUIRED)
+find_package(nlohmann_json 3.10 REQUIRED)
+find_package(yaml-cpp REQUIRED)
+find_package(Threads REQUIRED)
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(CAIRO REQUIRED IMPORTED_TARGET cairo)
+
+add_library(magex_options INTERFACE)
+target_compile_options(magex_options INTERFACE -Wall -Wextra -Wpedantic -Wshadow)
+if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU" AND CMAKE_CXX_COMPILER_VERSION VERSION_LESS 13)
+  # GCC 12 reports false -Wrestrict on std::string concatenation (GCC bug 105329).
+  target_compile_options(magex_options INTERFACE -Wno-restrict)
+endif()
+if(MAGEX_WERROR)
+  target_compile_options(magex_options INTERFACE -Werror)
+endif()
+if(MAGEX_SANITIZE)
+  target_compile_options(magex_options INTERFACE -fsanitize=address,undefined -fno-omit-frame-pointer
+                                                 -fno-sanitize-recover=undefined)
+  target_link_options(magex_options INTERFACE -fsanitize=address,undefined)
+endif()
+
+# magex_add_module(NAME DEPS ...): library magex_NAME (alias magex::NAME) from src/NAME/*.cpp,
+# public headers under include/magex/NAME/. Modules may depend only on those listed in STYLE.md.
+function(magex_add_module name)
+  cmake_parse_arguments(ARG "" "" "DEPS;EXTERNAL" ${ARGN})
+  file(GLOB_RECURSE sources CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/src/${name}/*.cpp)
+  if(NOT sources)  # a module whose sources are still to come: headers only
+    add_library(magex_${name} INTERFACE)
+    add_library(magex::${name} ALIAS magex_${name})
+    target_include_directories(magex_${name} INTERFACE ${PROJECT_SOURCE_DIR}/include)
+    target_link_libraries(magex_${name} INTERFACE ${ARG_DEPS} ${ARG_EXTERNAL})
+    return()
+  endif()
+  add_library(magex_${name} STATIC ${sources})
+  add_library(magex::${name} ALIAS magex_${name})
+  target_include_directories(magex_${name} PUBLIC ${PROJECT_SOURCE_DIR}/include
+                                           PRIVATE ${PROJECT_SOURCE_DIR}/src)
+  target_link_libraries(magex_${name} PUBLIC ${ARG_DEPS} ${ARG_EXTERNAL} PRIVATE magex_options)
+endfunction()
+
+magex_add_module(core EXTERNAL Threads::Threads)
+target_compile_definitions(magex_core PRIVATE MAGEX_VERSION="${PROJECT_VERSION}")
+magex_add_module(map DEPS magex::core EXTERNAL PNG::PNG yaml-cpp)
+magex_add_module(graph DEPS magex::core EXTERNAL Eigen3::Eigen)
+magex_add_module(sim DEPS magex::core magex::map)
+magex_add_module(seg DEPS magex::core magex::map magex::graph EXTERNAL nlohmann_json::nlohmann_json)
+magex_add_module(viz DEPS magex::core magex::map magex::graph magex::seg magex::sim
+                 EXTERNAL PkgConfig::CAIRO)
+magex_add_module(plan DEPS magex::core magex::map magex::graph magex::seg magex::sim)
+magex_add_module(learn DEPS magex::core magex::graph magex::seg magex::sim magex::plan
+                 EXTERNAL Eigen3::Eigen nlohmann_json::nlohmann_json)
+magex_add_module(exp DEPS magex::core magex::map magex::graph magex::seg magex::sim magex::plan
+                 magex::learn magex::viz EXTERNAL nlohmann_json::nlohmann_json)
+
+file(GLOB cli_sources CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/apps/cli/*.cpp)
+add_executable(magex ${cli_sources})
+target_link_libraries(magex PRIVATE magex::exp CLI11::CLI11 magex_options)
+
+if(MAGEX_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()
+if(MAGEX_BUILD_BENCH)
+  add_subdirectory(bench)
+endif()

@@ -1,0 +1,40 @@
+// SPDX-License-Identifier: MIT
+#pragma once
+
+#include <stdexcept>
+#include <string>
+
+namespace magex {
+
+/// Base of every error magex reports to users. Messages start in lower case, say where, what was
+/// found and what was expected, and end without a full stop.
+class Error : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+/// Bad input from a file: the message is prefixed with `path[:line[:column]]: `.
+class InputError : public Error {
+ public:
+  InputError(const std::string& path, const std::string& message, int line = 0, int column = 0);
+  const std::string& path() const { return path_; }
+
+ private:
+  std::string path_;
+};
+
+/// A configuration or command-line value out of range: `config 'key' = value: expectation`.
+class ConfigError : public Error {
+ public:
+  ConfigError(const std::string& key, const std::string& value, const std::string& expectation);
+  /// A message that does not follow the key/value form (several keys at once, say).
+  explicit ConfigError(const std::string& message);
+};
+
+/// A problem that cannot be planned: a start off the map or inside a wall, no free cell.
+class PlanningError : public Error {
+ public:
+  using Error::Error;
+};
+
+}  // namespace magex

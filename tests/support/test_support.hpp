@@ -1,0 +1,30 @@
+// SPDX-License-Identifier: MIT
+#pragma once
+
+#include <filesystem>
+#include <optional>
+#include <string>
+
+#include "magex/map/grid_map.hpp"
+
+namespace magex::testing {
+
+/// The shared dataset folder (../shared/maps relative to the source tree), or empty when absent.
+std::optional<std::filesystem::path> shared_maps_dir();
+
+/// A fresh empty folder under the system temp dir, unique per call.
+std::filesystem::path make_temp_dir(const std::string& tag);
+
+/// Runs a shell command; returns its exit status and captures stdout+stderr into `output`.
+int run_command(const std::string& command, std::string* output = nullptr);
+
+/// The magex command-line program built with the tests.
+std::string cli_path();
+
+}  // namespace magex::testing
+
+/// Skips the current test with a message when the shared maps are absent.
+#define MAGEX_REQUIRE_SHARED_MAPS(var)                                              \
+  const auto var##_opt = ::magex::testing::shared_maps_dir();                       \
+  if (!var##_opt) GTEST_SKIP() << "shared maps folder not found (../shared/maps)"; \
+  const std::filesystem::path var = *var##_opt
