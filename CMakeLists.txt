@@ -59,7 +59,14 @@ function(magex_add_module name)
 endfunction()
 
 magex_add_module(core EXTERNAL Threads::Threads)
-target_compile_definitions(magex_core PRIVATE MAGEX_VERSION="${PROJECT_VERSION}")
+execute_process(COMMAND git rev-parse --short=12 HEAD WORKING_DIRECTORY ${PROJECT_SOURCE_DIR}
+                OUTPUT_VARIABLE MAGEX_GIT_COMMIT OUTPUT_STRIP_TRAILING_WHITESPACE ERROR_QUIET)
+if(NOT MAGEX_GIT_COMMIT)
+  set(MAGEX_GIT_COMMIT unknown)
+endif()
+target_compile_definitions(magex_core PRIVATE MAGEX_VERSION="${PROJECT_VERSION}"
+                           MAGEX_GIT_COMMIT="${MAGEX_GIT_COMMIT}"
+                           MAGEX_BUILD_TYPE="${CMAKE_BUILD_TYPE}")
 magex_add_module(map DEPS magex::core EXTERNAL PNG::PNG yaml-cpp)
 magex_add_module(graph DEPS magex::core EXTERNAL Eigen3::Eigen)
 magex_add_module(sim DEPS magex::core magex::map)

@@ -14,13 +14,19 @@ function(magex_add_tests module)
   endif()
   add_executable(magex_${module}_tests ${sources} ${CMAKE_CURRENT_SOURCE_DIR}/support/test_support.cpp)
   target_include_directories(magex_${module}_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/support)
-  target_link_libraries(magex_${module}_tests PRIVATE magex::exp GTest::gtest GTest::gmock
+  set(lib magex::${module})
+  if(module STREQUAL "cli")
+    set(lib magex::exp)
+  endif()
+  target_link_libraries(magex_${module}_tests PRIVATE ${lib} magex::map GTest::gtest GTest::gmock
                         GTest::gtest_main magex_options)
   target_compile_definitions(magex_${module}_tests PRIVATE
     MAGEX_SHARED_DIR="${MAGEX_SHARED_DIR}"
     MAGEX_CLI="$<TARGET_FILE:magex>"
     MAGEX_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
-  add_dependencies(magex_${module}_tests magex)
+  if(module STREQUAL "cli")
+    add_dependencies(magex_${module}_tests magex)
+  endif()
   gtest_discover_tests(magex_${module}_tests DISCOVERY_TIMEOUT 60
                        PROPERTIES LABELS "unit" ENVIRONMENT "OPENBLAS_NUM_THREADS=1")
 endfunction()

@@ -30,3 +30,8 @@ std::string host_description() {
 }
 
 }  // namespace magex
+
+namespace magex {
+std::string git_commit() { return MAGEX_GIT_COMMIT; }
+std::string build_type() { return MAGEX_BUILD_TYPE; }
+}  // namespace magex

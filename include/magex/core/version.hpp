@@ -12,3 +12,10 @@ std::string version();
 std::string host_description();
 
 }  // namespace magex
+
+namespace magex {
+/// The git commit the build was configured from ("unknown" outside a checkout).
+std::string git_commit();
+/// CMake's build type (Release, Debug, ...).
+std::string build_type();
+}  // namespace magex

@@ -1,0 +1,141 @@
+// SPDX-License-Identifier: MIT
+// `magex run`: one exploration episode on one map, with a summary, trials.csv, trace.csv, the
+// working map and a picture of the agents' traces over the coverage.
+#include <chrono>
+#include <cstdio>
+#include <optional>
+#include <vector>
+
+#include "commands.hpp"
+#include "magex/core/error.hpp"
+#include "magex/exp/episode_io.hpp"
+#include "magex/exp/manifest.hpp"
+#include "magex/exp/trials_csv.hpp"
+#include "magex/map/map_io.hpp"
+#include "magex/sim/episode.hpp"
+#include "magex/sim/nearest_controller.hpp"
+#include "magex/viz/render.hpp"
+
+namespace magex::cli {
+namespace {
+
+struct RunOptions {
+  exp::MapSource source;
+  sim::SimConfig sim;
+  int agents = 4;
+  std::uint64_t seed = 0;
+  std::vector<int> start;
+  std::string out;
+  std::string planner = "nearest";
+};
+
+nlohmann::json to_json(const RunOptions& o, const exp::LoadedMap& loaded, Cell start) {
+  return {
+      {"map", o.source.path ? o.source.path->string() : std::string("(generated)")},
+      {"map_name", loaded.name},
+      {"map_cells", {loaded.map.width(), loaded.map.height()}},
+      {"free_cells", loaded.map.count_free()},
+      {"downsample", o.source.prepare.downsample},
+      {"crop", o.source.prepare.crop},
+      {"free_threshold", o.source.read.free_threshold},
+      {"map_seed", o.source.floorplan_seed},
+      {"planner", o.planner},
+      {"agents", o.agents},
+      {"seed", o.seed},
+      {"start", {start.x, start.y}},
+      {"sensor_range_cells", o.sim.sensor_range_cells},
+      {"coverage_target", o.sim.coverage_target},
+  };
+}
+
+void run(const RunOptions& o) {
+  const auto started = std::chrono::steady_clock::now();
+  exp::Manifest manifest;
+  manifest.command = "run";
+  manifest.command_line = command_line();
+  manifest.started_utc = exp::utc_now_iso8601();
+
+  o.sim.validate();
+  std::optional<Cell> given_start;
+  if (!o.start.empty()) given_start = Cell{o.start[0], o.start[1]};
+  const exp::LoadedMap loaded = exp::load_map(o.source, given_start);
+  const Cell start = given_start ? *given_start : exp::trial_start(loaded.map, loaded.name, o.seed, 0);
+  const auto out_dir = prepare_out_dir(o.out, "run");
+
+  sim::NearestUndetectedController controller;
+  const auto t0 = std::chrono::steady_clock::now();
+  const sim::EpisodeResult result = sim::run_episode(loaded.map, start, o.agents, controller, o.sim);
+  const double episode_s =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+
+  exp::TrialRow row;
+  row.map = loaded.name;
+  row.planner = o.planner;
+  row.agents = o.agents;
+  row.trial = 0;
+  row.seed = o.seed;
+  row.start_x = start.x;
+  row.start_y = start.y;
+  row.mean_distance = result.mean_distance;
+  row.makespan = result.makespan;
+  row.coverage = result.coverage;
+  row.decisions = result.decisions;
+  row.wall_s = episode_s;
+  row.status = sim::to_string(result.status);
+  exp::TrialsCsvWriter(out_dir / "trials.csv").append(row);
+  exp::write_trace_csv(out_dir / "trace.csv", result.trace);
+  map::write_map(out_dir / "map.pgm", loaded.map);
+  viz::RenderOptions render;
+  render.title = loaded.name + ": " + std::to_string(o.agents) + " agents, " + o.planner;
+  viz::render_exploration(out_dir / "exploration.png", loaded.map, result.first_detected,
+                          result.trace, o.agents, start, render);
+
+  std::printf("map        %s (%d x %d cells, %zu free)\n", loaded.name.c_str(), loaded.map.width(),
+              loaded.map.height(), loaded.map.count_free());
+  std::printf("start      (%d, %d), %d agents, planner %s, sensor range %d cells\n", start.x,
+              start.y, o.agents, o.planner.c_str(), o.sim.sensor_range_cells);
+  std::printf("status     %s, coverage %.4f\n", row.status.c_str(), result.coverage);
+  std::printf("distance   mean %.2f cells per agent, makespan %.2f\n", result.mean_distance,
+              result.makespan);
+  std::printf("per agent ");
+  for (double d : result.agent_distance) std::printf(" %.2f", d);
+  std::printf("\n");
+  std::printf("steps      %lld cell steps, %lld decisions, %.3f s\n",
+              static_cast<long long>(result.steps), static_cast<long long>(result.decisions),
+              episode_s);
+  std::printf("output     %s/{trials.csv,trace.csv,map.pgm,exploration.png,manifest.json}\n",
+              out_dir.string().c_str());
+
+  manifest.config = to_json(o, loaded, start);
+  manifest.finished_utc = exp::utc_now_iso8601();
+  manifest.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
+  manifest.stages["episode"] = episode_s;
+  exp::write_manifest(out_dir, manifest);
+}
+
+void add_run_command(CLI::App& parent) {
+  auto options = std::make_shared<RunOptions>();
+  CLI::App* app = parent.add_subcommand(
+      "run", "run one exploration episode and write trials.csv, trace.csv, map.pgm and a picture");
+  add_map_options(*app, options->source);
+  add_sim_options(*app, options->sim);
+  app->add_option("--agents", options->agents, "team size")
+      ->check(CLI::Range(1, 64))
+      ->capture_default_str();
+  app->add_option("--seed", options->seed, "root seed (start cell and planner randomness)")
+      ->capture_default_str();
+  app->add_option("--start", options->start, "start cell X Y on the working map (default: drawn by the seed)")
+      ->expected(2)
+      ->type_name("X Y");
+  app->add_option("--planner", options->planner, "planner")
+      ->check(CLI::IsMember({"nearest"}))
+      ->capture_default_str();
+  app->add_option("--out", options->out, "output folder (default runs/run-<utc time>)")
+      ->type_name("DIR");
+  app->callback([options] { run(*options); });
+}
+
+const CommandRegistrar registrar("run", add_run_command);
+
+}  // namespace
+}  // namespace magex::cli
