@@ -44,6 +44,9 @@ class World {
   bool is_detected(std::size_t index) const { return detected_[index] != 0; }
   std::size_t detected_count() const { return detected_count_; }
   std::size_t free_count() const { return free_count_; }
+  /// True for the cells coverage counts: free cells in the start's motion component. Free cells
+  /// elsewhere are never marked detected.
+  bool is_reachable(std::size_t index) const { return reachable_[index] != 0; }
   /// Detected share of reachable free cells, in [0, 1].
   double coverage() const {
     return free_count_ == 0 ? 1.0
@@ -67,6 +70,7 @@ class World {
   double time_ = 0.0;
   std::vector<AgentState> agents_;
   std::vector<std::uint8_t> detected_;
+  std::vector<std::uint8_t> reachable_;
   std::vector<double> first_detected_;
   std::size_t detected_count_ = 0;
   std::size_t free_count_ = 0;

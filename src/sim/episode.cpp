@@ -1,0 +1,316 @@
+// SPDX-License-Identifier: MIT
+#include "magex/sim/episode.hpp"
+
+#include <algorithm>
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "magex/core/check.hpp"
+#include "magex/core/error.hpp"
+#include "magex/map/distance_field.hpp"
+#include "magex/sim/lidar.hpp"
+
+namespace magex::sim {
+namespace {
+
+constexpr double kSqrt2 = 1.41421356237309504880;
+
+// A time (or distance) a + b sqrt(2), kept exactly: every time in an episode is a sum of straight
+// and diagonal steps, so "the same time" is decided exactly rather than up to rounding.
+struct ExactTime {
+  std::int64_t straight = 0;
+  std::int64_t diagonal = 0;
+  double value() const {
+    return static_cast<double>(straight) + static_cast<double>(diagonal) * kSqrt2;
+  }
+};
+
+// Sign of p - q, computed exactly in integers (sqrt 2 is irrational, so a + b sqrt 2 is zero only
+// when a = b = 0, and mixed signs are settled by comparing a^2 with 2 b^2).
+int compare(const ExactTime& p, const ExactTime& q) {
+  const std::int64_t da = p.straight - q.straight;
+  const std::int64_t db = p.diagonal - q.diagonal;
+  if (da == 0 && db == 0)
+    return 0;
+  if (da >= 0 && db >= 0)
+    return 1;
+  if (da <= 0 && db <= 0)
+    return -1;
+  const std::int64_t a2 = da * da;
+  const std::int64_t b2 = 2 * db * db;
+  if (da > 0)
+    return a2 > b2 ? 1 : -1;
+  return b2 > a2 ? 1 : -1;
+}
+
+bool is_diagonal(Cell a, Cell b) {
+  return a.x != b.x && a.y != b.y;
+}
+
+ExactTime after_step(ExactTime t, Cell from, Cell to) {
+  if (is_diagonal(from, to)) {
+    ++t.diagonal;
+  } else {
+    ++t.straight;
+  }
+  return t;
+}
+
+std::string format_cell(Cell c) {
+  return "(" + std::to_string(c.x) + ", " + std::to_string(c.y) + ")";
+}
+
+// Per-agent bookkeeping the public AgentState does not carry.
+struct Motion {
+  ExactTime next;        // when the agent enters path[path_next]
+  ExactTime step_start;  // when the step in progress began
+  ExactTime walked;      // completed steps
+};
+
+class Runner {
+ public:
+  Runner(const map::GridMap& map, Cell start, int num_agents, Controller& controller,
+         const SimConfig& config)
+      : map_(map),
+        lidar_(config.sensor_range_cells),
+        world_(map, lidar_, start, num_agents),
+        controller_(controller),
+        config_(config),
+        motion_(static_cast<std::size_t>(num_agents)) {
+    max_steps_ = config.max_steps > 0 ? config.max_steps
+                                      : 100 * static_cast<std::int64_t>(world_.free_count());
+  }
+
+  EpisodeResult run() {
+    const int n = world_.num_agents();
+    for (int i = 0; i < n; ++i)
+      record_entry(i, world_.start());
+    world_.set_time(0.0);
+    world_.sense_from(world_.start());
+    if (is_covered())
+      return finish(EpisodeStatus::kCovered);
+
+    std::vector<int> idle(static_cast<std::size_t>(n));
+    for (int i = 0; i < n; ++i)
+      idle[static_cast<std::size_t>(i)] = i;
+    std::vector<int> batch;
+    std::vector<Assignment> out;
+    while (true) {
+      if (!idle.empty()) {
+        out.clear();
+        controller_.decide(world_, idle, out);
+        bool capped = false;
+        if (config_.max_decisions > 0 &&
+            result_.decisions + static_cast<std::int64_t>(out.size()) > config_.max_decisions) {
+          out.resize(static_cast<std::size_t>(config_.max_decisions - result_.decisions));
+          capped = true;
+        }
+        for (const Assignment& a : out)
+          apply(a);
+        if (capped)
+          return finish(EpisodeStatus::kStepCap);
+      }
+
+      // The next event: every agent whose step ends soonest, in index order.
+      batch.clear();
+      ExactTime next;
+      for (int i = 0; i < n; ++i) {
+        if (!world_.agent(i).is_moving())
+          continue;
+        const ExactTime& t = motion(i).next;
+        const int c = batch.empty() ? -1 : compare(t, next);
+        if (c < 0) {
+          batch.clear();
+          next = t;
+        }
+        if (c <= 0)
+          batch.push_back(i);
+      }
+      if (batch.empty())
+        return finish(EpisodeStatus::kStalled);
+      if (result_.steps + static_cast<std::int64_t>(batch.size()) > max_steps_) {
+        return finish(EpisodeStatus::kStepCap);
+      }
+
+      now_ = next;
+      world_.set_time(now_.value());
+      for (int i : batch) {
+        AgentState& a = world_.mutable_agent(i);
+        Motion& m = motion(i);
+        const Cell from = a.position;
+        a.position = a.path[a.path_next++];
+        m.walked = after_step(m.walked, from, a.position);
+        m.step_start = now_;  // at a cell boundary: nothing of a next step walked yet
+        a.distance = m.walked.value();
+        ++result_.steps;
+        record_entry(i, a.position);
+        world_.sense_from(a.position);
+      }
+      if (is_covered())
+        return finish(EpisodeStatus::kCovered);
+
+      // Arrivals at the same moment are decided together, after all of them have sensed.
+      idle.clear();
+      for (int i : batch) {
+        AgentState& a = world_.mutable_agent(i);
+        if (a.path_next >= a.path.size() || controller_.should_replan(world_, i)) {
+          make_idle(a);
+        } else {
+          start_step(i);
+        }
+      }
+      if (!idle_any(batch))
+        continue;
+      for (int i = 0; i < n; ++i) {
+        if (!world_.agent(i).target.has_value())
+          idle.push_back(i);
+      }
+    }
+  }
+
+ private:
+  Motion& motion(int i) { return motion_[static_cast<std::size_t>(i)]; }
+
+  bool is_covered() const { return world_.coverage() >= config_.coverage_target; }
+
+  bool idle_any(const std::vector<int>& agents) const {
+    return std::any_of(agents.begin(), agents.end(),
+                       [&](int i) { return !world_.agent(i).target.has_value(); });
+  }
+
+  void record_entry(int agent, Cell cell) {
+    if (config_.record_trace)
+      result_.trace.push_back({agent, now_.value(), cell});
+  }
+
+  static void make_idle(AgentState& a) {
+    a.target.reset();
+    a.path.clear();
+    a.path_next = 0;
+  }
+
+  // Begins the step from the agent's cell to path[path_next] at the current time.
+  void start_step(int i) {
+    AgentState& a = world_.mutable_agent(i);
+    Motion& m = motion(i);
+    m.step_start = now_;
+    m.next = after_step(now_, a.position, a.path[a.path_next]);
+    a.next_time = m.next.value();
+  }
+
+  void apply(const Assignment& assignment) {
+    const int i = assignment.agent;
+    const Cell target = assignment.target;
+    if (i < 0 || i >= world_.num_agents()) {
+      throw PlanningError("controller assigned target " + format_cell(target) + " to agent " +
+                          std::to_string(i) + ", expected an agent in [0, " +
+                          std::to_string(world_.num_agents()) + ")");
+    }
+    const std::string who =
+        "agent " + std::to_string(i) + ": controller target " + format_cell(target);
+    if (!map_.in_bounds(target)) {
+      throw PlanningError(who + " is off the map (" + std::to_string(map_.width()) + " x " +
+                          std::to_string(map_.height()) + " cells)");
+    }
+    if (!map_.is_free(target))
+      throw PlanningError(who + " is an obstacle cell");
+    AgentState& a = world_.mutable_agent(i);
+    Motion& m = motion(i);
+    // An agent part-way through a step finishes it first: it plans from the cell it is entering.
+    const bool mid_step = a.is_moving() && compare(m.step_start, now_) < 0;
+    const Cell origin = mid_step ? a.path[a.path_next] : a.position;
+    if (!world_.is_reachable(map_.index(target))) {
+      throw PlanningError(who + " is not reachable from " + format_cell(origin));
+    }
+    std::vector<Cell> path = world_.distances().field(origin).path_to(target);
+    MAGEX_CHECK(!path.empty() && path.front() == origin);
+    result_.decision_log.push_back({now_.value(), i, target});
+    ++result_.decisions;
+    if (mid_step) {
+      a.path = std::move(path);  // starts with the cell being entered
+      a.path_next = 0;
+      a.target = target;
+      return;
+    }
+    path.erase(path.begin());
+    if (path.empty()) {  // already there: nothing to walk, the agent stays idle
+      make_idle(a);
+      return;
+    }
+    a.path = std::move(path);
+    a.path_next = 0;
+    a.target = target;
+    start_step(i);
+  }
+
+  EpisodeResult finish(EpisodeStatus status) {
+    result_.status = status;
+    result_.end_time = now_.value();
+    const int n = world_.num_agents();
+    result_.agent_distance.assign(static_cast<std::size_t>(n), 0.0);
+    for (int i = 0; i < n; ++i) {
+      const Motion& m = motion(i);
+      double d = m.walked.value();
+      // The walked part of a step in progress at the end time.
+      if (world_.agent(i).is_moving() && compare(m.step_start, now_) < 0) {
+        d += now_.value() - m.step_start.value();
+      }
+      result_.agent_distance[static_cast<std::size_t>(i)] = d;
+    }
+    double sum = 0.0;
+    for (double d : result_.agent_distance) {
+      sum += d;
+      result_.makespan = std::max(result_.makespan, d);
+    }
+    result_.mean_distance = sum / static_cast<double>(n);
+    result_.coverage = world_.coverage();
+    result_.first_detected = world_.first_detected();
+    controller_.on_episode_end(world_);
+    return std::move(result_);
+  }
+
+  const map::GridMap& map_;
+  Lidar lidar_;
+  World world_;
+  Controller& controller_;
+  const SimConfig& config_;
+  std::vector<Motion> motion_;
+  std::int64_t max_steps_ = 0;
+  ExactTime now_;
+  EpisodeResult result_;
+};
+
+}  // namespace
+
+std::string to_string(EpisodeStatus status) {
+  switch (status) {
+    case EpisodeStatus::kCovered:
+      return "ok";
+    case EpisodeStatus::kStepCap:
+      return "step_cap";
+    case EpisodeStatus::kStalled:
+      return "stalled";
+  }
+  return "unknown";
+}
+
+EpisodeResult run_episode(const map::GridMap& map, Cell start, int num_agents,
+                          Controller& controller, const SimConfig& config) {
+  config.validate();
+  if (num_agents < 1) {
+    throw ConfigError("num_agents", std::to_string(num_agents), "must be >= 1");
+  }
+  if (!map.in_bounds(start)) {
+    throw PlanningError("start " + format_cell(start) + " is off the map (" +
+                        std::to_string(map.width()) + " x " + std::to_string(map.height()) +
+                        " cells)");
+  }
+  if (!map.is_free(start)) {
+    throw PlanningError("start " + format_cell(start) + " is inside an obstacle");
+  }
+  Runner runner(map, start, num_agents, controller, config);
+  return runner.run();
+}
+
+}  // namespace magex::sim

@@ -1,0 +1,170 @@
+// SPDX-License-Identifier: MIT
+// DistanceField lives in the map module; its tests are here with the simulator that relies on it.
+#include "magex/map/distance_field.hpp"
+
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <vector>
+
+#include "magex/map/grid_map.hpp"
+#include "sim_test_util.hpp"
+
+namespace magex::map {
+namespace {
+
+using sim::testutil::kSqrt2;
+
+TEST(DistanceField, OpenGridGivesOctileDistances) {
+  const GridMap m(7, 5, Occupancy::kFree);
+  const DistanceField f(m, {1, 1});
+  for (int y = 0; y < 5; ++y) {
+    for (int x = 0; x < 7; ++x) {
+      EXPECT_NEAR(f.distance(Cell{x, y}), octile_distance({1, 1}, {x, y}), 1e-12);
+    }
+  }
+  EXPECT_EQ(f.distance(Cell{1, 1}), 0.0);
+  EXPECT_EQ(f.distance(Cell{4, 4}), 3.0 * kSqrt2);
+  EXPECT_EQ(f.source(), (Cell{1, 1}));
+  EXPECT_EQ(f.width(), 7);
+}
+
+TEST(DistanceField, NoCornerCutting) {
+  // (0,0) to (1,1): the diagonal passes beside the wall at (1,0), so it takes two straight steps.
+  const GridMap m = GridMap::from_ascii(
+      ".#\n"
+      "..\n");
+  const DistanceField f(m, {0, 0});
+  EXPECT_EQ(f.distance(Cell{1, 1}), 2.0);
+  EXPECT_THAT(f.path_to({1, 1}), ::testing::ElementsAre(Cell{0, 0}, Cell{0, 1}, Cell{1, 1}));
+  // Two diagonal neighbours with both side cells blocked are not connected at all.
+  const GridMap pinch = GridMap::from_ascii(
+      ".#\n"
+      "#.\n");
+  const DistanceField g(pinch, {0, 0});
+  EXPECT_FALSE(g.reachable({1, 1}));
+  EXPECT_EQ(g.distance(Cell{1, 1}), kUnreachable);
+  EXPECT_TRUE(g.path_to({1, 1}).empty());
+  EXPECT_EQ(g.distance(Cell{1, 0}), kUnreachable);  // obstacle
+}
+
+TEST(DistanceField, PathAroundAWall) {
+  const GridMap m = GridMap::from_ascii(
+      ".....\n"
+      ".###.\n"
+      ".....\n");
+  const DistanceField f(m, {2, 0});
+  // No diagonal past the wall's ends: (1, 0) to (0, 1) would cut the corner of (1, 1).
+  EXPECT_EQ(f.distance(Cell{2, 2}), 6.0);
+  EXPECT_EQ(f.path_to({2, 2}).size(), 7u);
+  EXPECT_THAT(f.path_to({2, 0}), ::testing::ElementsAre(Cell{2, 0}));
+}
+
+TEST(DistanceField, MatchesBellmanFordOnRandomMaps) {
+  for (std::uint64_t seed = 0; seed < 60; ++seed) {
+    Rng rng(seed);
+    const int w = static_cast<int>(rng.uniform_int(1, 18));
+    const int h = static_cast<int>(rng.uniform_int(1, 18));
+    const GridMap m = sim::testutil::random_map(w, h, rng.uniform(0.0, 0.5), seed);
+    if (m.count_free() == 0)
+      continue;
+    const Cell s = sim::testutil::random_free_cell(m, seed);
+    const DistanceField f(m, s);
+    const std::vector<double> expected = sim::testutil::bellman_ford(m, s);
+    for (std::size_t i = 0; i < m.size(); ++i) {
+      if (expected[i] == sim::testutil::kInf) {
+        ASSERT_EQ(f.distance(i), kUnreachable) << sim::testutil::describe(m, seed);
+      } else {
+        ASSERT_NEAR(f.distance(i), expected[i], 1e-9) << sim::testutil::describe(m, seed);
+      }
+    }
+  }
+}
+
+TEST(DistanceField, PathsAreLegalShortestAndBothWays) {
+  for (std::uint64_t seed = 100; seed < 140; ++seed) {
+    const GridMap m = sim::testutil::random_map(20, 15, 0.3, seed);
+    if (m.count_free() == 0)
+      continue;
+    const Cell s = sim::testutil::random_free_cell(m, seed);
+    const DistanceField f(m, s);
+    for (const Cell t : m.free_cells()) {
+      const std::vector<Cell> path = f.path_to(t);
+      if (!f.reachable(t)) {
+        ASSERT_TRUE(path.empty());
+        continue;
+      }
+      ASSERT_FALSE(path.empty());
+      ASSERT_EQ(path.front(), s);
+      ASSERT_EQ(path.back(), t);
+      double length = 0.0;
+      for (std::size_t k = 1; k < path.size(); ++k) {
+        ASSERT_TRUE(sim::testutil::is_legal_step(m, path[k - 1], path[k]))
+            << sim::testutil::describe(m, seed);
+        length += sim::testutil::step_cost(path[k - 1], path[k]);
+      }
+      ASSERT_NEAR(length, f.distance(t), 1e-9);
+      std::vector<Cell> back = f.path_from(t);
+      std::reverse(back.begin(), back.end());
+      ASSERT_EQ(back, path);
+    }
+  }
+}
+
+TEST(DistanceField, DistancesAreExactlySymmetricAndDeterministic) {
+  const GridMap m = sim::testutil::random_map(30, 30, 0.25, 7);
+  const std::vector<Cell> free = m.free_cells();
+  Rng rng(3);
+  for (int k = 0; k < 20; ++k) {
+    const Cell a = free[rng.uniform_index(free.size())];
+    const Cell b = free[rng.uniform_index(free.size())];
+    const DistanceField fa(m, a);
+    const DistanceField fb(m, b);
+    // Bit-identical both ways: distances are rebuilt from exact step counts.
+    EXPECT_EQ(fa.distance(b), fb.distance(a));
+    const DistanceField again(m, a);
+    EXPECT_EQ(again.distances(), fa.distances());
+    EXPECT_EQ(again.path_to(b), fa.path_to(b));
+  }
+}
+
+TEST(DistanceCache, ComputesOnceAndEvictsLeastRecentlyUsed) {
+  const GridMap m(10, 10, Occupancy::kFree);
+  DistanceCache cache(m, 2);
+  EXPECT_EQ(&cache.map(), &m);
+  const Cell a{0, 0};
+  const Cell b{5, 5};
+  const Cell c{9, 9};
+  EXPECT_EQ(cache.field(a).source(), a);
+  EXPECT_EQ(cache.field(a).source(), a);
+  EXPECT_EQ(cache.computed(), 1u);
+  cache.field(b);
+  EXPECT_EQ(cache.computed(), 2u);
+  cache.field(a);  // a is now the most recent; b is evicted next
+  cache.field(c);
+  EXPECT_EQ(cache.computed(), 3u);
+  cache.field(a);
+  EXPECT_EQ(cache.computed(), 3u);
+  cache.field(b);
+  EXPECT_EQ(cache.computed(), 4u);
+}
+
+TEST(DistanceCache, DistanceReusesEitherEndAndSharedFieldsOutliveEviction) {
+  const GridMap m = sim::testutil::random_map(25, 25, 0.2, 5);
+  const std::vector<Cell> free = m.free_cells();
+  const Cell a = free.front();
+  const Cell b = free.back();
+  DistanceCache cache(m, 1);
+  const std::shared_ptr<const DistanceField> fa = cache.shared_field(a);
+  EXPECT_EQ(cache.distance(b, a), fa->distance(b));  // served by a's field
+  EXPECT_EQ(cache.computed(), 1u);
+  EXPECT_EQ(cache.distance(b, a), DistanceField(m, b).distance(a));
+  cache.field(b);  // evicts a
+  EXPECT_EQ(cache.computed(), 2u);
+  EXPECT_EQ(fa->source(), a);  // still alive through the shared pointer
+  EXPECT_EQ(cache.distance(a, b), cache.distance(b, a));
+}
+
+}  // namespace
+}  // namespace magex::map
