@@ -24,7 +24,7 @@ using detail::LegendSymbol;
 constexpr double kMarginPx = 20.0;
 constexpr double kTitleFontPx = 20.0;
 constexpr double kLabelFontPx = 16.0;
-constexpr double kTickFontPx = 13.0;
+constexpr double kTickFontPx = 14.0;
 constexpr double kTickLengthPx = 5.0;
 constexpr int kMinSidePx = 200;
 constexpr int kMaxSidePx = 8000;
@@ -175,7 +175,7 @@ void draw_chrome(Canvas& canvas, const FrameSpec& spec, const PlotFrame& frame,
 
 // Fills frame's y range and ticks from the data range: the range is the outermost ticks.
 void set_y_axis(double lo, double hi, PlotFrame& frame) {
-  frame.y_ticks = nice_ticks(lo, hi, 7);
+  frame.y_ticks = nice_ticks(lo, hi, 8);
   frame.y_min = frame.y_ticks.front();
   frame.y_max = frame.y_ticks.back();
 }

@@ -222,7 +222,7 @@ void draw_traces(Canvas& canvas, const MapPanelLayout& panel,
   }
 }
 
-double start_radius_px(double scale) { return std::max(6.0, 0.45 * scale); }
+double start_radius_px(double scale) { return std::clamp(0.45 * scale, 6.0, 12.0); }
 
 void draw_start(Canvas& canvas, const MapPanelLayout& panel, Cell start) {
   cairo_t* cr = canvas.cr();
@@ -452,7 +452,7 @@ MapImageLayout render_segments(const std::filesystem::path& path, const map::Gri
       cairo_stroke(cr);
     }
   }
-  const double star_r = std::clamp(0.9 * layout.scale, 6.0, 14.0);
+  const double star_r = std::clamp(1.1 * layout.scale, 7.0, 16.0);
   for (const seg::RegionNode& node : graph.nodes) {
     canvas.star_path(panel.centre_x_px(node.centre), panel.centre_y_px(node.centre), star_r);
     canvas.set_colour(kStarColour);
@@ -462,7 +462,7 @@ MapImageLayout render_segments(const std::filesystem::path& path, const map::Gri
     cairo_stroke(cr);
   }
   if (options.show_node_ids) {
-    const double font = std::clamp(0.8 * layout.scale, 10.0, 14.0);
+    const double font = std::clamp(0.9 * layout.scale + 2.0, 11.0, 15.0);
     canvas.set_font(font, true);
     for (const seg::RegionNode& node : graph.nodes) {
       const std::string id = std::to_string(node.id);

@@ -24,6 +24,10 @@ using testing::PngImage;
 
 class PlotTest : public ::testing::Test {
  protected:
+  // Pictures of a failed test are kept for inspection.
+  void TearDown() override {
+    if (!HasFailure()) std::filesystem::remove_all(dir_);
+  }
   std::filesystem::path dir_ = magex::testing::make_temp_dir("viz-plot");
 };
 
@@ -134,18 +138,24 @@ TEST_F(PlotTest, ManyPointsAreDrawnWithoutMarkers) {
   LinePlot plot;
   plot.title = "Training";
   Series s{"loss", {}, {}, std::nullopt};
-  for (int i = 0; i < 800; ++i) {
+  for (int i = 0; i < 100; ++i) {
     s.xs.push_back(i);
     s.ys.push_back(100.0 / (1.0 + i));
   }
   plot.series = {s};
   const auto path = dir_ / "long.png";
   const PlotFrame frame = render_line_plot(path, plot);
+  plot.max_markers = 100;
+  const auto marked_path = dir_ / "long-marked.png";
+  render_line_plot(marked_path, plot);
   const PngImage png(path);
-  // With a marker the pixel left of a point's centre would be the series colour as well;
-  // without, two pixels above a point on a nearly flat stretch is white.
-  EXPECT_EQ(png.at(frame.x_to_px(700), frame.y_to_px(s.ys[700]) - 3.0), kBackgroundColour);
-  EXPECT_EQ(png.at(frame.x_to_px(700), frame.y_to_px(s.ys[700])), agent_colour(0));
+  const PngImage marked(marked_path);
+  // Two pixels above a point on a nearly flat stretch: inside a marker, outside the line.
+  const double x = frame.x_to_px(85);
+  const double y = frame.y_to_px(s.ys[85]);
+  EXPECT_EQ(marked.at(x, y - 2.0), agent_colour(0));
+  EXPECT_NE(png.at(x, y - 2.0), agent_colour(0));
+  EXPECT_EQ(png.at(x, y), agent_colour(0));
 }
 
 TEST_F(PlotTest, BarsStandOnZeroInTheirSeriesColour) {

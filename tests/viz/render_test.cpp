@@ -46,6 +46,10 @@ std::vector<sim::TraceEntry> straight_path(int agent, int y, int x0, int x1) {
 
 class RenderTest : public ::testing::Test {
  protected:
+  // Pictures of a failed test are kept for inspection.
+  void TearDown() override {
+    if (!HasFailure()) std::filesystem::remove_all(dir_);
+  }
   std::filesystem::path dir_ = magex::testing::make_temp_dir("viz-render");
   map::GridMap map_ = map::GridMap::from_ascii(kRing);
 };
