@@ -1,6 +1,7 @@
 // SPDX-License-Identifier: MIT
 #pragma once
 
+#include <map>
 #include <string>
 #include <vector>
 
@@ -25,7 +26,7 @@ struct RegionEdge {
 
 /// The region graph the graph planners and MAG-DQN act on: a label per map cell, a node per
 /// segment, weighted sparse edges, and the path distance between every pair of centres.
-/// Value type. Built by seg::build_region_graph (see segmenter.hpp).
+/// Value type. Built by seg::build_region_graph (region_graph_builder.hpp).
 struct RegionGraph {
   int width = 0;                  ///< map width, cells
   int height = 0;                 ///< map height, cells
@@ -34,6 +35,10 @@ struct RegionGraph {
   std::vector<RegionEdge> edges;
   /// All-pairs path distance between centres, row-major num_nodes x num_nodes, cells.
   std::vector<double> centre_distance;
+  /// Name of the segmenter that produced the labels ("art", "distance"), empty when unknown.
+  std::string segmenter;
+  /// Numeric parameters the graph was built with (written to graph.json "params").
+  std::map<std::string, double> params;
 
   int num_nodes() const { return static_cast<int>(nodes.size()); }
   int label(Cell c) const {
