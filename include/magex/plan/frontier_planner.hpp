@@ -1,0 +1,43 @@
+// SPDX-License-Identifier: MIT
+#pragma once
+
+#include <span>
+#include <string>
+#include <vector>
+
+#include "magex/plan/planner.hpp"
+
+namespace magex::plan {
+
+/// Coordinated frontier exploration on the grid: Burgard, Moors, Stachniss and Schneider 2005,
+/// "Coordinated multi-robot exploration", IEEE Transactions on Robotics 21(3), 376-386.
+///
+/// Frontier cells are undetected reachable free cells 8-adjacent to a detected free cell. Every
+/// frontier cell starts with utility U = 1. The targets of busy agents, and then each target
+/// chosen in this round, reduce the utility of every frontier cell t' within the discount radius
+/// R of the target t by P(d) = 1 - d / R, d the Euclidean distance (Burgard's linear visibility
+/// estimate; R = frontier_discount_radius_cells, by default the sensor radius). Each idle agent in
+/// turn (index order, as Burgard's sequential greedy assignment) takes the frontier cell
+/// maximising U(t) - beta V(t) / V_max, where V(t) is the agent's path distance to t and V_max the
+/// largest V over all frontier cells for that agent, so the cost term lies in [0, beta] like the
+/// utility (Burgard normalise cost and utility to comparable ranges; this per-agent normalisation
+/// is our reading). Ties go to the first cell in row-major order. An agent replans as soon as its
+/// target is detected. Deviations: the map is known, so "explored" means "detected by the lidar"
+/// rather than built from scans; the MAG-DQN paper prints the cost squared (beta V^2), which we do
+/// not follow (Burgard's own rule is linear).
+class FrontierPlanner final : public Planner {
+ public:
+  explicit FrontierPlanner(const PlannerConfig& config) : config_(config) {}
+  std::string name() const override { return "frontier"; }
+  Capabilities capabilities() const override { return {}; }
+  void reset(const Problem& problem) override;
+  PlanResult plan(const sim::World& world, std::span<const int> idle_agents) override;
+  bool on_agent_step(const sim::World& world, int agent) override;
+
+ private:
+  PlannerConfig config_;
+  std::vector<std::size_t> frontier_;
+  std::vector<double> utility_;
+};
+
+}  // namespace magex::plan

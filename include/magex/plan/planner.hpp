@@ -1,0 +1,138 @@
+// SPDX-License-Identifier: MIT
+#pragma once
+
+#include <cstdint>
+#include <functional>
+#include <memory>
+#include <mutex>
+#include <span>
+#include <string>
+#include <vector>
+
+#include "magex/core/cell.hpp"
+#include "magex/map/grid_map.hpp"
+#include "magex/seg/region_graph.hpp"
+#include "magex/sim/episode.hpp"
+#include "magex/sim/world.hpp"
+
+namespace magex::plan {
+
+/// When a region-graph node counts as explored; one rule shared by every graph planner (and
+/// MAG-DQN), written into every result.
+enum class ExploredRule {
+  kCentreVisited,    ///< an agent has entered the node's centre cell
+  kSegmentDetected,  ///< the centre was visited, or >= explored_fraction of its cells detected
+};
+/// "centre" or "segment".
+std::string to_string(ExploredRule rule);
+/// Parses "centre" or "segment"; throws ConfigError otherwise.
+ExploredRule parse_explored_rule(const std::string& text);
+
+/// Settings of the planners; each planner reads the fields it needs.
+struct PlannerConfig {
+  ExploredRule explored_rule = ExploredRule::kSegmentDetected;
+  double explored_fraction = 1.0;  ///< (0, 1], for kSegmentDetected
+  double frontier_beta = 1.0;      ///< Burgard's trade-off of utility against normalised cost, >= 0
+  double frontier_discount_radius_cells =
+      10.0;                    ///< utility reduction radius around chosen targets, > 0
+  int mtsp_iterations = 2000;  ///< local-search move attempts per replanning, >= 0
+  std::string model_path;      ///< learned planners: the model file
+  /// Throws ConfigError naming the field when out of range.
+  void validate() const;
+};
+
+/// What a planner is given at the start of an episode.
+struct Problem {
+  const map::GridMap* map = nullptr;        ///< the working map; outlives the episode
+  const seg::RegionGraph* graph = nullptr;  ///< null for planners that don't need it
+  Cell start;
+  int num_agents = 1;
+  std::uint64_t seed = 0;  ///< the trial's own stream, for stochastic planners
+};
+
+/// What a planner needs and is.
+struct Capabilities {
+  bool needs_region_graph = false;
+  bool stochastic = false;
+  bool learned = false;
+};
+
+enum class PlanStatus {
+  kOk,          ///< assignments made (possibly none for some agents)
+  kNoFrontier,  ///< nothing left to target; the agents asked stop
+  kTimeout,
+};
+
+/// A planner's answer: a status (true when kOk) and the targets it hands out.
+struct PlanResult {
+  PlanStatus status = PlanStatus::kOk;
+  std::vector<sim::Assignment> assignments;
+  explicit operator bool() const { return status == PlanStatus::kOk; }
+};
+
+/// A multi-agent exploration planner: decides targets for idle agents. Small, non-copyable;
+/// implementations cite their source in the class comment. Not thread-safe: one per trial.
+class Planner {
+ public:
+  Planner() = default;
+  Planner(const Planner&) = delete;
+  Planner& operator=(const Planner&) = delete;
+  virtual ~Planner() = default;
+
+  virtual std::string name() const = 0;
+  virtual Capabilities capabilities() const = 0;
+  /// Starts an episode. Throws PlanningError when the problem doesn't fit the planner (no graph
+  /// for a graph planner, a model for another graph).
+  virtual void reset(const Problem& problem) = 0;
+  /// Targets for the idle agents (busy agents may be retargeted). Called at time 0 and whenever
+  /// agents are idle.
+  virtual PlanResult plan(const sim::World& world, std::span<const int> idle_agents) = 0;
+  /// Called after an agent entered a cell (the place to track visited centres); true makes the
+  /// agent idle so that it is planned for again.
+  virtual bool on_agent_step(const sim::World& /*world*/, int /*agent*/) { return false; }
+};
+
+/// Adapts a Planner to the simulator's Controller interface.
+class PlannerController final : public sim::Controller {
+ public:
+  explicit PlannerController(Planner& planner) : planner_(&planner) {}
+  void decide(const sim::World& world, std::span<const int> idle_agents,
+              std::vector<sim::Assignment>& out) override;
+  bool should_replan(const sim::World& world, int agent) override;
+  PlanStatus last_status() const { return last_status_; }
+
+ private:
+  Planner* planner_;
+  PlanStatus last_status_ = PlanStatus::kOk;
+};
+
+/// Makes a planner from its config.
+using PlannerFactory = std::function<std::unique_ptr<Planner>(const PlannerConfig&)>;
+
+/// The planners known by name. Built-in planners are registered on first use; other modules
+/// (learn) add theirs with add(). Thread-safe.
+class PlannerRegistry {
+ public:
+  static PlannerRegistry& instance();
+  /// Registers a factory; replaces one of the same name.
+  void add(const std::string& name, const std::string& description, PlannerFactory factory);
+  /// Removes a planner; false when the name is not registered.
+  bool remove(const std::string& name);
+  /// Creates a planner; throws ConfigError "unknown planner 'x'; known: a, b" for unknown names.
+  std::unique_ptr<Planner> create(const std::string& name, const PlannerConfig& config) const;
+  bool contains(const std::string& name) const;
+  /// Known names, sorted.
+  std::vector<std::string> names() const;
+  std::string description(const std::string& name) const;
+
+ private:
+  PlannerRegistry();
+  struct Entry {
+    std::string description;
+    PlannerFactory factory;
+  };
+  mutable std::mutex mutex_;
+  std::vector<std::pair<std::string, Entry>> entries_;
+};
+
+}  // namespace magex::plan

@@ -1,0 +1,38 @@
+// SPDX-License-Identifier: MIT
+#include "magex/plan/hungarian_planner.hpp"
+
+#include <algorithm>
+
+#include "magex/map/distance_field.hpp"
+#include "magex/plan/hungarian.hpp"
+
+namespace magex::plan {
+
+void HungarianPlanner::assign_nodes(const sim::World& world, std::span<const int> idle_agents,
+                                    const std::vector<int>& available, PlanResult& out) {
+  if (available.empty() || idle_agents.empty())
+    return;
+  std::vector<int> agents(idle_agents.begin(), idle_agents.end());
+  std::sort(agents.begin(), agents.end());
+  const int rows = static_cast<int>(agents.size());
+  const int cols = static_cast<int>(available.size());
+  std::vector<double> cost(static_cast<std::size_t>(rows) * static_cast<std::size_t>(cols));
+  for (int i = 0; i < rows; ++i) {
+    const map::DistanceField& field =
+        world.distances().field(world.agent(agents[static_cast<std::size_t>(i)]).position);
+    for (int j = 0; j < cols; ++j) {
+      // Targetable nodes have reachable centres, and every agent is in the start's component.
+      cost[static_cast<std::size_t>(i) * static_cast<std::size_t>(cols) +
+           static_cast<std::size_t>(j)] =
+          field.distance(tracker().centre(available[static_cast<std::size_t>(j)]));
+    }
+  }
+  const AssignmentSolution solution = solve_assignment(cost, rows, cols);
+  for (int i = 0; i < rows; ++i) {
+    const int j = solution.row_to_col[static_cast<std::size_t>(i)];
+    if (j >= 0)
+      assign(agents[static_cast<std::size_t>(i)], available[static_cast<std::size_t>(j)], out);
+  }
+}
+
+}  // namespace magex::plan

@@ -1,0 +1,205 @@
+// SPDX-License-Identifier: MIT
+#include "magex/plan/min_max_routing.hpp"
+
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <functional>
+#include <limits>
+#include <vector>
+
+#include "magex/core/rng.hpp"
+
+namespace magex::plan {
+namespace {
+
+// Agents and nodes at random points of the plane; Euclidean distances (a metric, as on a map).
+RoutingProblem random_problem(int agents, int nodes, std::uint64_t seed) {
+  Rng rng(seed);
+  std::vector<double> ax, ay, nx, ny;
+  for (int a = 0; a < agents; ++a) {
+    ax.push_back(rng.uniform(0, 100));
+    ay.push_back(rng.uniform(0, 100));
+  }
+  for (int v = 0; v < nodes; ++v) {
+    nx.push_back(rng.uniform(0, 100));
+    ny.push_back(rng.uniform(0, 100));
+  }
+  RoutingProblem p;
+  p.num_agents = agents;
+  p.num_nodes = nodes;
+  for (int a = 0; a < agents; ++a)
+    p.start_cost.push_back(rng.uniform(0, 20));
+  for (int a = 0; a < agents; ++a) {
+    for (int v = 0; v < nodes; ++v) {
+      p.agent_to_node.push_back(std::hypot(ax[a] - nx[v], ay[a] - ny[v]));
+    }
+  }
+  for (int u = 0; u < nodes; ++u) {
+    for (int v = 0; v < nodes; ++v)
+      p.node_to_node.push_back(std::hypot(nx[u] - nx[v], ny[u] - ny[v]));
+  }
+  return p;
+}
+
+void expect_valid(const RoutingProblem& p, const Routes& r) {
+  ASSERT_EQ(r.routes.size(), static_cast<std::size_t>(p.num_agents));
+  std::vector<int> seen(static_cast<std::size_t>(p.num_nodes), 0);
+  double makespan = 0.0;
+  double total = 0.0;
+  for (int a = 0; a < p.num_agents; ++a) {
+    for (int v : r.routes[static_cast<std::size_t>(a)]) {
+      ASSERT_GE(v, 0);
+      ASSERT_LT(v, p.num_nodes);
+      ++seen[static_cast<std::size_t>(v)];
+    }
+    const double c = route_cost(p, a, r.routes[static_cast<std::size_t>(a)]);
+    EXPECT_NEAR(r.cost[static_cast<std::size_t>(a)], c, 1e-6);
+    makespan = std::max(makespan, c);
+    total += c;
+  }
+  for (int v = 0; v < p.num_nodes; ++v)
+    EXPECT_EQ(seen[static_cast<std::size_t>(v)], 1) << v;
+  EXPECT_NEAR(r.makespan, makespan, 1e-6);
+  EXPECT_NEAR(r.total, total, 1e-6);
+}
+
+// The optimal makespan by enumerating every ordered split of the nodes among the agents.
+double brute_force_makespan(const RoutingProblem& p) {
+  std::vector<int> perm(static_cast<std::size_t>(p.num_nodes));
+  for (int v = 0; v < p.num_nodes; ++v)
+    perm[static_cast<std::size_t>(v)] = v;
+  double best = std::numeric_limits<double>::infinity();
+  do {
+    // Cut the permutation into num_agents consecutive pieces: each cut point in [0, n].
+    std::vector<int> cuts(static_cast<std::size_t>(p.num_agents - 1), 0);
+    std::function<void(int, int)> go = [&](int k, int from) {
+      if (k == p.num_agents - 1) {
+        double m = 0.0;
+        int begin = 0;
+        for (int a = 0; a < p.num_agents; ++a) {
+          const int end = a + 1 < p.num_agents ? cuts[static_cast<std::size_t>(a)] : p.num_nodes;
+          m = std::max(m, route_cost(p, a,
+                                     std::span<const int>(perm.data() + begin,
+                                                          static_cast<std::size_t>(end - begin))));
+          begin = end;
+        }
+        best = std::min(best, m);
+        return;
+      }
+      for (int c = from; c <= p.num_nodes; ++c) {
+        cuts[static_cast<std::size_t>(k)] = c;
+        go(k + 1, c);
+      }
+    };
+    go(0, 0);
+  } while (std::next_permutation(perm.begin(), perm.end()));
+  return best;
+}
+
+TEST(MinMaxRouting, RouteCostWalksFromTheStart) {
+  RoutingProblem p;
+  p.num_agents = 1;
+  p.num_nodes = 2;
+  p.start_cost = {3.0};
+  p.agent_to_node = {1.0, 5.0};
+  p.node_to_node = {0.0, 2.0, 2.0, 0.0};
+  const std::vector<int> forward = {0, 1};
+  const std::vector<int> backward = {1, 0};
+  EXPECT_DOUBLE_EQ(route_cost(p, 0, forward), 6.0);
+  EXPECT_DOUBLE_EQ(route_cost(p, 0, backward), 10.0);
+  EXPECT_DOUBLE_EQ(route_cost(p, 0, {}), 3.0);
+}
+
+TEST(MinMaxRouting, ConstructionAndSearchGiveValidRoutes) {
+  for (std::uint64_t seed = 0; seed < 40; ++seed) {
+    const int agents = 1 + static_cast<int>(seed % 5);
+    const int nodes = static_cast<int>(seed % 17);
+    const RoutingProblem p = random_problem(agents, nodes, seed);
+    SCOPED_TRACE("seed " + std::to_string(seed));
+    const Routes built = construct_routes(p);
+    expect_valid(p, built);
+    Rng rng(seed);
+    const Routes improved = improve_routes(p, built, 500, rng);
+    expect_valid(p, improved);
+    EXPECT_LE(improved.makespan, built.makespan + 1e-9);
+  }
+}
+
+TEST(MinMaxRouting, LocalSearchImprovesSomeConstructions) {
+  int improved_count = 0;
+  for (std::uint64_t seed = 100; seed < 130; ++seed) {
+    const RoutingProblem p = random_problem(3, 14, seed);
+    const Routes built = construct_routes(p);
+    const Routes solved = solve_min_max_routes(p, 2000, seed);
+    if (solved.makespan < built.makespan - 1e-9 || solved.total < built.total - 1e-9) {
+      ++improved_count;
+    }
+  }
+  EXPECT_GT(improved_count, 0);
+}
+
+TEST(MinMaxRouting, FindsTheOptimumOnSmallInstances) {
+  int optimal = 0;
+  int cases = 0;
+  for (std::uint64_t seed = 0; seed < 30; ++seed) {
+    const int agents = 1 + static_cast<int>(seed % 2);
+    const int nodes = 2 + static_cast<int>(seed % 4);
+    const RoutingProblem p = random_problem(agents, nodes, 1000 + seed);
+    const double best = brute_force_makespan(p);
+    const Routes r = solve_min_max_routes(p, 2000, seed);
+    EXPECT_GE(r.makespan, best - 1e-9) << "seed " << seed;  // the brute force is optimal
+    EXPECT_LE(r.makespan, 1.05 * best + 1e-9) << "seed " << seed;
+    ++cases;
+    if (r.makespan <= best + 1e-9)
+      ++optimal;
+  }
+  EXPECT_EQ(optimal, cases);
+}
+
+TEST(MinMaxRouting, SplitsTwoClustersBetweenTwoAgents) {
+  // Agents at 0 on a line; nodes at -10, -11, -12 and +10, +11, +12: one agent each way.
+  const std::vector<double> pos = {-10, -11, -12, 10, 11, 12};
+  RoutingProblem p;
+  p.num_agents = 2;
+  p.num_nodes = 6;
+  p.start_cost = {0.0, 0.0};
+  for (int a = 0; a < 2; ++a) {
+    for (double x : pos)
+      p.agent_to_node.push_back(std::abs(x));
+  }
+  for (double x : pos) {
+    for (double y : pos)
+      p.node_to_node.push_back(std::abs(x - y));
+  }
+  const Routes r = solve_min_max_routes(p, 2000, 7);
+  EXPECT_DOUBLE_EQ(r.makespan, 12.0);
+  EXPECT_EQ(r.routes[0].size(), 3u);
+  EXPECT_EQ(r.routes[1].size(), 3u);
+}
+
+TEST(MinMaxRouting, IsDeterministicForASeed) {
+  const RoutingProblem p = random_problem(4, 25, 99);
+  const Routes a = solve_min_max_routes(p, 1000, 5);
+  const Routes b = solve_min_max_routes(p, 1000, 5);
+  EXPECT_EQ(a.routes, b.routes);
+  EXPECT_EQ(a.makespan, b.makespan);
+}
+
+TEST(MinMaxRouting, CommittedStartCostCounts) {
+  // Agent 0 is busy for 100 more: the only node goes to agent 1 although it is farther.
+  RoutingProblem p;
+  p.num_agents = 2;
+  p.num_nodes = 1;
+  p.start_cost = {100.0, 0.0};
+  p.agent_to_node = {1.0, 20.0};
+  p.node_to_node = {0.0};
+  const Routes r = solve_min_max_routes(p, 100, 1);
+  EXPECT_TRUE(r.routes[0].empty());
+  EXPECT_EQ(r.routes[1], (std::vector<int>{0}));
+  EXPECT_DOUBLE_EQ(r.makespan, 100.0);
+}
+
+}  // namespace
+}  // namespace magex::plan
