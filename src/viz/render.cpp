@@ -33,7 +33,9 @@ constexpr double kMinContentWidthPx = 420.0;
 constexpr double kAutoBoxPx = 900.0;
 constexpr double kMaxAutoScale = 48.0;
 
-std::string cell_text(Cell c) { return "(" + std::to_string(c.x) + ", " + std::to_string(c.y) + ")"; }
+std::string cell_text(Cell c) {
+  return "(" + std::to_string(c.x) + ", " + std::to_string(c.y) + ")";
+}
 
 Colour mix(Colour a, Colour b, double f) {
   auto channel = [f](std::uint8_t x, std::uint8_t y) {
@@ -73,7 +75,9 @@ Layout make_layout(const map::GridMap& map, int num_panels, bool has_panel_title
   const double panels_width = cols * out.panel_width_px + (cols - 1) * kPanelGapPx;
   double content = std::max(panels_width, kMinContentWidthPx);
   content = std::max(content, legend.min_width_px());
-  if (!title.empty()) content = std::max(content, detail::measure_text_px(title, kTitleFontPx, true));
+  if (!title.empty()) {
+    content = std::max(content, detail::measure_text_px(title, kTitleFontPx, true));
+  }
   const double width = std::ceil(content + 2.0 * kMarginPx);
   out.content_left_px = kMarginPx;
   out.content_width_px = width - 2.0 * kMarginPx;
@@ -347,7 +351,9 @@ MapImageLayout render_exploration(const std::filesystem::path& path, const map::
     }
     extra.push_back({LegendSymbol::kSwatch, kDetectedEarlyColour, "detected early"});
     extra.push_back({LegendSymbol::kSwatch, kDetectedLateColour, "detected late"});
-    if (any_undetected) extra.push_back({LegendSymbol::kSwatch, kUndetectedColour, "never detected"});
+    if (any_undetected) {
+      extra.push_back({LegendSymbol::kSwatch, kUndetectedColour, "never detected"});
+    }
   }
   const TracePanel panel{"", trace};
   return render_trace_panels(path, map, colours, std::span<const TracePanel>(&panel, 1),
@@ -362,7 +368,8 @@ MapImageLayout render_traces(const std::filesystem::path& path, const map::GridM
   check_agents_and_start(map, num_agents, start);
   if (panels.empty()) throw ConfigError("render_traces: no panels to draw");
   for (std::size_t i = 0; i < panels.size(); ++i) {
-    const std::string name = panels[i].title.empty() ? std::to_string(i) : "'" + panels[i].title + "'";
+    const std::string name =
+        panels[i].title.empty() ? std::to_string(i) : "'" + panels[i].title + "'";
     check_trace(map, panels[i].trace, num_agents, "panel " + name + ": ");
   }
   const std::vector<LegendItem> extra = {{LegendSymbol::kSwatch, kWallColour, "wall"},

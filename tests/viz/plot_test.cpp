@@ -190,7 +190,8 @@ TEST_F(PlotTest, BarsStandOnZeroInTheirSeriesColour) {
   const int mid = static_cast<int>(frame.x_to_px(-0.2));
   double darkest = 255.0;
   for (int x = mid - 1; x <= mid + 1; ++x) {
-    darkest = std::min(darkest, testing::luminance(png.at(x, static_cast<int>(frame.y_to_px(103.0)))));
+    const int y = static_cast<int>(frame.y_to_px(103.0));
+    darkest = std::min(darkest, testing::luminance(png.at(x, y)));
   }
   EXPECT_LT(darkest, 100.0);
 }

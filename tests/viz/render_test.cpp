@@ -79,7 +79,8 @@ TEST_F(RenderTest, TracePixelsHaveTheirAgentsColour) {
   const auto second = straight_path(1, 3, 1, 7);
   trace.insert(trace.end(), second.begin(), second.end());
   const auto path = dir_ / "trace.png";
-  const MapImageLayout layout = render_exploration(path, map_, {}, trace, 2, Cell{1, 1}, scaled(20));
+  const MapImageLayout layout =
+      render_exploration(path, map_, {}, trace, 2, Cell{1, 1}, scaled(20));
   const PngImage png(path);
   const MapPanelLayout& p = layout.panels[0];
   EXPECT_EQ(png.at(p.centre_x_px({4, 1}), p.centre_y_px({4, 1})), agent_colour(0));
@@ -100,7 +101,8 @@ TEST_F(RenderTest, TraceIsDrawnInTimeOrderWhateverTheInputOrder) {
   trace.push_back({0, 8.0, Cell{7, 3}});
   std::reverse(trace.begin(), trace.end());
   const auto path = dir_ / "order.png";
-  const MapImageLayout layout = render_exploration(path, map_, {}, trace, 1, Cell{1, 1}, scaled(20));
+  const MapImageLayout layout =
+      render_exploration(path, map_, {}, trace, 1, Cell{1, 1}, scaled(20));
   const PngImage png(path);
   const MapPanelLayout& p = layout.panels[0];
   EXPECT_EQ(png.at(p.centre_x_px({7, 2}), p.centre_y_px({7, 2})), agent_colour(0));
@@ -196,7 +198,8 @@ TEST_F(RenderTest, TracePanelsSitSideBySideWithTheirOwnTraces) {
 
   RenderOptions stacked = scaled(20);
   stacked.panels_per_row = 1;
-  const MapImageLayout column = render_traces(dir_ / "column.png", map_, panels, 1, {1, 1}, stacked);
+  const MapImageLayout column =
+      render_traces(dir_ / "column.png", map_, panels, 1, {1, 1}, stacked);
   EXPECT_DOUBLE_EQ(column.panels[0].left_px, column.panels[1].left_px);
   EXPECT_GE(column.panels[1].top_px, column.panels[0].top_px + 5 * 20.0);
 }

@@ -17,8 +17,9 @@ struct Series {
   std::optional<std::vector<double>> y_err;  ///< same length as ys, each >= 0
 };
 
-/// A line chart: axes with round-number ticks (whole numbers on x when every x is whole), light gridlines, a legend row under the title,
-/// one colour per series (agent_colour(i) for series i). Aggregate with defaults.
+/// A line chart: axes with round-number ticks (whole numbers on x when every x is whole), light
+/// gridlines, a legend row under the title, one colour per series (agent_colour(i) for series i).
+/// Aggregate with defaults.
 struct LinePlot {
   std::string title;
   std::string x_label;
