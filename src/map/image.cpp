@@ -193,7 +193,7 @@ void decode_png(const std::string& name, const std::string& data, PngReadState& 
     }
     std::string message = state.message;
     if (!message.empty())
-      message[0] = static_cast<char>(std::tolower(message[0]));
+      message[0] = static_cast<char>(std::tolower(static_cast<unsigned char>(message[0])));
     throw InputError(name, "corrupt png: " + message);
   }
 }
