@@ -1,0 +1,126 @@
+// SPDX-License-Identifier: MIT
+#pragma once
+
+#include <Eigen/Dense>
+#include <cstdint>
+#include <span>
+#include <string>
+#include <vector>
+
+#include "magex/learn/scaled_laplacian.hpp"
+
+namespace magex::learn {
+
+/// Feature-set name for inputs that are none of the named node feature sets (any count).
+inline constexpr const char* kCustomFeatureSet = "custom";
+
+/// Shape of a Chebyshev graph-convolution Q-network.
+struct ChebGcnConfig {
+  /// Node feature set ("paper", "paper+distance", "extended", or "custom"), recorded in model files.
+  std::string feature_set = "paper";
+  int input_features = 4;              ///< F_0, features per node
+  int chebyshev_order = 3;             ///< K: filters are polynomials of degree K - 1 in L~
+  std::vector<int> layer_widths{32, 32};  ///< output width of each Chebyshev layer, in order
+  /// Throws ConfigError for a count below 1 or unlike the named feature set's, an unknown set, an
+  /// order below 1, or an empty or non-positive width.
+  void validate() const;
+  /// Number of parameters: sum over layers of K F_in F_out + F_out, plus F_last + 1 for the head.
+  std::size_t parameter_count() const;
+  bool operator==(const ChebGcnConfig&) const = default;
+};
+
+/// Row-major dynamic matrix; node features are n x F (row v = node v).
+template <typename Scalar>
+using RowMatrix = Eigen::Matrix<Scalar, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
+/// Node feature matrix in float, n x F.
+using FeatureMatrix = RowMatrix<float>;
+
+/// Scratch space for one ChebGcn evaluation at a time: caches of the last forward pass (read by
+/// backward) and buffers reused between calls, so that repeated calls on graphs and batches of
+/// the same size allocate nothing. One per thread; never shared between concurrent calls.
+template <typename Scalar>
+struct ChebGcnWorkspace {
+  std::vector<RowMatrix<Scalar>> stacked;  ///< per layer: [T_0 H | ... | T_{K-1} H], nB x K F_in
+  std::vector<RowMatrix<Scalar>> pre;      ///< per layer: pre-activation, nB x F_out (or B x F)
+  RowMatrix<Scalar> rows;                  ///< rows of T_k(L~) at the chosen nodes, B K x n
+  RowMatrix<Scalar> gathered;              ///< last layer input seen through those rows, B x K F
+  std::vector<RowMatrix<Scalar>> grad_pre;      ///< per layer: d loss / d pre-activation
+  std::vector<RowMatrix<Scalar>> grad_stacked;  ///< per layer: d loss / d stacked input
+  RowMatrix<Scalar> grad_gathered;              ///< d loss / d gathered
+  RowMatrix<Scalar> head_in;               ///< activations entering the head
+  Eigen::Matrix<Scalar, Eigen::Dynamic, 1> q;  ///< head output
+  int nodes = 0;
+  int batch = 0;
+};
+
+/// Chebyshev spectral graph convolutional Q-network (Defferrard, Bresson and Vandergheynst 2016,
+/// NeurIPS, "Convolutional neural networks on graphs with fast localized spectral filtering"), as
+/// used by MAG-DQN (Luo et al. 2019): layers y = sum_{k<K} T_k(L~) X Theta_k + b with ReLU after
+/// every Chebyshev layer, then a per-node linear head Q(s, v) = h_v . w + c. The weights do not
+/// depend on the number of nodes, so one network serves every graph and team size.
+///
+/// Batches: B states on one graph are stacked column-wise into an n x (B F) row-major matrix
+/// (memory-identical to an nB x F matrix with row v B + b), so each Chebyshev order is one
+/// sparse-times-dense product and each layer's weight product one GEMM. The loss path evaluates
+/// the last Chebyshev layer only at the chosen node of each sample, through row a of T_k(L~).
+///
+/// Parameters live in one flat vector: per layer Theta (K F_in x F_out, row-major, row k F_in + f)
+/// then the bias; then the head weights w (F_last) and offset c. Const methods are thread-safe
+/// given distinct workspaces.
+template <typename Scalar>
+class BasicChebGcn {
+ public:
+  using Matrix = RowMatrix<Scalar>;
+  using Vector = Eigen::Matrix<Scalar, Eigen::Dynamic, 1>;
+  using Laplacian = BasicScaledLaplacian<Scalar>;
+  using Workspace = ChebGcnWorkspace<Scalar>;
+
+  /// Glorot-uniform weights (Glorot and Bengio 2010) from `seed`, zero biases. Validates config.
+  BasicChebGcn(const ChebGcnConfig& config, std::uint64_t seed);
+
+  const ChebGcnConfig& config() const { return config_; }
+  std::span<Scalar> parameters() { return parameters_; }
+  std::span<const Scalar> parameters() const { return parameters_; }
+  std::size_t parameter_count() const { return parameters_.size(); }
+
+  /// Q(s, v) for every node v of one state: `features` is n x F_0; q becomes size n.
+  void q_values(const Laplacian& graph, const Matrix& features, Workspace& ws, Vector& q) const;
+
+  /// Q for B states sharing one graph: states[b] is n x F_0; q becomes B x n (row b = state b).
+  void q_values_batch(const Laplacian& graph, std::span<const Matrix* const> states,
+                      Workspace& ws, Matrix& q) const;
+
+  /// Q(s_b, a_b) for B states sharing one graph, keeping in `ws` what backward_chosen needs.
+  /// Precondition: 0 <= actions[b] < n. q becomes size B.
+  void forward_chosen(const Laplacian& graph, std::span<const Matrix* const> states,
+                      std::span<const int> actions, Workspace& ws, Vector& q) const;
+
+  /// Adds d loss / d parameters to `gradient` (size parameter_count()), given d loss / d q_b for
+  /// the last forward_chosen call on `ws` (same graph, which must still be alive).
+  void backward_chosen(const Laplacian& graph, std::span<const Scalar> grad_q, Workspace& ws,
+                       std::span<Scalar> gradient) const;
+
+ private:
+  struct LayerView {
+    std::size_t theta = 0;  ///< offset of Theta in parameters_
+    std::size_t bias = 0;   ///< offset of the bias
+    int in = 0;
+    int out = 0;
+  };
+  void stack_inputs(std::span<const Matrix* const> states, Workspace& ws) const;
+  void forward_layers(const Laplacian& graph, int full_layers, Workspace& ws) const;
+  void prepare(const Laplacian& graph, int batch, Workspace& ws) const;
+
+  ChebGcnConfig config_;
+  std::vector<LayerView> layers_;
+  std::size_t head_ = 0;  ///< offset of the head weights; the offset c follows them
+  std::vector<Scalar> parameters_;
+};
+
+/// The float network used for learning and decisions.
+using ChebGcn = BasicChebGcn<float>;
+
+extern template class BasicChebGcn<float>;
+extern template class BasicChebGcn<double>;
+
+}  // namespace magex::learn

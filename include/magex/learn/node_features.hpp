@@ -1,0 +1,45 @@
+// SPDX-License-Identifier: MIT
+#pragma once
+
+#include <cstdint>
+#include <span>
+#include <string>
+
+#include "magex/learn/cheb_gcn.hpp"
+
+namespace magex::learn {
+
+/// Which node features the network sees.
+enum class FeatureSet {
+  kPaper,          ///< "paper": one-hot {unexplored, explored, other agent, this agent} (4)
+  kPaperDistance,  ///< "paper+distance": the one-hot plus the normalised path distance (5)
+  kExtended,       ///< "extended": paper+distance plus undetected fraction and segment size (7)
+};
+
+/// The name recorded in model files ("paper", "paper+distance", "extended").
+std::string feature_set_name(FeatureSet set);
+/// Parses a name; throws ConfigError naming the key 'feature_set' and the known names.
+FeatureSet parse_feature_set(const std::string& name);
+/// Features per node: 4, 5 or 7.
+int feature_count(FeatureSet set);
+
+/// What one agent knows about each node, as plain arrays (no simulator types).
+struct NodeStateView {
+  std::span<const std::uint8_t> explored;   ///< n flags, 1 = explored
+  std::span<const int> other_agent_nodes;   ///< nodes occupied or targeted by other agents
+  int own_node = -1;                        ///< node this agent occupies, or -1 for none
+  /// Path distance from this agent to each node (any unit, >= 0; +inf = unreachable). Needed by
+  /// paper+distance and extended.
+  std::span<const double> path_distance;
+  std::span<const double> undetected_fraction;  ///< per node in [0, 1]; needed by extended
+  std::span<const double> segment_cells;        ///< segment size per node (> 0); by extended
+};
+
+/// Fills `out` (resized to n x feature_count(set)). Columns 0-3 are the paper's one-hot with the
+/// priority this agent > another agent > explored > unexplored, so each row has exactly one 1.
+/// Column 4: distance / max finite distance (0 when that max is 0, 1 when unreachable). Column 5:
+/// undetected fraction. Column 6: segment size / largest segment size.
+/// Preconditions (checked): array sizes n, node ids in range.
+void fill_node_features(FeatureSet set, const NodeStateView& state, FeatureMatrix& out);
+
+}  // namespace magex::learn

@@ -1,0 +1,139 @@
+// SPDX-License-Identifier: MIT
+#include "magex/learn/dqn_learner.hpp"
+
+#include <algorithm>
+#include <string>
+#include <utility>
+
+#include "magex/core/check.hpp"
+#include "magex/core/error.hpp"
+#include "magex/learn/action_selection.hpp"
+
+namespace magex::learn {
+
+void DqnConfig::validate() const {
+  adam.validate();
+  if (!(huber_delta > 0.0)) {
+    throw ConfigError("huber_delta", std::to_string(huber_delta), "must be > 0");
+  }
+  if (batch_size < 1) throw ConfigError("batch_size", std::to_string(batch_size), "must be >= 1");
+  if (replay_capacity < 1) {
+    throw ConfigError("replay_capacity", std::to_string(replay_capacity), "must be >= 1");
+  }
+  if (target_sync_updates < 1) {
+    throw ConfigError("target_sync_updates", std::to_string(target_sync_updates), "must be >= 1");
+  }
+  if (!(discount >= 0.0 && discount <= 1.0)) {
+    throw ConfigError("discount", std::to_string(discount), "must be in [0, 1]");
+  }
+}
+
+DqnLearner::DqnLearner(const ChebGcnConfig& network, const DqnConfig& config, std::uint64_t seed)
+    : DqnLearner(ChebGcn(network, seed), config) {}
+
+DqnLearner::DqnLearner(ChebGcn network, const DqnConfig& config)
+    : config_(config),
+      online_(std::move(network)),
+      target_(online_),
+      adam_(config.adam, online_.parameter_count()),
+      gradient_(online_.parameter_count(), 0.0f) {
+  config_.validate();
+}
+
+void DqnLearner::sync_target() {
+  std::copy(online_.parameters().begin(), online_.parameters().end(),
+            target_.parameters().begin());
+}
+
+void DqnLearner::group_by_graph(std::span<const Transition* const> batch) {
+  group_graphs_.clear();
+  group_of_.resize(batch.size());
+  for (std::size_t i = 0; i < batch.size(); ++i) {
+    const ScaledLaplacian* graph = batch[i]->graph.get();
+    MAGEX_CHECK(graph != nullptr);
+    const auto found = std::find(group_graphs_.begin(), group_graphs_.end(), graph);
+    group_of_[i] = static_cast<int>(found - group_graphs_.begin());
+    if (found == group_graphs_.end()) group_graphs_.push_back(graph);
+  }
+  if (group_members_.size() < group_graphs_.size()) group_members_.resize(group_graphs_.size());
+  for (std::size_t g = 0; g < group_graphs_.size(); ++g) group_members_[g].clear();
+  for (std::size_t i = 0; i < batch.size(); ++i) group_members_[group_of_[i]].push_back(static_cast<int>(i));
+}
+
+void DqnLearner::td_targets(std::span<const Transition* const> batch, std::span<float> targets) {
+  MAGEX_CHECK_EQ(targets.size(), batch.size());
+  group_by_graph(batch);
+  for (std::size_t g = 0; g < group_graphs_.size(); ++g) {
+    const ScaledLaplacian& graph = *group_graphs_[g];
+    const int n = graph.nodes();
+    // Terminal transitions need no bootstrap, so only the others enter the forward pass.
+    members_.clear();
+    states_.clear();
+    for (int i : group_members_[g]) {
+      targets[i] = batch[i]->reward;
+      if (!batch[i]->done) {
+        members_.push_back(i);
+        states_.push_back(&batch[i]->next_state);
+      }
+    }
+    if (members_.empty()) continue;
+    target_.q_values_batch(graph, states_, eval_workspace_, q_next_);
+    if (config_.double_dqn) online_.q_values_batch(graph, states_, eval_online_workspace_, q_next_online_);
+    for (std::size_t j = 0; j < members_.size(); ++j) {
+      const Transition& t = *batch[members_[j]];
+      const std::span<const std::uint8_t> valid =
+          config_.mask_invalid_actions ? std::span<const std::uint8_t>(t.next_valid)
+                                       : std::span<const std::uint8_t>();
+      const std::span<const float> q_target(&q_next_(static_cast<Eigen::Index>(j), 0),
+                                            static_cast<std::size_t>(n));
+      std::optional<float> value;
+      if (config_.double_dqn) {
+        const std::span<const float> q_online(&q_next_online_(static_cast<Eigen::Index>(j), 0),
+                                              static_cast<std::size_t>(n));
+        const std::optional<int> best = masked_argmax(q_online, valid);
+        if (best) value = q_target[static_cast<std::size_t>(*best)];
+      } else {
+        value = masked_max(q_target, valid);
+      }
+      targets[members_[j]] += t.discount * value.value_or(0.0f);
+    }
+  }
+}
+
+double DqnLearner::update(std::span<const Transition* const> batch) {
+  MAGEX_CHECK(!batch.empty());
+  targets_.resize(batch.size());
+  q_.resize(batch.size());
+  grad_q_.resize(batch.size());
+  td_targets(batch, targets_);  // also groups the batch by graph
+  if (train_workspaces_.size() < group_graphs_.size()) train_workspaces_.resize(group_graphs_.size());
+  for (std::size_t g = 0; g < group_graphs_.size(); ++g) {
+    states_.clear();
+    actions_.clear();
+    for (int i : group_members_[g]) {
+      states_.push_back(&batch[i]->state);
+      actions_.push_back(batch[i]->action);
+    }
+    online_.forward_chosen(*group_graphs_[g], states_, actions_, train_workspaces_[g], q_chosen_);
+    for (std::size_t j = 0; j < group_members_[g].size(); ++j) {
+      q_[group_members_[g][j]] = q_chosen_(static_cast<Eigen::Index>(j));
+    }
+  }
+  const double loss = td_loss(config_.loss, q_, targets_, grad_q_, config_.huber_delta);
+  std::fill(gradient_.begin(), gradient_.end(), 0.0f);
+  for (std::size_t g = 0; g < group_graphs_.size(); ++g) {
+    q_chosen_.resize(static_cast<Eigen::Index>(group_members_[g].size()));
+    for (std::size_t j = 0; j < group_members_[g].size(); ++j) {
+      q_chosen_(static_cast<Eigen::Index>(j)) = grad_q_[group_members_[g][j]];
+    }
+    online_.backward_chosen(*group_graphs_[g],
+                            std::span<const float>(q_chosen_.data(), group_members_[g].size()),
+                            train_workspaces_[g], gradient_);
+  }
+  last_gradient_norm_ = adam_.step(online_.parameters(), gradient_);
+  ++updates_;
+  if (updates_ % config_.target_sync_updates == 0) sync_target();
+  return loss;
+}
+
+}  // namespace magex::learn

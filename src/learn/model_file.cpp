@@ -1,0 +1,130 @@
+// SPDX-License-Identifier: MIT
+#include "magex/learn/model_file.hpp"
+
+#include <cmath>
+#include <nlohmann/json.hpp>
+#include <sstream>
+#include <string>
+
+#include "magex/core/error.hpp"
+#include "magex/core/files.hpp"
+
+namespace magex::learn {
+namespace {
+
+constexpr const char* kFormatName = "magex-chebgcn";
+
+std::string widths_text(const std::vector<int>& widths) {
+  std::ostringstream out;
+  out << '[';
+  for (std::size_t i = 0; i < widths.size(); ++i) out << (i == 0 ? "" : ", ") << widths[i];
+  out << ']';
+  return out.str();
+}
+
+template <typename T>
+T field(const nlohmann::json& doc, const std::string& path, const char* key) {
+  const auto it = doc.find(key);
+  if (it == doc.end()) throw InputError(path, std::string("missing field '") + key + "'");
+  try {
+    return it->get<T>();
+  } catch (const nlohmann::json::exception&) {
+    throw InputError(path, std::string("field '") + key + "' has the wrong type: " + it->dump());
+  }
+}
+
+}  // namespace
+
+void save_model(const std::filesystem::path& path, const ChebGcn& network) {
+  const ChebGcnConfig& config = network.config();
+  nlohmann::json doc;
+  doc["format"] = kFormatName;
+  doc["format_version"] = kModelFormatVersion;
+  doc["feature_set"] = config.feature_set;
+  doc["input_features"] = config.input_features;
+  doc["chebyshev_order"] = config.chebyshev_order;
+  doc["layer_widths"] = config.layer_widths;
+  doc["parameter_count"] = network.parameter_count();
+  nlohmann::json params = nlohmann::json::array();
+  for (float p : network.parameters()) params.push_back(p);
+  doc["parameters"] = std::move(params);
+  write_file_atomic(path, doc.dump() + "\n");
+}
+
+ChebGcn load_model(const std::filesystem::path& path,
+                   const std::optional<ChebGcnConfig>& expected) {
+  const std::string where = path.string();
+  const std::string text = read_file(path);
+  nlohmann::json doc;
+  try {
+    doc = nlohmann::json::parse(text);
+  } catch (const nlohmann::json::parse_error& e) {
+    throw InputError(where, std::string("truncated or malformed model file (") + e.what() + ")");
+  }
+  if (!doc.is_object()) throw InputError(where, "expected a JSON object, found " + std::string(doc.type_name()));
+  const auto format = field<std::string>(doc, where, "format");
+  if (format != kFormatName) {
+    throw InputError(where, "format '" + format + "', expected '" + kFormatName + "'");
+  }
+  const int version = field<int>(doc, where, "format_version");
+  if (version != kModelFormatVersion) {
+    throw InputError(where, "format version " + std::to_string(version) + ", this build reads " +
+                                std::to_string(kModelFormatVersion));
+  }
+  ChebGcnConfig config;
+  config.feature_set = field<std::string>(doc, where, "feature_set");
+  config.input_features = field<int>(doc, where, "input_features");
+  config.chebyshev_order = field<int>(doc, where, "chebyshev_order");
+  config.layer_widths = field<std::vector<int>>(doc, where, "layer_widths");
+  try {
+    config.validate();
+  } catch (const ConfigError& e) {
+    throw InputError(where, std::string("invalid network shape: ") + e.what());
+  }
+  if (expected) {
+    if (config.input_features != expected->input_features ||
+        config.feature_set != expected->feature_set) {
+      throw InputError(where, "built for " + std::to_string(config.input_features) +
+                                  " input features (feature set '" + config.feature_set +
+                                  "'), the options ask for " +
+                                  std::to_string(expected->input_features) + " (feature set '" +
+                                  expected->feature_set + "')");
+    }
+    if (config.chebyshev_order != expected->chebyshev_order) {
+      throw InputError(where, "built for Chebyshev order K = " +
+                                  std::to_string(config.chebyshev_order) +
+                                  ", the options ask for K = " +
+                                  std::to_string(expected->chebyshev_order));
+    }
+    if (config.layer_widths != expected->layer_widths) {
+      throw InputError(where, "built with layer widths " + widths_text(config.layer_widths) +
+                                  ", the options ask for " + widths_text(expected->layer_widths));
+    }
+  }
+  const auto declared = field<std::size_t>(doc, where, "parameter_count");
+  if (declared != config.parameter_count()) {
+    throw InputError(where, "declares " + std::to_string(declared) + " parameters, the shape needs " +
+                                std::to_string(config.parameter_count()));
+  }
+  const auto params = doc.find("parameters");
+  if (params == doc.end() || !params->is_array()) {
+    throw InputError(where, "missing parameter array 'parameters'");
+  }
+  if (params->size() != declared) {
+    throw InputError(where, "holds " + std::to_string(params->size()) + " parameters, expected " +
+                                std::to_string(declared));
+  }
+  ChebGcn network(config, 0);
+  auto out = network.parameters();
+  for (std::size_t i = 0; i < declared; ++i) {
+    const nlohmann::json& value = (*params)[i];
+    if (!value.is_number() || !std::isfinite(value.get<double>())) {
+      throw InputError(where, "parameter " + std::to_string(i) + " is not a finite number: " +
+                                  value.dump());
+    }
+    out[i] = value.get<float>();
+  }
+  return network;
+}
+
+}  // namespace magex::learn

@@ -1,0 +1,85 @@
+// SPDX-License-Identifier: MIT
+#include "magex/learn/node_features.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+#include "magex/core/check.hpp"
+#include "magex/core/error.hpp"
+
+namespace magex::learn {
+
+std::string feature_set_name(FeatureSet set) {
+  switch (set) {
+    case FeatureSet::kPaper:
+      return "paper";
+    case FeatureSet::kPaperDistance:
+      return "paper+distance";
+    case FeatureSet::kExtended:
+      return "extended";
+  }
+  return "paper";
+}
+
+FeatureSet parse_feature_set(const std::string& name) {
+  for (FeatureSet set : {FeatureSet::kPaper, FeatureSet::kPaperDistance, FeatureSet::kExtended}) {
+    if (feature_set_name(set) == name) return set;
+  }
+  throw ConfigError("feature_set", name, "must be one of: paper, paper+distance, extended");
+}
+
+int feature_count(FeatureSet set) {
+  switch (set) {
+    case FeatureSet::kPaper:
+      return 4;
+    case FeatureSet::kPaperDistance:
+      return 5;
+    case FeatureSet::kExtended:
+      return 7;
+  }
+  return 4;
+}
+
+void fill_node_features(FeatureSet set, const NodeStateView& state, FeatureMatrix& out) {
+  const auto n = static_cast<int>(state.explored.size());
+  out.setZero(n, feature_count(set));
+  for (int v = 0; v < n; ++v) out(v, state.explored[v] != 0 ? 1 : 0) = 1.0f;
+  for (int other : state.other_agent_nodes) {
+    MAGEX_CHECK(other >= 0 && other < n);
+    out.row(other).head(4).setZero();
+    out(other, 2) = 1.0f;
+  }
+  if (state.own_node >= 0) {
+    MAGEX_CHECK_LT(state.own_node, n);
+    out.row(state.own_node).head(4).setZero();
+    out(state.own_node, 3) = 1.0f;
+  }
+  if (set == FeatureSet::kPaper) return;
+
+  MAGEX_CHECK_EQ(state.path_distance.size(), static_cast<std::size_t>(n));
+  double max_distance = 0.0;
+  for (double d : state.path_distance) {
+    MAGEX_CHECK(d >= 0.0);
+    if (std::isfinite(d)) max_distance = std::max(max_distance, d);
+  }
+  for (int v = 0; v < n; ++v) {
+    const double d = state.path_distance[v];
+    out(v, 4) = !std::isfinite(d) ? 1.0f
+                : max_distance > 0.0 ? static_cast<float>(d / max_distance)
+                                     : 0.0f;
+  }
+  if (set == FeatureSet::kPaperDistance) return;
+
+  MAGEX_CHECK_EQ(state.undetected_fraction.size(), static_cast<std::size_t>(n));
+  MAGEX_CHECK_EQ(state.segment_cells.size(), static_cast<std::size_t>(n));
+  double max_cells = 0.0;
+  for (double c : state.segment_cells) max_cells = std::max(max_cells, c);
+  for (int v = 0; v < n; ++v) {
+    const double u = state.undetected_fraction[v];
+    MAGEX_CHECK(u >= 0.0 && u <= 1.0);
+    out(v, 5) = static_cast<float>(u);
+    out(v, 6) = max_cells > 0.0 ? static_cast<float>(state.segment_cells[v] / max_cells) : 0.0f;
+  }
+}
+
+}  // namespace magex::learn

@@ -1,0 +1,162 @@
+// SPDX-License-Identifier: MIT
+// Small learning components: TD loss, Adam, epsilon schedule, action selection, node features.
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <limits>
+
+#include "magex/core/error.hpp"
+#include "magex/learn/action_selection.hpp"
+#include "magex/learn/adam.hpp"
+#include "magex/learn/epsilon_schedule.hpp"
+#include "magex/learn/node_features.hpp"
+#include "magex/learn/td_loss.hpp"
+
+namespace magex::learn {
+namespace {
+
+TEST(TdLoss, SquaredAndHuberValuesAndGradients) {
+  const std::vector<float> q{1.0f, 3.0f, -2.0f};
+  const std::vector<float> y{0.5f, 0.0f, 0.0f};
+  std::vector<float> g(3);
+  // deltas 0.5, 3, -2
+  EXPECT_NEAR(td_loss(TdLoss::kSquared, q, y, g), (0.125 + 4.5 + 2.0) / 3, 1e-9);
+  EXPECT_FLOAT_EQ(g[0], 0.5f / 3);
+  EXPECT_FLOAT_EQ(g[1], 3.0f / 3);
+  EXPECT_FLOAT_EQ(g[2], -2.0f / 3);
+  EXPECT_NEAR(td_loss(TdLoss::kHuber, q, y, g), (0.125 + 2.5 + 1.5) / 3, 1e-9);
+  EXPECT_FLOAT_EQ(g[0], 0.5f / 3);
+  EXPECT_FLOAT_EQ(g[1], 1.0f / 3);
+  EXPECT_FLOAT_EQ(g[2], -1.0f / 3);
+  EXPECT_EQ(parse_td_loss("huber"), TdLoss::kHuber);
+  EXPECT_THROW(parse_td_loss("l1"), ConfigError);
+}
+
+TEST(Adam, StepsMatchTheTextbookUpdate) {
+  AdamConfig config;
+  config.learning_rate = 0.1;
+  Adam adam(config, 2);
+  std::vector<float> p{1.0f, -1.0f};
+  double m[2] = {0, 0}, v[2] = {0, 0}, ref[2] = {1.0, -1.0};
+  const float grads[3][2] = {{0.5f, -2.0f}, {0.1f, 1.0f}, {-0.3f, 0.0f}};
+  for (int t = 1; t <= 3; ++t) {
+    std::vector<float> g{grads[t - 1][0], grads[t - 1][1]};
+    adam.step(p, g);
+    for (int i = 0; i < 2; ++i) {
+      m[i] = 0.9 * m[i] + 0.1 * g[i];
+      v[i] = 0.999 * v[i] + 0.001 * g[i] * g[i];
+      const double mh = m[i] / (1 - std::pow(0.9, t));
+      const double vh = v[i] / (1 - std::pow(0.999, t));
+      ref[i] -= 0.1 * mh / (std::sqrt(vh) + 1e-8);
+      EXPECT_NEAR(p[i], ref[i], 1e-6) << "step " << t << " parameter " << i;
+    }
+  }
+  EXPECT_EQ(adam.steps(), 3);
+}
+
+TEST(Adam, ClipsTheGlobalGradientNorm) {
+  AdamConfig config;
+  config.max_grad_norm = 1.0;
+  Adam adam(config, 2);
+  std::vector<float> p{0.0f, 0.0f};
+  std::vector<float> g{3.0f, 4.0f};
+  EXPECT_DOUBLE_EQ(adam.step(p, g), 5.0);
+  EXPECT_FLOAT_EQ(g[0], 0.6f);
+  EXPECT_FLOAT_EQ(g[1], 0.8f);
+  config.max_grad_norm = -1.0;
+  EXPECT_THROW(Adam(config, 2), ConfigError);
+}
+
+TEST(EpsilonSchedule, LinearFromStartToEnd) {
+  const EpsilonSchedule s{0.95, 0.05, 11};
+  s.validate();
+  EXPECT_DOUBLE_EQ(s.value(0), 0.95);
+  EXPECT_NEAR(s.value(5), 0.5, 1e-12);
+  EXPECT_DOUBLE_EQ(s.value(10), 0.05);
+  EXPECT_DOUBLE_EQ(s.value(1000), 0.05);
+}
+
+TEST(EpsilonSchedule, ValuesOutsideTheUnitIntervalAreConfigErrors) {
+  try {
+    EpsilonSchedule{1.2, 0.05, 10}.validate();
+    FAIL() << "expected ConfigError";
+  } catch (const ConfigError& e) {
+    EXPECT_THAT(e.what(), ::testing::HasSubstr("epsilon_start"));
+    EXPECT_THAT(e.what(), ::testing::HasSubstr("must be in [0, 1]"));
+  }
+  EXPECT_THROW((EpsilonSchedule{0.9, -0.1, 10}.validate()), ConfigError);
+  EXPECT_THROW((EpsilonSchedule{0.9, 0.1, 0}.validate()), ConfigError);
+  EXPECT_THROW((EpsilonSchedule{std::nan(""), 0.1, 10}.validate()), ConfigError);
+}
+
+TEST(ActionSelection, MaskedArgmaxAndMax) {
+  const std::vector<float> q{0.5f, 2.0f, 2.0f, 1.0f};
+  EXPECT_EQ(masked_argmax(q, {}), 1);  // ties go to the lowest index
+  const std::vector<std::uint8_t> valid{1, 0, 0, 1};
+  EXPECT_EQ(masked_argmax(q, valid), 3);
+  EXPECT_EQ(masked_max(q, valid), 1.0f);
+  const std::vector<std::uint8_t> none{0, 0, 0, 0};
+  EXPECT_FALSE(masked_argmax(q, none).has_value());
+  EXPECT_FALSE(masked_max(q, none).has_value());
+}
+
+TEST(ActionSelection, EpsilonGreedyExploresOnlyValidNodes) {
+  const std::vector<float> q{0.5f, 2.0f, 3.0f, 1.0f};
+  const std::vector<std::uint8_t> valid{1, 1, 0, 1};
+  Rng rng(3);
+  for (int i = 0; i < 20; ++i) EXPECT_EQ(epsilon_greedy(q, valid, 0.0, rng), 1);
+  int counts[4] = {0, 0, 0, 0};
+  for (int i = 0; i < 3000; ++i) ++counts[*epsilon_greedy(q, valid, 1.0, rng)];
+  EXPECT_EQ(counts[2], 0);
+  for (int v : {0, 1, 3}) EXPECT_GT(counts[v], 800) << v;
+  Rng a(9), b(9);
+  for (int i = 0; i < 50; ++i) EXPECT_EQ(epsilon_greedy(q, valid, 0.5, a), epsilon_greedy(q, valid, 0.5, b));
+}
+
+TEST(NodeFeatures, PaperOneHotWithPriorities) {
+  const std::vector<std::uint8_t> explored{0, 1, 1, 0, 1};
+  const std::vector<int> others{2, 3};
+  NodeStateView state;
+  state.explored = explored;
+  state.other_agent_nodes = others;
+  state.own_node = 1;
+  FeatureMatrix x;
+  fill_node_features(FeatureSet::kPaper, state, x);
+  FeatureMatrix expected(5, 4);
+  expected << 1, 0, 0, 0,  //
+      0, 0, 0, 1,          // own node wins over explored
+      0, 0, 1, 0,          // another agent wins over explored
+      0, 0, 1, 0,          //
+      0, 1, 0, 0;
+  EXPECT_EQ(x, expected);
+}
+
+TEST(NodeFeatures, DistanceAndExtendedColumns) {
+  const std::vector<std::uint8_t> explored{0, 0, 0};
+  const std::vector<double> distance{0.0, 4.0, std::numeric_limits<double>::infinity()};
+  const std::vector<double> undetected{1.0, 0.25, 0.0};
+  const std::vector<double> cells{10.0, 40.0, 20.0};
+  NodeStateView state;
+  state.explored = explored;
+  state.own_node = 0;
+  state.path_distance = distance;
+  state.undetected_fraction = undetected;
+  state.segment_cells = cells;
+  FeatureMatrix x;
+  fill_node_features(FeatureSet::kPaperDistance, state, x);
+  ASSERT_EQ(x.cols(), 5);
+  EXPECT_FLOAT_EQ(x(0, 4), 0.0f);
+  EXPECT_FLOAT_EQ(x(1, 4), 1.0f);
+  EXPECT_FLOAT_EQ(x(2, 4), 1.0f);  // unreachable
+  fill_node_features(FeatureSet::kExtended, state, x);
+  ASSERT_EQ(x.cols(), 7);
+  EXPECT_FLOAT_EQ(x(1, 5), 0.25f);
+  EXPECT_FLOAT_EQ(x(0, 6), 0.25f);
+  EXPECT_FLOAT_EQ(x(1, 6), 1.0f);
+  EXPECT_EQ(feature_count(parse_feature_set("paper+distance")), 5);
+  EXPECT_THROW(parse_feature_set("papr"), ConfigError);
+}
+
+}  // namespace
+}  // namespace magex::learn

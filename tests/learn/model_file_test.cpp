@@ -1,0 +1,113 @@
+// SPDX-License-Identifier: MIT
+#include "magex/learn/model_file.hpp"
+
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
+#include <fstream>
+
+#include "learn_test_util.hpp"
+#include "magex/core/error.hpp"
+#include "magex/core/files.hpp"
+#include "test_support.hpp"
+
+namespace magex::learn {
+namespace {
+
+using ::testing::HasSubstr;
+
+std::string load_error(const std::filesystem::path& path,
+                       const std::optional<ChebGcnConfig>& expected = std::nullopt) {
+  try {
+    load_model(path, expected);
+  } catch (const InputError& e) {
+    return e.what();
+  }
+  return "no error";
+}
+
+TEST(ModelFile, RoundTripGivesIdenticalQValues) {
+  const auto dir = magex::testing::make_temp_dir("learn_model");
+  ChebGcnConfig config;
+  config.feature_set = "extended";
+  config.input_features = 7;
+  config.layer_widths = {16, 8, 4};
+  const ChebGcn net(config, 123);
+  save_model(dir / "model.json", net);
+  const ChebGcn loaded = load_model(dir / "model.json", config);
+  EXPECT_EQ(loaded.config(), config);
+  ASSERT_EQ(loaded.parameter_count(), net.parameter_count());
+  EXPECT_TRUE(std::equal(net.parameters().begin(), net.parameters().end(),
+                         loaded.parameters().begin()));
+  const ScaledLaplacian graph = testing::random_laplacian(15, 0.2, 4);
+  const FeatureMatrix x = testing::random_features(15, 7, 5);
+  ChebGcn::Workspace ws;
+  ChebGcn::Vector a, b;
+  net.q_values(graph, x, ws, a);
+  loaded.q_values(graph, x, ws, b);
+  for (int v = 0; v < 15; ++v) EXPECT_EQ(a(v), b(v));  // bitwise
+}
+
+TEST(ModelFile, MissingFileIsOneInputError) {
+  const auto dir = magex::testing::make_temp_dir("learn_model");
+  EXPECT_THAT(load_error(dir / "absent.json"), HasSubstr("absent.json: no such file"));
+}
+
+TEST(ModelFile, TruncatedFileIsOneInputError) {
+  const auto dir = magex::testing::make_temp_dir("learn_model");
+  save_model(dir / "model.json", ChebGcn(ChebGcnConfig{}, 1));
+  const std::string text = read_file(dir / "model.json");
+  write_file_atomic(dir / "cut.json", text.substr(0, text.size() / 2));
+  EXPECT_THAT(load_error(dir / "cut.json"), HasSubstr("cut.json: truncated or malformed model file"));
+  write_file_atomic(dir / "empty.json", "");
+  EXPECT_THAT(load_error(dir / "empty.json"), HasSubstr("truncated or malformed"));
+}
+
+TEST(ModelFile, MismatchedFeaturesOrderOrWidthsIsOneClearError) {
+  const auto dir = magex::testing::make_temp_dir("learn_model");
+  ChebGcnConfig built;
+  built.feature_set = "paper+distance";
+  built.input_features = 5;
+  save_model(dir / "model.json", ChebGcn(built, 1));
+  const std::string where = (dir / "model.json").string();
+  EXPECT_EQ(load_error(dir / "model.json", ChebGcnConfig{}),
+            where + ": built for 5 input features (feature set 'paper+distance'), the options ask "
+                    "for 4 (feature set 'paper')");
+  ChebGcnConfig other_k = built;
+  other_k.chebyshev_order = 2;
+  EXPECT_EQ(load_error(dir / "model.json", other_k),
+            where + ": built for Chebyshev order K = 3, the options ask for K = 2");
+  ChebGcnConfig other_widths = built;
+  other_widths.layer_widths = {64, 64};
+  EXPECT_EQ(load_error(dir / "model.json", other_widths),
+            where + ": built with layer widths [32, 32], the options ask for [64, 64]");
+  EXPECT_EQ(load_error(dir / "model.json", built), "no error");
+}
+
+TEST(ModelFile, TamperedContentsAreRejected) {
+  const auto dir = magex::testing::make_temp_dir("learn_model");
+  save_model(dir / "model.json", ChebGcn(ChebGcnConfig{}, 1));
+  std::string text = read_file(dir / "model.json");
+  auto replace = [&](const std::string& from, const std::string& to) {
+    std::string copy = text;
+    const auto at = copy.find(from);
+    EXPECT_NE(at, std::string::npos) << from;
+    copy.replace(at, from.size(), to);
+    write_file_atomic(dir / "bad.json", copy);
+    return load_error(dir / "bad.json");
+  };
+  EXPECT_THAT(replace("\"format_version\":1", "\"format_version\":9"),
+              HasSubstr("format version 9, this build reads 1"));
+  EXPECT_THAT(replace("\"parameters\":[", "\"parameters\":[1.0,"),
+              HasSubstr("holds 3554 parameters, expected 3553"));
+  EXPECT_THAT(replace("\"parameters\":[", "\"parameters\":[\"x\","), HasSubstr("holds 3554"));
+  EXPECT_THAT(replace("\"chebyshev_order\":3", "\"chebyshev_order\":\"3\""),
+              HasSubstr("field 'chebyshev_order' has the wrong type"));
+  EXPECT_THAT(replace("\"format\":\"magex-chebgcn\"", "\"format\":\"other\""),
+              HasSubstr("format 'other', expected 'magex-chebgcn'"));
+  write_file_atomic(dir / "array.json", "[1, 2]");
+  EXPECT_THAT(load_error(dir / "array.json"), HasSubstr("expected a JSON object"));
+}
+
+}  // namespace
+}  // namespace magex::learn
