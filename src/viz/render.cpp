@@ -32,6 +32,12 @@ constexpr double kLegendGapPx = 12.0;
 constexpr double kMinContentWidthPx = 420.0;
 constexpr double kAutoBoxPx = 900.0;
 constexpr double kMaxAutoScale = 48.0;
+// Region graph edges: thin and translucent, so that a dense graph (hundreds of edges) does not
+// hide the segments; the strongest edges stand out.
+constexpr double kEdgeWidthPx = 0.6;
+constexpr double kEdgeWidthPerWeightPx = 1.9;
+constexpr double kEdgeAlpha = 0.2;
+constexpr double kEdgeAlphaPerWeight = 0.55;
 
 std::string cell_text(Cell c) {
   return "(" + std::to_string(c.x) + ", " + std::to_string(c.y) + ")";
@@ -302,6 +308,9 @@ void RenderOptions::validate() const {
     throw ConfigError("line_width_px", std::to_string(line_width_px),
                       "must be > 0, or 0 to choose automatically");
   }
+  if (max_node_ids < 0) {
+    throw ConfigError("max_node_ids", std::to_string(max_node_ids), "must be >= 0");
+  }
   if (panels_per_row < 0) {
     throw ConfigError("panels_per_row", std::to_string(panels_per_row),
                       "must be >= 1, or 0 for one row");
@@ -454,8 +463,8 @@ MapImageLayout render_segments(const std::filesystem::path& path, const map::Gri
       cairo_new_path(cr);
       cairo_move_to(cr, panel.centre_x_px(a), panel.centre_y_px(a));
       cairo_line_to(cr, panel.centre_x_px(b), panel.centre_y_px(b));
-      cairo_set_line_width(cr, 0.8 + 2.7 * e.weight);
-      canvas.set_colour(kEdgeColour, 0.3 + 0.6 * e.weight);
+      cairo_set_line_width(cr, kEdgeWidthPx + kEdgeWidthPerWeightPx * e.weight);
+      canvas.set_colour(kEdgeColour, kEdgeAlpha + kEdgeAlphaPerWeight * e.weight);
       cairo_stroke(cr);
     }
   }
@@ -468,7 +477,7 @@ MapImageLayout render_segments(const std::filesystem::path& path, const map::Gri
     cairo_set_line_width(cr, 1.2);
     cairo_stroke(cr);
   }
-  if (options.show_node_ids) {
+  if (n <= options.max_node_ids) {
     const double font = std::clamp(0.9 * layout.scale + 2.0, 11.0, 15.0);
     canvas.set_font(font, true);
     for (const seg::RegionNode& node : graph.nodes) {

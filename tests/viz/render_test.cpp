@@ -272,7 +272,7 @@ TEST_F(RenderTest, SegmentsAreFilledWithDistinctColoursAndCentresAreStars) {
   const map::GridMap rooms = map::GridMap::from_ascii(kRooms);
   const seg::RegionGraph graph = two_rooms(rooms);
   RenderOptions options = scaled(30);
-  options.show_node_ids = false;
+  options.max_node_ids = 0;
   const auto path = dir_ / "segments.png";
   const MapImageLayout layout = render_segments(path, rooms, graph, options);
   const PngImage png(path);
@@ -302,13 +302,36 @@ TEST_F(RenderTest, SegmentEdgesCanBeHidden) {
   const map::GridMap rooms = map::GridMap::from_ascii(kRooms);
   RenderOptions options = scaled(30);
   options.show_edges = false;
-  options.show_node_ids = false;
+  options.max_node_ids = 0;
   const auto path = dir_ / "no-edges.png";
   const MapImageLayout layout = render_segments(path, rooms, two_rooms(rooms), options);
   const PngImage png(path);
   const MapPanelLayout& p = layout.panels[0];
   const Colour door = png.at(p.centre_x_px({4, 2}), p.centre_y_px({4, 2}));
   EXPECT_EQ(door, segment_colour(assign_segment_colours(two_rooms(rooms))[0]));
+}
+
+TEST_F(RenderTest, NodeIdsAreWrittenBesideTheStarsOfSmallGraphs) {
+  const map::GridMap rooms = map::GridMap::from_ascii(kRooms);
+  const seg::RegionGraph graph = two_rooms(rooms);
+  RenderOptions options = scaled(30);
+  options.show_edges = false;
+  // Counts dark pixels in the box above and right of node 1's star, where its id goes.
+  auto dark_pixels_by_star = [&](const std::filesystem::path& path) {
+    const MapImageLayout layout = render_segments(path, rooms, graph, options);
+    const PngImage png(path);
+    const MapPanelLayout& p = layout.panels[0];
+    const int x0 = static_cast<int>(p.centre_x_px({6, 2}) + 12.0);
+    const int y0 = static_cast<int>(p.centre_y_px({6, 2}) - 28.0);
+    int dark = 0;
+    for (int y = y0; y < y0 + 22; ++y) {
+      for (int x = x0; x < x0 + 16; ++x) dark += testing::luminance(png.at(x, y)) < 80.0 ? 1 : 0;
+    }
+    return dark;
+  };
+  EXPECT_GT(dark_pixels_by_star(dir_ / "ids.png"), 10);
+  options.max_node_ids = 1;  // the graph has two nodes
+  EXPECT_EQ(dark_pixels_by_star(dir_ / "no-ids.png"), 0);
 }
 
 TEST_F(RenderTest, RegionGraphThatDoesNotFitTheMapIsAConfigError) {
@@ -334,6 +357,10 @@ TEST_F(RenderTest, RegionGraphThatDoesNotFitTheMapIsAConfigError) {
   graph.nodes[1].centre = {20, 2};
   EXPECT_THAT([&] { render_segments(path, rooms, graph); },
               ::testing::ThrowsMessage<ConfigError>(HasSubstr("centre (20, 2) is off the map")));
+  RenderOptions options;
+  options.max_node_ids = -1;
+  EXPECT_THAT([&] { render_segments(path, rooms, two_rooms(rooms), options); },
+              ::testing::ThrowsMessage<ConfigError>(HasSubstr("'max_node_ids' = -1")));
 }
 
 }  // namespace

@@ -28,12 +28,13 @@ struct RenderOptions {
   bool show_end_markers = true;
   /// render_segments: draw the region graph's edges.
   bool show_edges = true;
-  /// render_segments: write each node's id beside its star.
-  bool show_node_ids = true;
+  /// render_segments: write each node's id beside its star when the graph has at most this many
+  /// nodes (ids of a few hundred nodes only clutter the picture); 0 = never.
+  int max_node_ids = 80;
   /// render_traces: panels per row (0 = all in one row).
   int panels_per_row = 0;
 
-  /// Throws ConfigError for a negative scale or line width, or a negative panels_per_row.
+  /// Throws ConfigError for a negative scale, line width, panels_per_row or max_node_ids.
   void validate() const;
 };
 
@@ -87,7 +88,7 @@ MapImageLayout render_traces(const std::filesystem::path& path, const map::GridM
 /// Renders a segmentation as a PNG, like the paper's Figure 3(d): every segment filled with a
 /// colour from assign_segment_colours (adjacent segments differ), walls dark, free cells in no
 /// segment grey, the region graph's edges as dark lines whose width and opacity grow with the
-/// weight, each centre a black star, optionally its id. Throws ConfigError when the graph does
+/// weight, each centre a black star with its id (see max_node_ids). Throws ConfigError when the graph does
 /// not fit the map (label grid size, labels or centres out of range), InputError naming `path`
 /// when it cannot be written.
 MapImageLayout render_segments(const std::filesystem::path& path, const map::GridMap& map,
