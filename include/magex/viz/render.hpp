@@ -88,9 +88,9 @@ MapImageLayout render_traces(const std::filesystem::path& path, const map::GridM
 /// Renders a segmentation as a PNG, like the paper's Figure 3(d): every segment filled with a
 /// colour from assign_segment_colours (adjacent segments differ), walls dark, free cells in no
 /// segment grey, the region graph's edges as dark lines whose width and opacity grow with the
-/// weight, each centre a black star with its id (see max_node_ids). Throws ConfigError when the graph does
-/// not fit the map (label grid size, labels or centres out of range), InputError naming `path`
-/// when it cannot be written.
+/// weight, each centre a black star with its id (see max_node_ids). Throws ConfigError when the
+/// graph does not fit the map (label grid size, labels, edge ends or centres out of range, a
+/// weight outside [0, 1]), InputError naming `path` when it cannot be written.
 MapImageLayout render_segments(const std::filesystem::path& path, const map::GridMap& map,
                                const seg::RegionGraph& graph, const RenderOptions& options = {});
 
