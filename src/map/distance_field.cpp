@@ -13,18 +13,6 @@ namespace {
 
 constexpr double kSqrt2 = 1.41421356237309504880;
 
-// Heap entry: the key is the distance, ties go to the smaller padded index so the order of
-// expansion (and therefore every parent) is fixed.
-struct HeapItem {
-  double key;
-  std::uint32_t index;
-};
-struct HeapAfter {
-  bool operator()(const HeapItem& a, const HeapItem& b) const {
-    return a.key > b.key || (a.key == b.key && a.index > b.index);
-  }
-};
-
 // Fixed neighbour order: straight moves first (E, W, S, N), then diagonals. Each diagonal lists
 // the two straight moves it passes beside.
 struct Move {
@@ -38,96 +26,165 @@ constexpr Move kMoves[8] = {
     {1, 1, 0, 2},   {-1, 1, 1, 2},   {1, -1, 0, 3},  {-1, -1, 1, 3},
 };
 
+// Queue entry: the key is the distance, ties go to the smaller row-major index so the order in
+// which cells are settled (and therefore every parent) is fixed.
+struct HeapItem {
+  double key;
+  std::uint32_t index;
+};
+inline bool before(const HeapItem& a, const HeapItem& b) {
+  return a.key < b.key || (a.key == b.key && a.index < b.index);
+}
+
+// Per-cell search state; valid only when `stamp` equals the scratch's generation, so a search
+// costs what it visits and the arrays are never cleared between searches.
+// 16 bytes: the distance is recomputed from the step counts instead of stored.
+struct Node {
+  std::int32_t straight;  // exact length = straight + diagonal * sqrt(2)
+  std::int32_t diagonal;
+  std::int32_t parent;
+  std::uint32_t stamp;
+  double dist() const {
+    return static_cast<double>(straight) + static_cast<double>(diagonal) * kSqrt2;
+  }
+};
+
+struct SearchScratch {
+  std::vector<Node> nodes;
+  // Bucket k holds cells with a tentative distance in [k, k + 1), for three consecutive k.
+  std::vector<HeapItem> buckets[3];
+  std::uint32_t generation = 0;
+
+  void prepare(std::size_t n) {
+    if (nodes.size() < n) {
+      nodes.assign(n, Node{0, 0, -1, 0});
+      generation = 0;
+    }
+    if (++generation == 0) {  // wrapped: clear the stamps once every 2^32 searches
+      for (Node& node : nodes)
+        node.stamp = 0;
+      generation = 1;
+    }
+    for (auto& bucket : buckets)
+      bucket.clear();
+  }
+};
+
+SearchScratch& scratch() {
+  thread_local SearchScratch s;
+  return s;
+}
+
+// Dijkstra (1959) on the 8-connected grid from `source`, settling cells in (distance, row-major
+// index) order, until a settled cell satisfies accept (returned) or everything reachable is
+// settled (returns -1). Results stay in scratch().nodes for cells stamped with its generation.
+//
+// The priority queue is a ring of unit-width buckets (Dial 1969): every step costs at least 1, so
+// a cell settled from bucket [k, k + 1) only reaches buckets k + 1 and k + 2, and all of bucket k
+// is final once the earlier buckets are done. Sorting each bucket by (distance, index) keeps the
+// exact settle order of a binary-heap Dijkstra, so parents are the same, at a fraction of the cost.
+//
+// Distances are kept exactly as a count of straight and diagonal steps, a + b sqrt(2); the double
+// key is recomputed from the counts rather than accumulated, so equal path lengths give
+// bit-identical distances whichever way they were reached (and distance(a, b) == distance(b, a)).
+// Different lengths differ by at least 1 / (3 (|a| + |b|)) (a Pell-equation bound), far above
+// double rounding for any map that fits in memory, so the double order is the exact order.
+template <typename Accept>
+std::int64_t search(const GridMap& map, Cell source, Accept&& accept) {
+  SearchScratch& s = scratch();
+  s.prepare(map.size());
+  const int w = map.width();
+  const int h = map.height();
+  const std::uint32_t gen = s.generation;
+  Node* nodes = s.nodes.data();
+  const auto src = static_cast<std::uint32_t>(map.index(source));
+  nodes[src] = Node{0, 0, -1, gen};
+  s.buckets[0].push_back({0.0, src});
+  std::size_t pending = 1;  // entries in all buckets
+  for (std::int64_t level = 0; pending > 0; ++level) {
+    std::vector<HeapItem>& bucket = s.buckets[level % 3];
+    if (bucket.empty())
+      continue;
+    pending -= bucket.size();
+    std::sort(bucket.begin(), bucket.end(), before);
+    for (const HeapItem& top : bucket) {
+      const std::uint32_t u = top.index;
+      const Node nu = nodes[u];
+      // A stale entry: the cell was improved after it was queued.
+      if (top.key > nu.dist())
+        continue;
+      if (accept(static_cast<std::size_t>(u)))
+        return u;
+      const int x = static_cast<int>(u % static_cast<std::uint32_t>(w));
+      const int y = static_cast<int>(u / static_cast<std::uint32_t>(w));
+      bool open[4];
+      for (int k = 0; k < 8; ++k) {
+        const int nx = x + kMoves[k].dx;
+        const int ny = y + kMoves[k].dy;
+        const auto v = static_cast<std::uint32_t>(ny * w + nx);
+        if (k < 4) {
+          open[k] = nx >= 0 && ny >= 0 && nx < w && ny < h && map.is_free(v);
+          if (!open[k])
+            continue;
+        } else if (!open[kMoves[k].side_a] || !open[kMoves[k].side_b] || !map.is_free(v)) {
+          continue;  // both side cells on the map put the diagonal cell on the map too
+        }
+        const std::int32_t a = nu.straight + (k < 4 ? 1 : 0);
+        const std::int32_t b = nu.diagonal + (k < 4 ? 0 : 1);
+        const double d = static_cast<double>(a) + static_cast<double>(b) * kSqrt2;
+        Node& nv = nodes[v];
+        if (nv.stamp != gen || d < nv.dist()) {
+          nv = Node{a, b, static_cast<std::int32_t>(u), gen};
+          // d >= level + 1 always; the max only guards the bucket being read against rounding.
+          const std::int64_t target = std::max(static_cast<std::int64_t>(d), level + 1);
+          s.buckets[target % 3].push_back({d, v});
+          ++pending;
+        }
+      }
+    }
+    bucket.clear();
+  }
+  return -1;
+}
+
 }  // namespace
 
-// Dijkstra (1959) on the 8-connected grid. The map is copied into a grid padded with one ring of
-// obstacles so the inner loop needs no bounds checks. Distances are kept exactly as a count of
-// straight and diagonal steps, a + b sqrt(2); the double key is recomputed from the counts rather
-// than accumulated, so equal path lengths give bit-identical distances whichever way they were
-// reached (and distance(a, b) == distance(b, a)). Different lengths a + b sqrt(2) differ by more
-// than 1 / (3 (|a| + |b|)), far above double rounding for any map that fits in memory, so the
-// double order equals the exact order.
 DistanceField::DistanceField(const GridMap& map, Cell source)
     : source_(source), width_(map.width()) {
   MAGEX_CHECK(map.is_free(source));
-  const int w = map.width();
-  const int h = map.height();
-  const int pw = w + 2;
-  const std::size_t padded_size = static_cast<std::size_t>(pw) * static_cast<std::size_t>(h + 2);
-  std::vector<std::uint8_t> free(padded_size, 0);
-  for (int y = 0; y < h; ++y) {
-    const std::size_t row = static_cast<std::size_t>(y) * static_cast<std::size_t>(w);
-    const std::size_t prow = static_cast<std::size_t>(y + 1) * static_cast<std::size_t>(pw) + 1;
-    for (int x = 0; x < w; ++x) {
-      free[prow + static_cast<std::size_t>(x)] =
-          map.is_free(row + static_cast<std::size_t>(x)) ? 1 : 0;
-    }
+  search(map, source, [](std::size_t) { return false; });
+  const SearchScratch& s = scratch();
+  const std::uint32_t gen = s.generation;
+  distance_.resize(map.size());
+  parent_.resize(map.size());
+  for (std::size_t i = 0; i < map.size(); ++i) {
+    const Node& node = s.nodes[i];
+    const bool reached = node.stamp == gen;
+    distance_[i] = reached ? node.dist() : kUnreachable;
+    parent_[i] = reached ? node.parent : -1;
   }
-  std::ptrdiff_t offset[8];
-  for (int k = 0; k < 8; ++k)
-    offset[k] = kMoves[k].dy * pw + kMoves[k].dx;
+}
 
-  std::vector<double> dist(padded_size, kUnreachable);
-  std::vector<std::int32_t> straight(padded_size, 0);
-  std::vector<std::int32_t> diagonal(padded_size, 0);
-  std::vector<std::int32_t> parent(padded_size, -1);
-  std::vector<std::uint8_t> done(padded_size, 0);
-  std::vector<HeapItem> heap;
-  heap.reserve(map.size() / 4 + 16);
-
-  const auto src = static_cast<std::uint32_t>((source.y + 1) * pw + source.x + 1);
-  dist[src] = 0.0;
-  heap.push_back({0.0, src});
-  const HeapAfter after;
-  while (!heap.empty()) {
-    std::pop_heap(heap.begin(), heap.end(), after);
-    const HeapItem top = heap.back();
-    heap.pop_back();
-    const std::uint32_t u = top.index;
-    if (done[u])
-      continue;
-    done[u] = 1;
-    bool open[4];
-    for (int k = 0; k < 8; ++k) {
-      const auto v = static_cast<std::uint32_t>(static_cast<std::ptrdiff_t>(u) + offset[k]);
-      const bool is_open = free[v] != 0;
-      if (k < 4) {
-        open[k] = is_open;
-      } else if (!open[kMoves[k].side_a] || !open[kMoves[k].side_b]) {
-        continue;
-      }
-      if (!is_open || done[v])
-        continue;
-      const std::int32_t a = straight[u] + (k < 4 ? 1 : 0);
-      const std::int32_t b = diagonal[u] + (k < 4 ? 0 : 1);
-      const double d = static_cast<double>(a) + static_cast<double>(b) * kSqrt2;
-      if (d < dist[v]) {
-        dist[v] = d;
-        straight[v] = a;
-        diagonal[v] = b;
-        parent[v] = static_cast<std::int32_t>(u);
-        heap.push_back({d, v});
-        std::push_heap(heap.begin(), heap.end(), after);
-      }
-    }
+std::vector<Cell> nearest_path(const GridMap& map, Cell source,
+                               const std::function<bool(std::size_t)>& accept) {
+  MAGEX_CHECK(map.is_free(source));
+  const std::int64_t found = search(map, source, accept);
+  std::vector<Cell> path;
+  if (found < 0)
+    return path;
+  const SearchScratch& s = scratch();
+  for (std::int64_t i = found; i >= 0; i = s.nodes[static_cast<std::size_t>(i)].parent) {
+    path.push_back(map.cell(static_cast<std::size_t>(i)));
   }
+  std::reverse(path.begin(), path.end());
+  return path;
+}
 
-  distance_.assign(map.size(), kUnreachable);
-  parent_.assign(map.size(), -1);
-  for (int y = 0; y < h; ++y) {
-    for (int x = 0; x < w; ++x) {
-      const std::size_t p = static_cast<std::size_t>(y + 1) * static_cast<std::size_t>(pw) +
-                            static_cast<std::size_t>(x + 1);
-      const std::size_t i =
-          static_cast<std::size_t>(y) * static_cast<std::size_t>(w) + static_cast<std::size_t>(x);
-      distance_[i] = dist[p];
-      if (parent[p] >= 0) {
-        const int py = parent[p] / pw - 1;
-        const int px = parent[p] % pw - 1;
-        parent_[i] = py * w + px;
-      }
-    }
-  }
+std::vector<Cell> shortest_path(const GridMap& map, Cell from, Cell to) {
+  if (!map.is_free(to))
+    return {};
+  const std::size_t goal = map.index(to);
+  return nearest_path(map, from, [goal](std::size_t i) { return i == goal; });
 }
 
 std::vector<Cell> DistanceField::path_from(Cell target) const {
@@ -174,6 +231,14 @@ std::shared_ptr<const DistanceField> DistanceCache::shared_field(Cell source) {
 
 const DistanceField& DistanceCache::field(Cell source) {
   return *shared_field(source);
+}
+
+const DistanceField* DistanceCache::find(Cell source) {
+  auto it = entries_.find(source);
+  if (it == entries_.end())
+    return nullptr;
+  order_.splice(order_.begin(), order_, it->second.position);
+  return it->second.field.get();
 }
 
 double DistanceCache::distance(Cell from, Cell to) {

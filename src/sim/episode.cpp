@@ -223,7 +223,11 @@ class Runner {
     if (!world_.is_reachable(map_.index(target))) {
       throw PlanningError(who + " is not reachable from " + format_cell(origin));
     }
-    std::vector<Cell> path = world_.distances().field(origin).path_to(target);
+    // A cached field (a planner that measured distances from here) gives the path at once;
+    // otherwise a search that stops at the target finds the same path.
+    const map::DistanceField* field = world_.distances().find(origin);
+    std::vector<Cell> path =
+        field != nullptr ? field->path_to(target) : map::shortest_path(map_, origin, target);
     MAGEX_CHECK(!path.empty() && path.front() == origin);
     result_.decision_log.push_back({now_.value(), i, target});
     ++result_.decisions;

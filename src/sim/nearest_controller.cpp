@@ -20,21 +20,17 @@ void NearestUndetectedController::decide(const World& world, std::span<const int
   std::vector<int> order(idle_agents.begin(), idle_agents.end());
   std::sort(order.begin(), order.end());
   for (int i : order) {
-    const map::DistanceField& field = world.distances().field(world.agent(i).position);
-    const std::vector<double>& dist = field.distances();
-    std::size_t best = map.size();
-    double best_d = map::kUnreachable;
-    // Strictly smaller wins, so ties go to the first cell in row-major order.
-    for (std::size_t k = 0; k < dist.size(); ++k) {
-      if (dist[k] < best_d && !world.is_detected(k) && claimed[k] == 0) {
-        best_d = dist[k];
-        best = k;
-      }
-    }
-    if (best == map.size())
+    // A search that stops at the first undetected, unclaimed cell settles cells in (distance,
+    // row-major index) order, so it finds the nearest one with ties to the first in row-major
+    // order, usually after a small part of the map.
+    const std::vector<Cell> path =
+        map::nearest_path(map, world.agent(i).position,
+                          [&](std::size_t k) { return !world.is_detected(k) && claimed[k] == 0; });
+    if (path.empty())
       continue;  // nothing left for this agent: it stops
-    claimed[best] = 1;
-    out.push_back({i, map.cell(best)});
+    const Cell target = path.back();
+    claimed[map.index(target)] = 1;
+    out.push_back({i, target});
   }
 }
 

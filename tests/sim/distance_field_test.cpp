@@ -129,6 +129,64 @@ TEST(DistanceField, DistancesAreExactlySymmetricAndDeterministic) {
   }
 }
 
+TEST(ShortestPath, EqualsTheFieldsPathForEveryTarget) {
+  for (std::uint64_t seed = 200; seed < 230; ++seed) {
+    const GridMap m = sim::testutil::random_map(22, 17, 0.3, seed);
+    if (m.count_free() == 0)
+      continue;
+    const Cell s = sim::testutil::random_free_cell(m, seed);
+    const DistanceField f(m, s);
+    for (int y = 0; y < m.height(); ++y) {
+      for (int x = 0; x < m.width(); ++x) {
+        ASSERT_EQ(shortest_path(m, s, {x, y}), f.path_to({x, y}))
+            << "to (" << x << ", " << y << "), " << sim::testutil::describe(m, seed);
+      }
+    }
+  }
+}
+
+TEST(NearestPath, FindsTheNearestAcceptedCellWithRowMajorTies) {
+  for (std::uint64_t seed = 300; seed < 340; ++seed) {
+    const GridMap m = sim::testutil::random_map(25, 20, 0.25, seed);
+    if (m.count_free() == 0)
+      continue;
+    const Cell s = sim::testutil::random_free_cell(m, seed);
+    const DistanceField f(m, s);
+    Rng rng(seed);
+    std::vector<std::uint8_t> wanted(m.size(), 0);
+    for (std::size_t i = 0; i < m.size(); ++i)
+      wanted[i] = rng.bernoulli(0.02) ? 1 : 0;
+    std::size_t best = m.size();
+    for (std::size_t i = 0; i < m.size(); ++i) {
+      if (wanted[i] && f.distance(i) < kUnreachable &&
+          (best == m.size() || f.distance(i) < f.distance(best))) {
+        best = i;
+      }
+    }
+    const std::vector<Cell> path =
+        nearest_path(m, s, [&](std::size_t i) { return wanted[i] != 0; });
+    if (best == m.size()) {
+      ASSERT_TRUE(path.empty()) << sim::testutil::describe(m, seed);
+    } else {
+      ASSERT_EQ(path, f.path_to(m.cell(best))) << sim::testutil::describe(m, seed);
+    }
+  }
+  const GridMap one(1, 1, Occupancy::kFree);
+  EXPECT_THAT(nearest_path(one, {0, 0}, [](std::size_t) { return true; }),
+              ::testing::ElementsAre(Cell{0, 0}));
+  EXPECT_TRUE(nearest_path(one, {0, 0}, [](std::size_t) { return false; }).empty());
+}
+
+TEST(DistanceCache, FindNeverComputes) {
+  const GridMap m(6, 6, Occupancy::kFree);
+  DistanceCache cache(m, 4);
+  EXPECT_EQ(cache.find({1, 1}), nullptr);
+  EXPECT_EQ(cache.computed(), 0u);
+  const DistanceField& f = cache.field({1, 1});
+  EXPECT_EQ(cache.find({1, 1}), &f);
+  EXPECT_EQ(cache.computed(), 1u);
+}
+
 TEST(DistanceCache, ComputesOnceAndEvictsLeastRecentlyUsed) {
   const GridMap m(10, 10, Occupancy::kFree);
   DistanceCache cache(m, 2);

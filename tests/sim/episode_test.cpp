@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "magex/core/error.hpp"
+#include "magex/map/floorplan.hpp"
 #include "magex/map/grid_map.hpp"
 #include "magex/sim/nearest_controller.hpp"
 #include "sim_test_util.hpp"
@@ -488,6 +489,25 @@ TEST(RunEpisode, EveryEpisodeOnConnectedRandomMapsEndsCovered) {
     ASSERT_FALSE(::testing::Test::HasFailure()) << testutil::describe(m, seed);
   }
   EXPECT_GT(partial_steps, 0) << "no episode ended with an agent between cells";
+}
+
+TEST(RunEpisode, EveryEpisodeOnGeneratedFloorplansEndsCovered) {
+  for (std::uint64_t seed = 0; seed < 4; ++seed) {
+    map::FloorplanConfig fc;
+    fc.width_cells = 50 + static_cast<int>(seed) * 10;
+    fc.height_cells = 45;
+    const map::GridMap m = map::generate_floorplan(fc, seed);
+    ASSERT_GT(m.count_free(), 0u);
+    const Cell start = testutil::random_free_cell(m, seed);
+    const int agents = 1 + static_cast<int>(seed) * 2;
+    SimConfig config;
+    NearestUndetectedController c;
+    const EpisodeResult r = run_episode(m, start, agents, c, config);
+    ASSERT_EQ(r.status, EpisodeStatus::kCovered) << testutil::describe(m, seed);
+    EXPECT_EQ(r.coverage, 1.0);
+    testutil::check_episode(m, start, agents, config, r);
+    ASSERT_FALSE(::testing::Test::HasFailure()) << testutil::describe(m, seed);
+  }
 }
 
 TEST(RunEpisode, RangeZeroVisitsEveryReachableCell) {

@@ -2,6 +2,7 @@
 #pragma once
 
 #include <cstdint>
+#include <functional>
 #include <limits>
 #include <list>
 #include <memory>
@@ -48,6 +49,21 @@ class DistanceField {
   std::vector<std::int32_t> parent_;  // row-major index of the previous cell, -1 at the source
 };
 
+/// Searches outwards from `source` in exactly DistanceField's order (Dijkstra, ties by row-major
+/// index) and stops at the first cell for which `accept(index)` is true, which is therefore the
+/// nearest accepted cell (ties: the first in row-major order). Returns the path from source to it,
+/// both included, equal to DistanceField(map, source).path_to(it); empty when no reachable cell is
+/// accepted. Precondition: source is free. Cost grows with the area searched, not the map, so it
+/// beats a whole field when the answer is near. Uses a per-thread scratch buffer, so `accept`
+/// must not itself compute a DistanceField or call nearest_path.
+std::vector<Cell> nearest_path(const GridMap& map, Cell source,
+                               const std::function<bool(std::size_t)>& accept);
+
+/// The shortest path from `from` to `to` (both included), equal to
+/// DistanceField(map, from).path_to(to), found by a search that stops at `to`; empty when `to`
+/// is unreachable. Precondition: from is free.
+std::vector<Cell> shortest_path(const GridMap& map, Cell from, Cell to);
+
 /// A bounded cache of distance fields keyed by source cell (least recently used evicted), so
 /// planners can query path distances cheaply. Not thread-safe: one per World or trial.
 class DistanceCache {
@@ -58,6 +74,9 @@ class DistanceCache {
   const DistanceField& field(Cell source);
   /// Shared ownership of a field, valid for as long as the caller holds it.
   std::shared_ptr<const DistanceField> shared_field(Cell source);
+  /// The field from `source` if it is cached (and marks it recently used), else nullptr; never
+  /// computes. The pointer is valid until the next call that may compute a field.
+  const DistanceField* find(Cell source);
   /// Path distance between two free cells (symmetric); kUnreachable when not connected.
   double distance(Cell from, Cell to);
   const GridMap& map() const { return *map_; }
