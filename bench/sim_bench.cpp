@@ -119,6 +119,9 @@ void run_episode_bench(benchmark::State& state, const GridMap& m, int agents) {
       benchmark::Counter(static_cast<double>(steps), benchmark::Counter::kIsRate);
   state.counters["makespan"] = makespan;
   state.counters["cells"] = static_cast<double>(m.size());
+  state.counters["width"] = m.width();
+  state.counters["height"] = m.height();
+  state.counters["free"] = static_cast<double>(m.count_free());
 }
 
 void BM_EpisodeLabF(benchmark::State& state) {
