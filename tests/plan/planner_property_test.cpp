@@ -60,10 +60,17 @@ void check_scenario(const Scenario& s, int agents, const PlannerConfig& config, 
   const sim::Lidar lidar(range);
   const double lb = makespan_lower_bound(s.map, lidar, start);
   const map::DistanceField reach(s.map, start);
-  for (const std::string& name : kPlanners) {
-    SCOPED_TRACE(name + " on " + where);
+  std::vector<std::pair<std::string, PlannerConfig>> runs;
+  for (const std::string& name : kPlanners)
+    runs.emplace_back(name, config);
+  PlannerConfig reassign = config;
+  reassign.hungarian_reassign_all = true;
+  runs.emplace_back("hungarian", reassign);
+  for (const auto& [name, run_config] : runs) {
+    SCOPED_TRACE(name + (run_config.hungarian_reassign_all ? " (reassign all)" : "") + " on " +
+                 where);
     const sim::EpisodeResult r =
-        testutil::run_trial(name, config, s.map, &s.graph, start, agents, s.seed, sc);
+        testutil::run_trial(name, run_config, s.map, &s.graph, start, agents, s.seed, sc);
     ASSERT_EQ(r.status, sim::EpisodeStatus::kCovered);
     EXPECT_DOUBLE_EQ(r.coverage, 1.0);
     for (const sim::DecisionRecord& d : r.decision_log) {

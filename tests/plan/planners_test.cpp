@@ -275,6 +275,42 @@ TEST(HungarianPlanner, MoreAgentsThanNodesSendsTheNearestOnes) {
   EXPECT_EQ(r.assignments[1].target, g.nodes[0].centre);
 }
 
+TEST(HungarianPlanner, ReassignAllRetargetsBusyAgents) {
+  // Agent 0 is busy heading for node 1 (x = 14), about to enter x = 13; agent 1 becomes idle at
+  // x = 15. Re-solving for both sends agent 1 to node 1 and agent 0 back to node 0 (9 + 1 = 10
+  // instead of 1 + 11 = 12); without reassignment agent 1 takes node 0 and agent 0 keeps going.
+  const map::GridMap m = map::GridMap::from_ascii(std::string(20, '.') + "\n");
+  const seg::RegionGraph g = testutil::graph_from_labels(m, labels_by_column(m, {10}));
+  ASSERT_EQ(g.nodes[0].centre, (Cell{4, 0}));
+  ASSERT_EQ(g.nodes[1].centre, (Cell{14, 0}));
+  const sim::Lidar lidar(0);
+  sim::World world(m, lidar, Cell{0, 0}, 2);
+  sim::AgentState& busy = world.mutable_agent(0);
+  busy.position = Cell{12, 0};
+  busy.target = Cell{14, 0};
+  busy.path = {Cell{13, 0}, Cell{14, 0}};
+  busy.path_next = 0;
+  world.mutable_agent(1).position = Cell{15, 0};
+  const std::vector<int> idle = {1};
+  PlannerConfig c;
+  c.explored_rule = ExploredRule::kCentreVisited;
+  HungarianPlanner plain(c);
+  plain.reset(problem_for(m, &g, Cell{0, 0}, 2));
+  const PlanResult rp = plain.plan(world, idle);
+  ASSERT_EQ(rp.assignments.size(), 1u);
+  EXPECT_EQ(rp.assignments[0].agent, 1);
+  EXPECT_EQ(rp.assignments[0].target, (Cell{4, 0}));
+  c.hungarian_reassign_all = true;
+  HungarianPlanner all(c);
+  all.reset(problem_for(m, &g, Cell{0, 0}, 2));
+  const PlanResult ra = all.plan(world, idle);
+  ASSERT_EQ(ra.assignments.size(), 2u);
+  EXPECT_EQ(ra.assignments[0].agent, 0);
+  EXPECT_EQ(ra.assignments[0].target, (Cell{4, 0}));
+  EXPECT_EQ(ra.assignments[1].agent, 1);
+  EXPECT_EQ(ra.assignments[1].target, (Cell{14, 0}));
+}
+
 TEST(MtspPlanner, SplitsTheCorridorBetweenTwoAgents) {
   const map::GridMap& m = corridor();
   const seg::RegionGraph g =

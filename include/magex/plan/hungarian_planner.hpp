@@ -20,6 +20,12 @@ namespace magex::plan {
 /// already have an agent on the way cannot make those nodes explored sooner than their assigned
 /// agent does under the centre rule, and only adds distance to the paper's metric (mean distance
 /// per agent); waiting keeps them where they are instead.
+///
+/// In continuous time agents rarely become idle together, and at time 0 they all stand on the
+/// start (every row of the cost matrix equal), so this rule mostly coincides with graph-frontier.
+/// With PlannerConfig::hungarian_reassign_all every decision event re-solves the assignment of
+/// all agents to all unexplored nodes (path distance from each agent's cell, or the cell it is
+/// stepping into); a busy agent whose node changes is retargeted, the others keep going.
 class HungarianPlanner final : public GraphPlanner {
  public:
   using GraphPlanner::GraphPlanner;
@@ -28,6 +34,9 @@ class HungarianPlanner final : public GraphPlanner {
  protected:
   void assign_nodes(const sim::World& world, std::span<const int> idle_agents,
                     const std::vector<int>& available, PlanResult& out) override;
+
+ private:
+  void reassign_all(const sim::World& world, PlanResult& out);
 };
 
 }  // namespace magex::plan

@@ -36,7 +36,11 @@ struct PlannerConfig {
   double frontier_discount_radius_cells =
       10.0;                    ///< utility reduction radius around chosen targets, > 0
   int mtsp_iterations = 2000;  ///< local-search move attempts per replanning, >= 0
-  std::string model_path;      ///< learned planners: the model file
+  /// hungarian: at each decision event re-solve for every agent (busy ones may be retargeted)
+  /// over every unexplored node, the paper's "in each step" read literally; false assigns only
+  /// the idle agents to the nodes no busy agent targets.
+  bool hungarian_reassign_all = false;
+  std::string model_path;  ///< learned planners: the model file
   /// Throws ConfigError naming the field when out of range.
   void validate() const;
 };

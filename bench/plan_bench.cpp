@@ -1,0 +1,155 @@
+// SPDX-License-Identifier: MIT
+// Plan module: one planner decision for each planner at 10 agents on a map of about 145 x 120
+// cells (lab_f_scan cropped and min-pooled by 6 when the shared dataset is present, else a
+// generated floor plan of that size), the Hungarian solver on 10 x 60 matrices, and the makespan
+// lower bound on the same map.
+#include <benchmark/benchmark.h>
+
+#include <filesystem>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "magex/core/rng.hpp"
+#include "magex/map/floorplan.hpp"
+#include "magex/map/map_io.hpp"
+#include "magex/map/map_ops.hpp"
+#include "magex/plan/hungarian.hpp"
+#include "magex/plan/lower_bound.hpp"
+#include "magex/plan/planner.hpp"
+#include "magex/seg/region_graph_builder.hpp"
+#include "magex/seg/segmenter.hpp"
+#include "magex/sim/lidar.hpp"
+#include "magex/sim/world.hpp"
+
+namespace {
+
+namespace fs = std::filesystem;
+using namespace magex;  // NOLINT(google-build-using-namespace): a benchmark translation unit
+
+constexpr int kAgents = 10;
+constexpr int kRangeCells = 10;
+
+// The working map, its region graph (the "art" segmenter, Algorithm 1) and a fixed situation:
+// agents spread over seeded free cells, each having sensed there, all idle.
+struct Fixture {
+  std::string map_name;
+  map::GridMap map;
+  seg::RegionGraph graph;
+  Cell start;
+  std::vector<Cell> positions;
+
+  Fixture() {
+    const fs::path png = fs::path(MAGEX_SHARED_DIR) / "maps" / "lab_f_scan.png";
+    std::error_code ec;
+    if (fs::is_regular_file(png, ec)) {
+      map::MapPrepareConfig prep;
+      prep.downsample = 6;
+      prep.crop = true;
+      map = map::prepare_map(map::read_map(png), prep, png.string());
+      map_name = "lab_f_scan/6";
+    } else {
+      map::FloorplanConfig fc;
+      fc.width_cells = 145;
+      fc.height_cells = 120;
+      map = map::generate_floorplan(fc, 1);
+      map_name = "floorplan145x120";
+    }
+    const auto segmenter = seg::make_segmenter("art", seg::SegmenterConfig{});
+    graph = seg::build_region_graph(map, segmenter->segment(map));
+    const std::vector<Cell> free = map.free_cells();
+    Rng rng(7);
+    start = free[rng.uniform_index(free.size())];
+    for (int i = 0; i < kAgents; ++i)
+      positions.push_back(free[rng.uniform_index(free.size())]);
+  }
+
+  std::unique_ptr<sim::World> make_world(const sim::Lidar& lidar) const {
+    auto world = std::make_unique<sim::World>(map, lidar, start, kAgents);
+    world->sense_from(start);
+    for (int i = 0; i < kAgents; ++i) {
+      world->mutable_agent(i).position = positions[static_cast<std::size_t>(i)];
+      world->sense_from(positions[static_cast<std::size_t>(i)]);
+    }
+    return world;
+  }
+};
+
+const Fixture& fixture() {
+  static const Fixture f;
+  return f;
+}
+
+// One decision for 10 idle agents from a fresh World (distance fields not cached), as at a
+// decision event; building the World and resetting the planner are not timed.
+void BM_PlanDecision(benchmark::State& state, const std::string& name) {
+  const Fixture& f = fixture();
+  const sim::Lidar lidar(kRangeCells);
+  std::vector<int> idle;
+  for (int i = 0; i < kAgents; ++i)
+    idle.push_back(i);
+  plan::Problem problem;
+  problem.map = &f.map;
+  problem.graph = &f.graph;
+  problem.start = f.start;
+  problem.num_agents = kAgents;
+  problem.seed = 3;
+  for (auto _ : state) {
+    state.PauseTiming();
+    auto world = f.make_world(lidar);
+    auto planner = plan::PlannerRegistry::instance().create(name, plan::PlannerConfig{});
+    planner->reset(problem);
+    state.ResumeTiming();
+    plan::PlanResult result = planner->plan(*world, idle);
+    benchmark::DoNotOptimize(result.assignments.data());
+  }
+  state.SetLabel(f.map_name + ", " + std::to_string(f.map.width()) + "x" +
+                 std::to_string(f.map.height()) + ", " + std::to_string(f.graph.num_nodes()) +
+                 " nodes");
+  state.counters["decisions/s"] =
+      benchmark::Counter(static_cast<double>(state.iterations()), benchmark::Counter::kIsRate);
+}
+
+void BM_Hungarian(benchmark::State& state) {
+  const int rows = static_cast<int>(state.range(0));
+  const int cols = static_cast<int>(state.range(1));
+  Rng rng(11);
+  std::vector<std::vector<double>> matrices(16);
+  for (auto& m : matrices) {
+    for (int k = 0; k < rows * cols; ++k)
+      m.push_back(rng.uniform(0.0, 200.0));
+  }
+  std::size_t k = 0;
+  for (auto _ : state) {
+    const plan::AssignmentSolution s =
+        plan::solve_assignment(matrices[k++ % matrices.size()], rows, cols);
+    benchmark::DoNotOptimize(s.total_cost);
+  }
+  state.counters["solves/s"] =
+      benchmark::Counter(static_cast<double>(state.iterations()), benchmark::Counter::kIsRate);
+}
+BENCHMARK(BM_Hungarian)->Args({10, 60})->Args({60, 10})->Args({10, 10});
+
+void BM_MakespanLowerBound(benchmark::State& state) {
+  const Fixture& f = fixture();
+  const sim::Lidar lidar(kRangeCells);
+  for (auto _ : state)
+    benchmark::DoNotOptimize(plan::makespan_lower_bound(f.map, lidar, f.start));
+  state.counters["cells/s"] = benchmark::Counter(
+      static_cast<double>(f.map.count_free()) * static_cast<double>(state.iterations()),
+      benchmark::Counter::kIsRate);
+  state.SetLabel(f.map_name);
+}
+BENCHMARK(BM_MakespanLowerBound)->Unit(benchmark::kMillisecond);
+
+const bool kRegistered = [] {
+  for (const std::string& name : plan::PlannerRegistry::instance().names()) {
+    benchmark::RegisterBenchmark(("BM_PlanDecision/" + name).c_str(), BM_PlanDecision, name)
+        ->Unit(benchmark::kMillisecond);
+  }
+  return true;
+}();
+
+}  // namespace
+
+BENCHMARK_MAIN();
