@@ -10,6 +10,8 @@
 #include "magex/map/floorplan.hpp"
 #include "magex/plan/lower_bound.hpp"
 #include "magex/plan/planner.hpp"
+#include "magex/seg/region_graph_builder.hpp"
+#include "magex/seg/segmenter.hpp"
 #include "magex/sim/lidar.hpp"
 #include "plan_test_util.hpp"
 
@@ -114,6 +116,18 @@ TEST(PlannerProperties, FinishGeneratedFloorPlansWithFullCoverage) {
                                  : ExploredRule::kCentreVisited;
       check_scenario(s, agents, config, 10);
     }
+  }
+}
+
+TEST(PlannerProperties, FinishFloorPlansSegmentedByAlgorithmOne) {
+  // The same properties with the region graph of the real segmenter (seg module, "art").
+  const auto segmenter = seg::make_segmenter("art", seg::SegmenterConfig{});
+  PlannerConfig config;
+  for (std::uint64_t seed = 20; seed < 23; ++seed) {
+    Scenario s = floorplan_scenario(seed);
+    s.kind = "floorplan (art segments)";
+    s.graph = seg::build_region_graph(s.map, segmenter->segment(s.map));
+    check_scenario(s, 3 + static_cast<int>(seed % 5), config, 10);
   }
 }
 
