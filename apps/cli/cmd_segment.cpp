@@ -1,0 +1,181 @@
+// SPDX-License-Identifier: MIT
+// `magex segment`: segments one map (Algorithm 1 or the distance-transform reference), builds
+// the region graph, and writes labels.png, graph.json, map.pgm, segments.png and manifest.json.
+#include <chrono>
+#include <cstdio>
+#include <memory>
+#include <string>
+
+#include "commands.hpp"
+#include "magex/core/error.hpp"
+#include "magex/exp/manifest.hpp"
+#include "magex/exp/segmentation_settings.hpp"
+#include "magex/map/map_io.hpp"
+#include "magex/seg/evaluation.hpp"
+#include "magex/seg/graph_io.hpp"
+#include "magex/seg/region_graph_builder.hpp"
+#include "magex/seg/segmenter.hpp"
+#include "magex/viz/render.hpp"
+
+namespace magex::cli {
+
+/// Adds the segmenter parameters that add_segmentation_options does not (doors, assignment,
+/// centres, the distance segmenter); with `with_common`, also the ones it does, under the same
+/// names, for commands that take no --segmenter (segment-eval).
+void add_segmenter_parameter_options(CLI::App& app, seg::SegmenterConfig& config,
+                                     seg::GraphConfig& graph, bool with_common);
+/// Every segmenter and graph parameter as JSON, for manifests.
+nlohmann::json segmenter_json(const seg::SegmenterConfig& c, const seg::GraphConfig& g);
+
+void add_segmenter_parameter_options(CLI::App& app, seg::SegmenterConfig& c, seg::GraphConfig& g,
+                                     bool with_common) {
+  if (with_common) {
+    app.add_option("--seg-density", c.sampling_density,
+                   "sigma: share of free cells sampled as dots, (0, 1]")
+        ->capture_default_str();
+    app.add_option("--seg-lower-vigilance", c.lower_vigilance,
+                   "lambda: lower ART vigilance, (0, 1)")
+        ->capture_default_str();
+    app.add_option("--seg-upper-vigilance", c.upper_vigilance,
+                   "gamma: upper ART vigilance, (0, 1)")
+        ->capture_default_str();
+    app.add_option("--seg-scale", c.vigilance_scale_cells,
+                   "distance at which an ART match value reaches 0, cells")
+        ->capture_default_str();
+    app.add_option("--seg-seed", c.seed, "seed of the dot sampling")->capture_default_str();
+    app.add_option("--graph-threshold", g.distance_threshold,
+                   "edge sparsity threshold on the normalised centre distance, >= 0")
+        ->capture_default_str();
+  }
+  app.add_flag("!--seg-lower-euclidean-only", c.lower_needs_line_of_sight,
+               "lower ART layer matches on distance alone (the paper's Cri1), without the clear "
+               "line check");
+  app.add_flag("!--seg-no-doors", c.door.enabled, "skip door detection");
+  app.add_option("--seg-door-max-width", c.door.max_door_width_cells,
+                 "widest doorway, free cells across")
+      ->capture_default_str();
+  app.add_option("--seg-door-min-widening", c.door.min_widening_cells,
+                 "clearance rise needed on both sides of a doorway, cells")
+      ->capture_default_str();
+  app.add_flag("!--seg-assign-ignores-doors", c.assign_respects_doors,
+               "grow segments through doors in one pass");
+  app.add_option("--seg-sensor-range", c.sensor_range_cells,
+                 "lidar range for re-splitting and the visible fraction, cells")
+      ->capture_default_str();
+  app.add_flag("--seg-centre-at-mean", c.centre_at_segment_mean,
+               "centre = the segment's mean snapped into it (default: the ART centroid)");
+  app.add_option("--seg-room-min-area", c.room_min_area_cells,
+                 "distance segmenter: least room seed area, cells")
+      ->capture_default_str();
+  app.add_option("--seg-room-max-area", c.room_max_area_cells,
+                 "distance segmenter: largest counted room seed area, cells")
+      ->capture_default_str();
+}
+
+nlohmann::json segmenter_json(const seg::SegmenterConfig& c, const seg::GraphConfig& g) {
+  exp::SegmentationSettings settings;
+  settings.segmenter_config = c;
+  settings.graph = g;
+  nlohmann::json j = settings.to_json();
+  j.erase("segmenter");
+  j["door_enabled"] = c.door.enabled;
+  j["door_max_width_cells"] = c.door.max_door_width_cells;
+  j["door_min_widening_cells"] = c.door.min_widening_cells;
+  j["door_widening_search_cells"] = c.door.widening_search_cells;
+  j["door_neighbourhood_cells"] = c.door.neighbourhood_cells;
+  j["door_min_site_angle_deg"] = c.door.min_site_angle_deg;
+  return j;
+}
+
+namespace {
+
+struct SegmentOptions {
+  exp::MapSource source;
+  exp::SegmentationSettings settings;
+  std::string out;
+};
+
+void run(const SegmentOptions& o) {
+  const auto started = std::chrono::steady_clock::now();
+  exp::Manifest manifest;
+  manifest.command = "segment";
+  manifest.command_line = command_line();
+  manifest.started_utc = exp::utc_now_iso8601();
+  o.settings.validate();
+  const seg::SegmenterConfig& config = o.settings.segmenter_config;
+  const auto segmenter = seg::make_segmenter(o.settings.segmenter, config);
+  const exp::LoadedMap loaded = exp::load_map(o.source);
+  const auto out_dir = prepare_out_dir(o.out, "segment");
+
+  const auto t0 = std::chrono::steady_clock::now();
+  const seg::Segmentation segmentation = segmenter->segment(loaded.map);
+  const auto t1 = std::chrono::steady_clock::now();
+  seg::RegionGraph graph = seg::build_region_graph(loaded.map, segmentation, o.settings.graph);
+  const auto t2 = std::chrono::steady_clock::now();
+  graph.segmenter = segmenter->name();
+  graph.params["seed"] = static_cast<double>(config.seed);
+  graph.params["sampling_density"] = config.sampling_density;
+  graph.params["lower_vigilance"] = config.lower_vigilance;
+  graph.params["upper_vigilance"] = config.upper_vigilance;
+  graph.params["vigilance_scale_cells"] = config.vigilance_scale_cells;
+  graph.params["resplit_min_visible_fraction"] = config.resplit_min_visible_fraction;
+  const double seg_s = std::chrono::duration<double>(t1 - t0).count();
+  const double graph_s = std::chrono::duration<double>(t2 - t1).count();
+  const seg::SegmentVisibility visibility =
+      seg::segment_visibility(loaded.map, segmentation, config.sensor_range_cells);
+
+  seg::write_labels_png(out_dir / "labels.png", graph.width, graph.height, graph.labels);
+  seg::write_graph_json(out_dir / "graph.json", graph);
+  map::write_map(out_dir / "map.pgm", loaded.map);
+  viz::RenderOptions render;
+  render.title = loaded.name + ": " + std::to_string(graph.num_nodes()) + " segments (" +
+                 segmenter->name() + ")";
+  viz::render_segments(out_dir / "segments.png", loaded.map, graph, render);
+
+  std::printf("map        %s (%d x %d cells, %zu free)\n", loaded.name.c_str(),
+              loaded.map.width(), loaded.map.height(), loaded.map.count_free());
+  std::printf("segmenter  %s: %d segments, %zu edges\n", segmenter->name().c_str(),
+              graph.num_nodes(), graph.edges.size());
+  std::printf("visible    from the centre with a %d-cell lidar: mean %.3f, worst %.3f\n",
+              config.sensor_range_cells, visibility.mean, visibility.worst);
+  std::printf("time       segmentation %.1f ms, graph %.1f ms\n", seg_s * 1e3, graph_s * 1e3);
+  std::printf("output     %s/{labels.png,graph.json,map.pgm,segments.png,manifest.json}\n",
+              out_dir.string().c_str());
+
+  manifest.config = segmenter_json(config, o.settings.graph);
+  manifest.config["segmenter"] = segmenter->name();
+  manifest.config["map"] = o.source.path ? o.source.path->string() : std::string("(generated)");
+  manifest.config["map_name"] = loaded.name;
+  manifest.config["map_cells"] = {loaded.map.width(), loaded.map.height()};
+  manifest.config["downsample"] = o.source.prepare.downsample;
+  manifest.config["crop"] = o.source.prepare.crop;
+  manifest.config["map_seed"] = o.source.floorplan_seed;
+  manifest.config["segments"] = graph.num_nodes();
+  manifest.config["visible_fraction_mean"] = visibility.mean;
+  manifest.config["visible_fraction_worst"] = visibility.worst;
+  manifest.stages["segmentation"] = seg_s;
+  manifest.stages["graph"] = graph_s;
+  manifest.finished_utc = exp::utc_now_iso8601();
+  manifest.wall_s =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
+  exp::write_manifest(out_dir, manifest);
+}
+
+void add_segment_command(CLI::App& parent) {
+  auto options = std::make_shared<SegmentOptions>();
+  CLI::App* app = parent.add_subcommand(
+      "segment",
+      "segment a map into regions and write labels.png, graph.json, map.pgm and a picture");
+  add_map_options(*app, options->source);
+  add_segmentation_options(*app, options->settings);
+  add_segmenter_parameter_options(*app, options->settings.segmenter_config,
+                                  options->settings.graph, false);
+  app->add_option("--out", options->out, "output folder (default runs/segment-<utc time>)")
+      ->type_name("DIR");
+  app->callback([options] { run(*options); });
+}
+
+const CommandRegistrar registrar("segment", add_segment_command);
+
+}  // namespace
+}  // namespace magex::cli
