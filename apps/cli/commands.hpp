@@ -8,6 +8,8 @@
 #include <vector>
 
 #include "magex/exp/map_source.hpp"
+#include "magex/exp/segmentation_settings.hpp"
+#include "magex/plan/planner.hpp"
 #include "magex/sim/sim_config.hpp"
 
 namespace magex::cli {
@@ -30,8 +32,27 @@ struct CommandRegistrar {
 const std::string& command_line();
 
 /// Adds --map, --downsample, --crop, --free-threshold, --map-seed and --map-size to a
-/// subcommand, filling `source`.
-void add_map_options(CLI::App& app, exp::MapSource& source);
+/// subcommand, filling `source`. With `many`, --map takes several paths into it instead.
+void add_map_options(CLI::App& app, exp::MapSource& source,
+                     std::vector<std::filesystem::path>* many = nullptr);
+
+/// The map sources of a command that takes several --map paths: one per path sharing the other
+/// map options, or the generated default when none is given.
+std::vector<exp::MapSource> map_sources(const exp::MapSource& shared,
+                                        const std::vector<std::filesystem::path>& paths);
+
+/// Adds the segmentation and graph options (--segmenter, --seg-*, --graph-threshold).
+void add_segmentation_options(CLI::App& app, exp::SegmentationSettings& settings);
+
+/// Adds the planner options (--explored-rule, --explored-fraction, --frontier-*, --mtsp-*,
+/// --model).
+void add_planner_options(CLI::App& app, plan::PlannerConfig& config);
+
+/// Parses a team-size range "N" or "MIN-MAX"; throws ConfigError otherwise.
+std::pair<int, int> parse_agent_range(const std::string& text);
+
+/// Splits a comma-separated list, dropping empty items.
+std::vector<std::string> split_list(const std::string& text);
 
 /// Adds --sensor-range and --coverage to a subcommand, filling `config`.
 void add_sim_options(CLI::App& app, sim::SimConfig& config);

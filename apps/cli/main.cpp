@@ -28,6 +28,7 @@ int main(int argc, char** argv) {
                "baselines)"};
   app.set_version_flag("--version", magex::version());
   app.require_subcommand(1);
+  app.fallthrough();  // -q and -v may follow the subcommand
   bool quiet = false;
   bool verbose = false;
   app.add_flag("-q,--quiet", quiet, "print errors only");

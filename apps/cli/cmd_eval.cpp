@@ -1,0 +1,70 @@
+// SPDX-License-Identifier: MIT
+// `magex eval`: the paper's Table I sweep, every planner x team size x trial on every map.
+#include <cstdio>
+
+#include "commands.hpp"
+#include "magex/core/error.hpp"
+#include "magex/exp/eval_runner.hpp"
+#include "magex/exp/summary.hpp"
+
+namespace magex::cli {
+namespace {
+
+struct EvalOptions {
+  exp::EvalConfig config;
+  exp::MapSource shared;
+  std::vector<std::filesystem::path> maps;
+  std::string agents = "1-10";
+  std::string planners = "frontier,graph-frontier,hungarian,mtsp";
+  std::string out;
+  bool no_wall_time = false;
+};
+
+void run(EvalOptions& o) {
+  const auto [lo, hi] = parse_agent_range(o.agents);
+  o.config.agents_min = lo;
+  o.config.agents_max = hi;
+  o.config.planners = split_list(o.planners);
+  o.config.maps = map_sources(o.shared, o.maps);
+  o.config.wall_time = !o.no_wall_time;
+  o.config.validate();
+  const auto dir = prepare_out_dir(o.out, "eval", /*allow_existing=*/true);
+  const auto outcome = exp::run_eval(o.config, dir, command_line());
+  const auto table = exp::make_summary(outcome.rows, exp::Metric::kMeanDistance,
+                                       o.config.maps.size() > 1 ? "" : outcome.rows.empty() ? "" : outcome.rows.front().map,
+                                       o.config.planners, exp::team_sizes(o.config));
+  std::printf("distance per agent (cells), mean ± std over %d trials:\n\n%s\n", o.config.trials,
+              exp::to_markdown(table, "hungarian").c_str());
+  std::printf("%d trials run, %d reused, %.1f s; results in %s/{trials.csv,summary.md,summary.csv}\n",
+              outcome.ran, outcome.reused, outcome.wall_s, dir.string().c_str());
+}
+
+void add_eval_command(CLI::App& parent) {
+  auto o = std::make_shared<EvalOptions>();
+  CLI::App* app = parent.add_subcommand(
+      "eval", "evaluate planners over team sizes and random starts (the paper's Table I)");
+  add_map_options(*app, o->shared, &o->maps);
+  add_sim_options(*app, o->config.sim);
+  add_segmentation_options(*app, o->config.segmentation);
+  add_planner_options(*app, o->config.planner);
+  app->add_option("--agents", o->agents, "team sizes, N or MIN-MAX")->capture_default_str();
+  app->add_option("--trials", o->config.trials, "random starts per map and team size")
+      ->capture_default_str();
+  app->add_option("--planners", o->planners, "comma-separated planner names")
+      ->capture_default_str();
+  app->add_option("--seed", o->config.seed, "root seed of the starts")->capture_default_str();
+  app->add_option("--threads", o->config.threads, "worker threads; 0 = all cores")
+      ->capture_default_str();
+  app->add_flag("--no-wall-time", o->no_wall_time,
+                "leave trials.csv's wall_s empty, so the file is byte-identical for one seed");
+  app->add_flag("--fail-fast", o->config.fail_fast, "stop at the first failed trial");
+  app->add_option("--out", o->out,
+                  "output folder; rerunning with the same folder resumes (default runs/eval-<utc>)")
+      ->type_name("DIR");
+  app->callback([o] { run(*o); });
+}
+
+const CommandRegistrar registrar("eval", add_eval_command);
+
+}  // namespace
+}  // namespace magex::cli

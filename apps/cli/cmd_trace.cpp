@@ -1,0 +1,106 @@
+// SPDX-License-Identifier: MIT
+// `magex trace`: the paper's Figure 4, the motion traces of a team from one start, one panel per
+// planner, plus each planner's trace.csv.
+#include <cstdio>
+
+#include "commands.hpp"
+#include "magex/core/error.hpp"
+#include "magex/exp/episode_io.hpp"
+#include "magex/exp/manifest.hpp"
+#include "magex/exp/trial.hpp"
+#include "magex/exp/trials_csv.hpp"
+#include "magex/map/map_io.hpp"
+#include "magex/plan/lower_bound.hpp"
+#include "magex/viz/render.hpp"
+
+namespace magex::cli {
+namespace {
+
+struct TraceOptions {
+  exp::MapSource source;
+  sim::SimConfig sim;
+  exp::SegmentationSettings segmentation;
+  plan::PlannerConfig planner;
+  std::string planners = "graph-frontier,hungarian,mtsp";
+  int agents = 4;
+  int trial = 0;
+  std::uint64_t seed = 0;
+  std::string out;
+};
+
+void run(const TraceOptions& o) {
+  o.sim.validate();
+  o.planner.validate();
+  const auto names = split_list(o.planners);
+  if (names.empty()) throw ConfigError("planners", "(none)", "give at least one planner");
+  for (const auto& n : names) (void)plan::PlannerRegistry::instance().create(n, o.planner);
+  const auto prepared = exp::prepare(o.source, o.segmentation, o.sim.sensor_range_cells);
+  const auto dir = prepare_out_dir(o.out, "trace");
+  const Cell start = exp::trial_start(prepared.map, prepared.name, o.seed, o.trial);
+  const double bound =
+      plan::makespan_lower_bound(prepared.map, *prepared.lidar, start, o.sim.coverage_target);
+
+  std::vector<sim::EpisodeResult> results;
+  exp::TrialsCsvWriter writer(dir / "trials.csv");
+  for (const auto& name : names) {
+    auto outcome = exp::run_trial(prepared, name, o.planner, o.sim, start, o.agents,
+                                  exp::trial_seed(prepared.name, o.seed, o.trial));
+    exp::TrialRow row;
+    row.map = prepared.name;
+    row.planner = name;
+    row.agents = o.agents;
+    row.trial = o.trial;
+    row.seed = o.seed;
+    row.start_x = start.x;
+    row.start_y = start.y;
+    row.mean_distance = outcome.episode.mean_distance;
+    row.makespan = outcome.episode.makespan;
+    row.lower_bound = bound;
+    row.coverage = outcome.episode.coverage;
+    row.decisions = outcome.episode.decisions;
+    row.status = sim::to_string(outcome.episode.status);
+    writer.append(row);
+    exp::write_trace_csv(dir / ("trace_" + name + ".csv"), outcome.episode.trace);
+    std::printf("%-16s distance per agent %8.2f  makespan %8.2f  (lower bound %.2f)  %s\n",
+                name.c_str(), row.mean_distance, row.makespan, bound, row.status.c_str());
+    results.push_back(std::move(outcome.episode));
+  }
+  std::vector<viz::TracePanel> panels;
+  char title[128];
+  for (std::size_t i = 0; i < names.size(); ++i) {
+    std::snprintf(title, sizeof(title), "%s: %.1f per agent", names[i].c_str(),
+                  results[i].mean_distance);
+    panels.push_back({title, results[i].trace});
+  }
+  viz::RenderOptions render;
+  render.title = prepared.name + ", " + std::to_string(o.agents) + " agents from (" +
+                 std::to_string(start.x) + ", " + std::to_string(start.y) + ")";
+  viz::render_traces(dir / "traces.png", prepared.map, panels, o.agents, start, render);
+  map::write_map(dir / "map.pgm", prepared.map);
+  std::printf("output in %s/{traces.png,trials.csv,trace_<planner>.csv,map.pgm}\n",
+              dir.string().c_str());
+}
+
+void add_trace_command(CLI::App& parent) {
+  auto o = std::make_shared<TraceOptions>();
+  CLI::App* app = parent.add_subcommand(
+      "trace", "draw the agents' motion traces from one start, one panel per planner (Figure 4)");
+  add_map_options(*app, o->source);
+  add_sim_options(*app, o->sim);
+  add_segmentation_options(*app, o->segmentation);
+  add_planner_options(*app, o->planner);
+  app->add_option("--planners", o->planners, "comma-separated planner names")
+      ->capture_default_str();
+  app->add_option("--agents", o->agents, "team size")->check(CLI::Range(1, 64))->capture_default_str();
+  app->add_option("--trial", o->trial, "which trial's start (as in eval)")
+      ->check(CLI::NonNegativeNumber)
+      ->capture_default_str();
+  app->add_option("--seed", o->seed, "root seed of the starts (as in eval)")->capture_default_str();
+  app->add_option("--out", o->out, "output folder (default runs/trace-<utc>)")->type_name("DIR");
+  app->callback([o] { run(*o); });
+}
+
+const CommandRegistrar registrar("trace", add_trace_command);
+
+}  // namespace
+}  // namespace magex::cli

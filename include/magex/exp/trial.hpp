@@ -1,0 +1,44 @@
+// SPDX-License-Identifier: MIT
+#pragma once
+
+#include <cstdint>
+#include <memory>
+#include <optional>
+#include <string>
+
+#include "magex/core/cell.hpp"
+#include "magex/exp/map_source.hpp"
+#include "magex/map/grid_map.hpp"
+#include "magex/plan/planner.hpp"
+#include "magex/seg/region_graph.hpp"
+#include "magex/exp/segmentation_settings.hpp"
+#include "magex/sim/episode.hpp"
+#include "magex/sim/lidar.hpp"
+
+namespace magex::exp {
+
+/// A working map with everything trials on it share read-only: its region graph and the lidar.
+struct PreparedMap {
+  std::string name;
+  map::GridMap map;
+  seg::RegionGraph graph;
+  std::shared_ptr<const sim::Lidar> lidar;
+  double segmentation_s = 0.0;  ///< time spent segmenting and building the graph
+};
+
+/// Loads, segments and builds the region graph of a map.
+PreparedMap prepare(const MapSource& source, const SegmentationSettings& segmentation,
+                    int sensor_range_cells);
+
+/// The outcome of one trial: the episode and the status of the planner at its end.
+struct TrialOutcome {
+  sim::EpisodeResult episode;
+  Cell start;
+};
+
+/// Runs one trial: `planner_name` (from the registry) with `agents` agents from `start`.
+TrialOutcome run_trial(const PreparedMap& prepared, const std::string& planner_name,
+                       const plan::PlannerConfig& planner_config, const sim::SimConfig& sim_config,
+                       Cell start, int agents, std::uint64_t trial_seed);
+
+}  // namespace magex::exp

@@ -1,0 +1,348 @@
+// SPDX-License-Identifier: MIT
+#include "magex/exp/eval_runner.hpp"
+
+#include <algorithm>
+#include <atomic>
+#include <chrono>
+#include <cstdio>
+#include <map>
+#include <mutex>
+#include <set>
+#include <thread>
+#include <tuple>
+
+#include "magex/core/error.hpp"
+#include "magex/core/files.hpp"
+#include "magex/core/log.hpp"
+#include "magex/exp/episode_io.hpp"
+#include "magex/exp/manifest.hpp"
+#include "magex/exp/summary.hpp"
+#include "magex/exp/trial.hpp"
+#include "magex/plan/lower_bound.hpp"
+
+namespace magex::exp {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+using Key = std::tuple<std::string, std::string, int, int>;  // map, planner, agents, trial
+
+Key key_of(const TrialRow& row) { return {row.map, row.planner, row.agents, row.trial}; }
+
+struct Job {
+  std::size_t map_index;
+  std::string planner;
+  int agents;
+  int trial;
+};
+
+struct StartInfo {
+  Cell start;
+  double lower_bound;
+};
+
+std::string describe_difference(const nlohmann::json& old_config, const nlohmann::json& config) {
+  for (auto it = config.begin(); it != config.end(); ++it) {
+    if (!old_config.contains(it.key())) return "'" + it.key() + "' is new";
+    if (old_config[it.key()] != it.value()) {
+      return "'" + it.key() + "' was " + old_config[it.key()].dump() + ", now " + it.value().dump();
+    }
+  }
+  for (auto it = old_config.begin(); it != old_config.end(); ++it) {
+    if (!config.contains(it.key())) return "'" + it.key() + "' is gone";
+  }
+  return "they differ";
+}
+
+std::string format_duration(double s) {
+  char buffer[32];
+  if (s < 90) {
+    std::snprintf(buffer, sizeof(buffer), "%.0fs", s);
+  } else if (s < 5400) {
+    std::snprintf(buffer, sizeof(buffer), "%.1fmin", s / 60);
+  } else {
+    std::snprintf(buffer, sizeof(buffer), "%.1fh", s / 3600);
+  }
+  return buffer;
+}
+
+}  // namespace
+
+std::vector<int> team_sizes(const EvalConfig& config) {
+  std::vector<int> out;
+  for (int a = config.agents_min; a <= config.agents_max; ++a) out.push_back(a);
+  return out;
+}
+
+void EvalConfig::validate() const {
+  if (maps.empty()) throw ConfigError("map", "(none)", "give at least one map");
+  for (const auto& m : maps) m.validate();
+  if (agents_min < 1) {
+    throw ConfigError("agents", std::to_string(agents_min) + "-" + std::to_string(agents_max),
+                      "the smallest team must have at least 1 agent");
+  }
+  if (agents_max < agents_min) {
+    throw ConfigError("agents", std::to_string(agents_min) + "-" + std::to_string(agents_max),
+                      "an inverted range; expected MIN-MAX with MIN <= MAX");
+  }
+  if (trials < 1) throw ConfigError("trials", std::to_string(trials), "must be >= 1");
+  if (planners.empty()) throw ConfigError("planners", "(none)", "give at least one planner");
+  const auto& registry = plan::PlannerRegistry::instance();
+  std::set<std::string> seen;
+  for (const auto& p : planners) {
+    if (!registry.contains(p)) registry.create(p, planner);  // throws the unknown-planner error
+    if (!seen.insert(p).second) throw ConfigError("planners", p, "listed twice");
+  }
+  if (threads < 0) throw ConfigError("threads", std::to_string(threads), "must be >= 0");
+  sim.validate();
+  planner.validate();
+  segmentation.validate();
+}
+
+nlohmann::json EvalConfig::identity() const {
+  nlohmann::json maps_json = nlohmann::json::array();
+  for (const auto& m : maps) {
+    maps_json.push_back({
+        {"path", m.path ? m.path->string() : std::string("(generated)")},
+        {"free_threshold", m.read.free_threshold},
+        {"downsample", m.prepare.downsample},
+        {"crop", m.prepare.crop},
+        {"floorplan_seed", m.floorplan_seed},
+        {"floorplan_size", {m.floorplan.width_cells, m.floorplan.height_cells}},
+    });
+  }
+  return {
+      {"maps", maps_json},
+      {"agents", {agents_min, agents_max}},
+      {"trials", trials},
+      {"planners", planners},
+      {"seed", seed},
+      {"sensor_range_cells", sim.sensor_range_cells},
+      {"coverage_target", sim.coverage_target},
+      {"max_steps", sim.max_steps},
+      {"max_decisions", sim.max_decisions},
+      {"explored_rule", plan::to_string(planner.explored_rule)},
+      {"explored_fraction", planner.explored_fraction},
+      {"frontier_beta", planner.frontier_beta},
+      {"frontier_discount_radius_cells", planner.frontier_discount_radius_cells},
+      {"mtsp_iterations", planner.mtsp_iterations},
+      {"model", planner.model_path},
+      {"segmentation", segmentation.to_json()},
+  };
+}
+
+EvalOutcome run_eval(const EvalConfig& config, const std::filesystem::path& out_dir,
+                     const std::string& command_line) {
+  config.validate();
+  const auto started = Clock::now();
+  Manifest manifest;
+  manifest.command = "eval";
+  manifest.command_line = command_line;
+  manifest.started_utc = utc_now_iso8601();
+
+  ensure_directory(out_dir);
+  const auto config_path = out_dir / "eval_config.json";
+  const auto csv_path = out_dir / "trials.csv";
+  const nlohmann::json identity = config.identity();
+  std::vector<TrialRow> finished;
+  if (std::filesystem::exists(config_path)) {
+    nlohmann::json old_identity;
+    try {
+      old_identity = nlohmann::json::parse(read_file(config_path));
+    } catch (const nlohmann::json::exception& e) {
+      throw InputError(config_path.string(), std::string("not valid JSON: ") + e.what());
+    }
+    if (old_identity != identity) {
+      throw InputError(out_dir.string(),
+                       "holds results of a different configuration (" +
+                           describe_difference(old_identity, identity) +
+                           "); give a new --out rather than mixing them");
+    }
+    if (std::filesystem::exists(csv_path)) finished = read_trials_csv(csv_path);
+  } else if (std::filesystem::exists(csv_path)) {
+    throw InputError(out_dir.string(), "holds a trials.csv without eval_config.json; give a new "
+                                       "--out rather than mixing results");
+  } else {
+    write_file_atomic(config_path, identity.dump(2) + "\n");
+  }
+
+  // Stage 1: maps, graphs, starts and lower bounds (shared by every planner and team size).
+  std::vector<PreparedMap> maps;
+  for (const auto& source : config.maps) {
+    const auto t0 = Clock::now();
+    maps.push_back(prepare(source, config.segmentation, config.sim.sensor_range_cells));
+    log_info("eval: map " + maps.back().name + " " + std::to_string(maps.back().map.width()) + "x" +
+             std::to_string(maps.back().map.height()) + " cells, " +
+             std::to_string(maps.back().graph.num_nodes()) + " segments (" +
+             format_duration(std::chrono::duration<double>(Clock::now() - t0).count()) + ")");
+  }
+  std::set<std::string> names;
+  for (const auto& m : maps) {
+    if (!names.insert(m.name).second) {
+      throw ConfigError("map", m.name, "given twice; each map must have its own name");
+    }
+  }
+  std::vector<std::vector<StartInfo>> starts(maps.size());
+  for (std::size_t m = 0; m < maps.size(); ++m) {
+    for (int t = 0; t < config.trials; ++t) {
+      const Cell start = trial_start(maps[m].map, maps[m].name, config.seed, t);
+      starts[m].push_back({start, plan::makespan_lower_bound(maps[m].map, *maps[m].lidar, start,
+                                                             config.sim.coverage_target)});
+    }
+  }
+
+  // Stage 2: the trials not finished yet, run in parallel.
+  std::vector<Job> jobs;
+  for (std::size_t m = 0; m < maps.size(); ++m) {
+    for (const auto& p : config.planners) {
+      for (int a : team_sizes(config)) {
+        for (int t = 0; t < config.trials; ++t) jobs.push_back({m, p, a, t});
+      }
+    }
+  }
+  std::map<Key, TrialRow> done;
+  for (const auto& row : finished) done[key_of(row)] = row;
+  std::vector<std::size_t> todo;
+  for (std::size_t j = 0; j < jobs.size(); ++j) {
+    const Job& job = jobs[j];
+    if (!done.count({maps[job.map_index].name, job.planner, job.agents, job.trial})) {
+      todo.push_back(j);
+    }
+  }
+  EvalOutcome outcome;
+  outcome.reused = static_cast<int>(jobs.size() - todo.size());
+  if (outcome.reused > 0) {
+    log_info("eval: resuming, " + std::to_string(outcome.reused) + " of " +
+             std::to_string(jobs.size()) + " trials already finished");
+  }
+
+  TrialsCsvWriter writer(csv_path);
+  std::mutex mutex;
+  std::atomic<std::size_t> next{0};
+  std::atomic<bool> stop{false};
+  std::size_t completed = 0;
+  std::string first_error;
+  auto last_report = Clock::now();
+  const auto stage2_start = Clock::now();
+  sim::SimConfig sim_config = config.sim;
+  sim_config.record_trace = false;
+
+  auto worker = [&] {
+    while (!stop.load()) {
+      const std::size_t i = next.fetch_add(1);
+      if (i >= todo.size()) return;
+      const Job& job = jobs[todo[i]];
+      const PreparedMap& pm = maps[job.map_index];
+      const StartInfo& si = starts[job.map_index][static_cast<std::size_t>(job.trial)];
+      TrialRow row;
+      row.map = pm.name;
+      row.planner = job.planner;
+      row.agents = job.agents;
+      row.trial = job.trial;
+      row.seed = config.seed;
+      row.start_x = si.start.x;
+      row.start_y = si.start.y;
+      row.lower_bound = si.lower_bound;
+      const auto t0 = Clock::now();
+      try {
+        const auto result = run_trial(pm, job.planner, config.planner, sim_config, si.start,
+                                      job.agents, trial_seed(pm.name, config.seed, job.trial));
+        row.mean_distance = result.episode.mean_distance;
+        row.makespan = result.episode.makespan;
+        row.coverage = result.episode.coverage;
+        row.decisions = result.episode.decisions;
+        row.status = sim::to_string(result.episode.status);
+      } catch (const std::exception& e) {
+        row.status = std::string("error:") + e.what();
+      }
+      if (config.wall_time) row.wall_s = std::chrono::duration<double>(Clock::now() - t0).count();
+      std::lock_guard lock(mutex);
+      writer.append(row);
+      done[key_of(row)] = row;
+      ++completed;
+      if (row.status.rfind("error:", 0) == 0 && first_error.empty()) {
+        first_error = row.map + " " + row.planner + " agents " + std::to_string(row.agents) +
+                      " trial " + std::to_string(row.trial) + ": " + row.status.substr(6);
+        if (config.fail_fast) stop.store(true);
+      }
+      const auto now = Clock::now();
+      if (now - last_report > std::chrono::seconds(2) || completed == todo.size()) {
+        last_report = now;
+        const double elapsed = std::chrono::duration<double>(now - stage2_start).count();
+        const double rate = static_cast<double>(completed) / std::max(elapsed, 1e-9);
+        const double eta = static_cast<double>(todo.size() - completed) / std::max(rate, 1e-9);
+        char line[256];
+        std::snprintf(line, sizeof(line), "eval: %zu/%zu trials (%.0f%%), %.1f trials/s, eta %s",
+                      completed, todo.size(), 100.0 * static_cast<double>(completed) /
+                                                  static_cast<double>(todo.size()),
+                      rate, format_duration(eta).c_str());
+        log_info(line);
+      }
+    }
+  };
+  const int threads = config.threads > 0
+                          ? config.threads
+                          : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+  {
+    std::vector<std::jthread> pool;
+    for (int t = 0; t < std::min<int>(threads, static_cast<int>(std::max<std::size_t>(1, todo.size())));
+         ++t) {
+      pool.emplace_back(worker);
+    }
+  }
+  outcome.ran = static_cast<int>(completed);
+  if (config.fail_fast && !first_error.empty()) {
+    throw PlanningError("trial failed (--fail-fast): " + first_error);
+  }
+  if (!first_error.empty()) log_warning("eval: some trials failed; first: " + first_error);
+
+  // Stage 3: trials.csv in job order, so that it is the same whatever the thread count, then the
+  // summaries.
+  std::string csv = trials_csv_header() + "\n";
+  for (const Job& job : jobs) {
+    const auto it = done.find({maps[job.map_index].name, job.planner, job.agents, job.trial});
+    if (it == done.end()) continue;
+    outcome.rows.push_back(it->second);
+    csv += to_csv_line(it->second) + "\n";
+  }
+  write_file_atomic(csv_path, csv);
+
+  const auto agents = team_sizes(config);
+  std::string md = "# Evaluation summary\n\n";
+  std::string summary_csv;
+  bool header = true;
+  std::vector<std::string> scopes;
+  if (maps.size() > 1) scopes.push_back("");
+  for (const auto& m : maps) scopes.push_back(m.name);
+  const std::string ratio_to =
+      std::find(config.planners.begin(), config.planners.end(), "hungarian") != config.planners.end()
+          ? "hungarian"
+          : "";
+  for (const auto& scope : scopes) {
+    for (Metric metric : {Metric::kMeanDistance, Metric::kMakespan, Metric::kGap}) {
+      const auto table = make_summary(outcome.rows, metric, scope, config.planners, agents);
+      md += "## " + (scope.empty() ? std::string("all maps") : scope) + ": " +
+            (metric == Metric::kMeanDistance ? "distance per agent (cells)"
+             : metric == Metric::kMakespan   ? "makespan (cells)"
+                                             : "makespan gap to the lower bound") +
+            "\n\n" + to_markdown(table, metric == Metric::kGap ? "" : ratio_to) + "\n";
+      summary_csv += to_csv(table, header);
+      header = false;
+    }
+  }
+  write_file_atomic(out_dir / "summary.md", md);
+  write_file_atomic(out_dir / "summary.csv", summary_csv);
+
+  outcome.wall_s = std::chrono::duration<double>(Clock::now() - started).count();
+  manifest.config = identity;
+  manifest.config["threads"] = threads;
+  manifest.finished_utc = utc_now_iso8601();
+  manifest.wall_s = outcome.wall_s;
+  manifest.stages["trials"] = std::chrono::duration<double>(Clock::now() - stage2_start).count();
+  double seg_s = 0.0;
+  for (const auto& m : maps) seg_s += m.segmentation_s;
+  manifest.stages["segmentation"] = seg_s;
+  write_manifest(out_dir, manifest);
+  return outcome;
+}
+
+}  // namespace magex::exp

@@ -1,0 +1,45 @@
+// SPDX-License-Identifier: MIT
+#include "magex/exp/trial.hpp"
+
+#include <chrono>
+
+#include "magex/seg/region_graph_builder.hpp"
+#include "magex/seg/segmenter.hpp"
+
+namespace magex::exp {
+
+PreparedMap prepare(const MapSource& source, const SegmentationSettings& segmentation,
+                    int sensor_range_cells) {
+  segmentation.validate();
+  PreparedMap out;
+  LoadedMap loaded = load_map(source);
+  out.name = std::move(loaded.name);
+  out.map = std::move(loaded.map);
+  const auto t0 = std::chrono::steady_clock::now();
+  const auto segmenter = seg::make_segmenter(segmentation.segmenter, segmentation.segmenter_config);
+  out.graph = seg::build_region_graph(out.map, segmenter->segment(out.map), segmentation.graph);
+  out.segmentation_s =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  out.lidar = std::make_shared<const sim::Lidar>(sensor_range_cells);
+  return out;
+}
+
+TrialOutcome run_trial(const PreparedMap& prepared, const std::string& planner_name,
+                       const plan::PlannerConfig& planner_config, const sim::SimConfig& sim_config,
+                       Cell start, int agents, std::uint64_t trial_seed) {
+  auto planner = plan::PlannerRegistry::instance().create(planner_name, planner_config);
+  plan::Problem problem;
+  problem.map = &prepared.map;
+  problem.graph = &prepared.graph;
+  problem.start = start;
+  problem.num_agents = agents;
+  problem.seed = trial_seed;
+  planner->reset(problem);
+  plan::PlannerController controller(*planner);
+  TrialOutcome out;
+  out.start = start;
+  out.episode = sim::run_episode(prepared.map, start, agents, controller, sim_config);
+  return out;
+}
+
+}  // namespace magex::exp
