@@ -142,6 +142,10 @@ void add_planner_options(CLI::App& app, plan::PlannerConfig& config) {
   app.add_option("--frontier-radius", config.frontier_discount_radius_cells,
                  "frontier: utility discount radius around chosen targets, cells")
       ->capture_default_str();
+  app.add_flag_function(
+      "--hungarian-idle-only",
+      [&config](std::int64_t) { config.hungarian_reassign_all = false; },
+      "hungarian: assign only idle agents at each event (default: re-solve for the whole team)");
   app.add_option("--mtsp-iterations", config.mtsp_iterations,
                  "mtsp: local-search move attempts per replanning")
       ->capture_default_str();

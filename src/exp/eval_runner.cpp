@@ -125,6 +125,7 @@ nlohmann::json EvalConfig::identity() const {
       {"frontier_beta", planner.frontier_beta},
       {"frontier_discount_radius_cells", planner.frontier_discount_radius_cells},
       {"mtsp_iterations", planner.mtsp_iterations},
+      {"hungarian_reassign_all", planner.hungarian_reassign_all},
       {"model", planner.model_path},
       {"segmentation", segmentation.to_json()},
   };

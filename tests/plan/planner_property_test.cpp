@@ -65,11 +65,11 @@ void check_scenario(const Scenario& s, int agents, const PlannerConfig& config, 
   std::vector<std::pair<std::string, PlannerConfig>> runs;
   for (const std::string& name : kPlanners)
     runs.emplace_back(name, config);
-  PlannerConfig reassign = config;
-  reassign.hungarian_reassign_all = true;
-  runs.emplace_back("hungarian", reassign);
+  PlannerConfig idle_only = config;
+  idle_only.hungarian_reassign_all = false;
+  runs.emplace_back("hungarian", idle_only);
   for (const auto& [name, run_config] : runs) {
-    SCOPED_TRACE(name + (run_config.hungarian_reassign_all ? " (reassign all)" : "") + " on " +
+    SCOPED_TRACE(name + (run_config.hungarian_reassign_all ? "" : " (idle agents only)") + " on " +
                  where);
     const sim::EpisodeResult r =
         testutil::run_trial(name, run_config, s.map, &s.graph, start, agents, s.seed, sc);

@@ -294,6 +294,7 @@ TEST(HungarianPlanner, ReassignAllRetargetsBusyAgents) {
   const std::vector<int> idle = {1};
   PlannerConfig c;
   c.explored_rule = ExploredRule::kCentreVisited;
+  c.hungarian_reassign_all = false;
   HungarianPlanner plain(c);
   plain.reset(problem_for(m, &g, Cell{0, 0}, 2));
   const PlanResult rp = plain.plan(world, idle);

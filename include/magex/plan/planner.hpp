@@ -37,9 +37,10 @@ struct PlannerConfig {
       10.0;                    ///< utility reduction radius around chosen targets, > 0
   int mtsp_iterations = 2000;  ///< local-search move attempts per replanning, >= 0
   /// hungarian: at each decision event re-solve for every agent (busy ones may be retargeted)
-  /// over every unexplored node, the paper's "in each step" read literally; false assigns only
-  /// the idle agents to the nodes no busy agent targets.
-  bool hungarian_reassign_all = false;
+  /// over every unexplored node, the paper's "in each step" read literally (the default); false
+  /// assigns only the idle agents to the nodes no busy agent targets, which in continuous time
+  /// makes it equal to graph-frontier.
+  bool hungarian_reassign_all = true;
   std::string model_path;  ///< learned planners: the model file
   /// Throws ConfigError naming the field when out of range.
   void validate() const;
