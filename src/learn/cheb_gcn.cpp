@@ -1,7 +1,9 @@
 // SPDX-License-Identifier: MIT
 #include "magex/learn/cheb_gcn.hpp"
 
+#include <algorithm>
 #include <cmath>
+#include <limits>
 #include <string>
 
 #include "magex/core/check.hpp"
@@ -53,10 +55,12 @@ std::size_t ChebGcnConfig::parameter_count() const {
 namespace {
 
 /// dst(v, b, :) += alpha * sum_u L~(v, u) src(u, b, :), where X(v, b, f) is stored at
-/// X[(v * batch + b) * stride + f]. src and dst are distinct column blocks of width `width`.
-template <typename Scalar>
-void spmm_add(const BasicScaledLaplacian<Scalar>& graph, Scalar alpha, const Scalar* src,
-              Scalar* dst, int batch, int width, int stride) {
+/// X[(v * batch + b) * stride + f]. src and dst are distinct column blocks of width `width`
+/// (`Width` > 0 fixes it at compile time so the inner loop is fully vectorised).
+template <typename Scalar, int Width>
+void spmm_add_impl(const BasicScaledLaplacian<Scalar>& graph, Scalar alpha, const Scalar* src,
+                   Scalar* dst, int batch, int width, int stride) {
+  const int w_count = Width > 0 ? Width : width;
   const auto starts = graph.row_starts();
   const auto cols = graph.columns();
   const auto vals = graph.values();
@@ -69,10 +73,36 @@ void spmm_add(const BasicScaledLaplacian<Scalar>& graph, Scalar alpha, const Sca
       for (int b = 0; b < batch; ++b) {
         Scalar* __restrict db = d + static_cast<std::ptrdiff_t>(b) * stride;
         const Scalar* __restrict sb = s + static_cast<std::ptrdiff_t>(b) * stride;
-        for (int f = 0; f < width; ++f) db[f] += w * sb[f];
+        for (int f = 0; f < w_count; ++f) db[f] += w * sb[f];
       }
     }
   }
+}
+
+template <typename Scalar>
+void spmm_add(const BasicScaledLaplacian<Scalar>& graph, Scalar alpha, const Scalar* src,
+              Scalar* dst, int batch, int width, int stride) {
+  switch (width) {
+    case 4:
+      return spmm_add_impl<Scalar, 4>(graph, alpha, src, dst, batch, width, stride);
+    case 8:
+      return spmm_add_impl<Scalar, 8>(graph, alpha, src, dst, batch, width, stride);
+    case 16:
+      return spmm_add_impl<Scalar, 16>(graph, alpha, src, dst, batch, width, stride);
+    case 32:
+      return spmm_add_impl<Scalar, 32>(graph, alpha, src, dst, batch, width, stride);
+    case 64:
+      return spmm_add_impl<Scalar, 64>(graph, alpha, src, dst, batch, width, stride);
+    default:
+      return spmm_add_impl<Scalar, 0>(graph, alpha, src, dst, batch, width, stride);
+  }
+}
+
+/// Grows `m` to at least rows x cols (never shrinks rows), so that batches whose support sizes
+/// vary reuse one allocation; callers use topRows().
+template <typename Scalar>
+void ensure_rows(RowMatrix<Scalar>& m, Eigen::Index rows, Eigen::Index cols) {
+  if (m.cols() != cols || m.rows() < rows) m.resize(rows, cols);
 }
 
 /// Fills blocks 1..K-1 of `stacked` (nB x K F, block 0 holding H) with T_k(L~) H.
@@ -201,8 +231,14 @@ void BasicChebGcn<Scalar>::forward_layers(const Laplacian& graph, int full_layer
 
 template <typename Scalar>
 void BasicChebGcn<Scalar>::q_values(const Laplacian& graph, const Matrix& features, Workspace& ws,
-                                    Vector& q) const {
+                                    Vector& q, std::span<const std::uint8_t> valid) const {
   const Matrix* states[1] = {&features};
+  if (!valid.empty()) {
+    const std::span<const std::uint8_t> masks[1] = {valid};
+    q_values_batch(graph, states, ws, ws.q_rows, masks);
+    q = ws.q_rows.row(0).transpose();
+    return;
+  }
   prepare(graph, 1, ws);
   stack_inputs(states, ws);
   forward_layers(graph, static_cast<int>(layers_.size()), ws);
@@ -213,19 +249,64 @@ void BasicChebGcn<Scalar>::q_values(const Laplacian& graph, const Matrix& featur
 }
 
 template <typename Scalar>
+void BasicChebGcn<Scalar>::subset_layer(int l, Workspace& ws) const {
+  const LayerView& layer = layers_[l];
+  const Matrix& stacked = ws.stacked[l];
+  const auto count = static_cast<Eigen::Index>(ws.support.size());
+  const Eigen::Index capacity = stacked.rows();
+  ensure_rows<Scalar>(ws.support_in, capacity, stacked.cols());
+  ensure_rows<Scalar>(ws.pre[l], capacity, layer.out);
+  ensure_rows<Scalar>(ws.support_h, capacity, layer.out);
+  for (Eigen::Index i = 0; i < count; ++i) ws.support_in.row(i) = stacked.row(ws.support[i]);
+  const Eigen::Map<const Matrix> theta(parameters_.data() + layer.theta, stacked.cols(), layer.out);
+  const Eigen::Map<const Vector> bias(parameters_.data() + layer.bias, layer.out);
+  auto pre = ws.pre[l].topRows(count);
+  pre.noalias() = ws.support_in.topRows(count) * theta;
+  pre.rowwise() += bias.transpose();
+  ws.support_h.topRows(count) = pre.cwiseMax(Scalar(0));
+}
+
+template <typename Scalar>
 void BasicChebGcn<Scalar>::q_values_batch(const Laplacian& graph,
                                           std::span<const Matrix* const> states, Workspace& ws,
-                                          Matrix& q) const {
+                                          Matrix& q,
+                                          std::span<const std::span<const std::uint8_t>> valid) const {
   const int batch = static_cast<int>(states.size());
+  const int n = graph.nodes();
+  const int last = static_cast<int>(layers_.size()) - 1;
+  const Scalar c = parameters_[head_ + layers_.back().out];
+  const Eigen::Map<const Vector> w(parameters_.data() + head_, layers_.back().out);
   prepare(graph, batch, ws);
   stack_inputs(states, ws);
-  forward_layers(graph, static_cast<int>(layers_.size()), ws);
-  const Eigen::Map<const Vector> w(parameters_.data() + head_, layers_.back().out);
-  ws.q.resize(ws.head_in.rows());
-  ws.q.noalias() = ws.head_in * w;
-  ws.q.array() += parameters_[head_ + layers_.back().out];
-  // ws.q holds node-major n x B; callers want one row per state.
-  q = Eigen::Map<const Matrix>(ws.q.data(), graph.nodes(), batch).transpose();
+  if (valid.empty()) {
+    forward_layers(graph, last + 1, ws);
+    ws.q.resize(ws.head_in.rows());
+    ws.q.noalias() = ws.head_in * w;
+    ws.q.array() += c;
+    // ws.q holds node-major n x B; callers want one row per state.
+    q = Eigen::Map<const Matrix>(ws.q.data(), n, batch).transpose();
+    return;
+  }
+  // Masked: the last layer and the head only at the valid nodes.
+  MAGEX_CHECK_EQ(valid.size(), states.size());
+  forward_layers(graph, last, ws);
+  chebyshev_forward<Scalar>(graph, ws.stacked[last], batch, layers_[last].in,
+                            config_.chebyshev_order);
+  ws.support.clear();
+  for (int v = 0; v < n; ++v) {
+    for (int b = 0; b < batch; ++b) {
+      MAGEX_CHECK(valid[b].empty() || valid[b].size() == static_cast<std::size_t>(n));
+      if (valid[b].empty() || valid[b][v] != 0) ws.support.push_back(v * batch + b);
+    }
+  }
+  subset_layer(last, ws);
+  ws.q.resize(static_cast<Eigen::Index>(ws.support.size()));
+  ws.q.noalias() = ws.support_h.topRows(static_cast<Eigen::Index>(ws.support.size())) * w;
+  q.setConstant(batch, n, -std::numeric_limits<Scalar>::infinity());
+  for (std::size_t i = 0; i < ws.support.size(); ++i) {
+    const int row = ws.support[i];
+    q(row % batch, row / batch) = ws.q(static_cast<Eigen::Index>(i)) + c;
+  }
 }
 
 template <typename Scalar>
@@ -240,7 +321,6 @@ void BasicChebGcn<Scalar>::forward_chosen(const Laplacian& graph,
   prepare(graph, batch, ws);
   stack_inputs(states, ws);
   const int last = static_cast<int>(layers_.size()) - 1;
-  forward_layers(graph, last, ws);
 
   // Rows of T_k(L~) at each chosen node by the same recursion on unit vectors.
   ws.rows.setZero(static_cast<Eigen::Index>(batch) * order, n);
@@ -262,10 +342,36 @@ void BasicChebGcn<Scalar>::forward_chosen(const Laplacian& graph,
       }
     }
   }
-  // gathered(b, k F + f) = sum_v T_k(a_b, v) H(v B + b, f) for the last layer's input H.
+  // The last layer reads its input H only where some row is nonzero (within K - 1 hops of the
+  // chosen node), so the layer below is evaluated on those rows alone: its support.
   const LayerView& layer = layers_[last];
-  const Matrix& input = ws.stacked[last];
-  const Eigen::Index stride = input.cols();
+  const Scalar* input = nullptr;
+  Eigen::Index input_stride = 0;
+  ws.compact_index.assign(static_cast<std::size_t>(n) * batch, -1);
+  if (last == 0) {
+    input = ws.stacked[0].data();
+    input_stride = ws.stacked[0].cols();
+    for (int r = 0; r < n * batch; ++r) ws.compact_index[r] = r;
+  } else {
+    const int below = last - 1;
+    forward_layers(graph, below, ws);
+    chebyshev_forward<Scalar>(graph, ws.stacked[below], batch, layers_[below].in, order);
+    ws.support.clear();
+    for (int v = 0; v < n; ++v) {
+      for (int b = 0; b < batch; ++b) {
+        bool used = false;
+        for (int k = 0; k < order && !used; ++k) used = ws.rows(b * order + k, v) != Scalar(0);
+        if (!used) continue;
+        ws.compact_index[static_cast<std::size_t>(v) * batch + b] =
+            static_cast<int>(ws.support.size());
+        ws.support.push_back(v * batch + b);
+      }
+    }
+    subset_layer(below, ws);
+    input = ws.support_h.data();
+    input_stride = ws.support_h.cols();
+  }
+  // gathered(b, k F + f) = sum_v T_k(a_b, v) H(v B + b, f).
   ws.gathered.setZero(batch, static_cast<Eigen::Index>(order) * layer.in);
   for (int b = 0; b < batch; ++b) {
     for (int k = 0; k < order; ++k) {
@@ -273,7 +379,8 @@ void BasicChebGcn<Scalar>::forward_chosen(const Laplacian& graph,
       const Scalar* r = &ws.rows(b * order + k, 0);
       for (int v = 0; v < n; ++v) {
         if (r[v] == Scalar(0)) continue;
-        const Scalar* __restrict h = input.data() + (static_cast<Eigen::Index>(v) * batch + b) * stride;
+        const Scalar* __restrict h =
+            input + ws.compact_index[static_cast<std::size_t>(v) * batch + b] * input_stride;
         for (int f = 0; f < layer.in; ++f) g[f] += r[v] * h[f];
       }
     }
@@ -303,6 +410,17 @@ void BasicChebGcn<Scalar>::backward_chosen(const Laplacian& graph, std::span<con
   const int order = config_.chebyshev_order;
   const int last = static_cast<int>(layers_.size()) - 1;
   const Eigen::Map<const Vector> dq(grad_q.data(), batch);
+  auto theta_of = [&](const LayerView& layer) {
+    return Eigen::Map<const Matrix>(parameters_.data() + layer.theta,
+                                    static_cast<Eigen::Index>(order) * layer.in, layer.out);
+  };
+  auto accumulate = [&](const LayerView& layer, const auto& input, const auto& grad_pre) {
+    Eigen::Map<Matrix>(gradient.data() + layer.theta, static_cast<Eigen::Index>(order) * layer.in,
+                       layer.out)
+        .noalias() += input.transpose() * grad_pre;
+    Eigen::Map<Vector>(gradient.data() + layer.bias, layer.out) +=
+        grad_pre.colwise().sum().transpose();
+  };
 
   // Head: q_b = h_b . w + c.
   const LayerView& top = layers_[last];
@@ -314,46 +432,54 @@ void BasicChebGcn<Scalar>::backward_chosen(const Laplacian& graph, std::span<con
   Matrix& grad_top = ws.grad_pre[last];
   grad_top.noalias() = dq * w.transpose();
   grad_top.array() *= relu_mask<Scalar>(ws.pre[last]);
-  Eigen::Map<Matrix>(gradient.data() + top.theta, static_cast<Eigen::Index>(order) * top.in,
-                     top.out)
-      .noalias() += ws.gathered.transpose() * grad_top;
-  Eigen::Map<Vector>(gradient.data() + top.bias, top.out) += grad_top.colwise().sum().transpose();
+  accumulate(top, ws.gathered, grad_top);
   if (last == 0) return;
 
-  const Eigen::Map<const Matrix> theta_top(parameters_.data() + top.theta,
-                                           static_cast<Eigen::Index>(order) * top.in, top.out);
-  ws.grad_gathered.noalias() = grad_top * theta_top.transpose();
-  // d H(v B + b, f) = sum_k T_k(a_b, v) d gathered(b, k F + f).
-  Matrix& grad_h = ws.grad_pre[last - 1];
-  grad_h.setZero(static_cast<Eigen::Index>(n) * batch, top.in);
+  // The layer below, on its support rows: d H(row, f) = sum_k T_k(a_b, v) d gathered(b, k F + f).
+  const int below = last - 1;
+  ws.grad_gathered.noalias() = grad_top * theta_of(top).transpose();
+  const auto count = static_cast<Eigen::Index>(ws.support.size());
+  ensure_rows<Scalar>(ws.grad_pre[below], static_cast<Eigen::Index>(n) * batch, top.in);
+  auto grad_support = ws.grad_pre[below].topRows(count);
+  grad_support.setZero();
   for (int b = 0; b < batch; ++b) {
     for (int k = 0; k < order; ++k) {
       const Scalar* __restrict g = &ws.grad_gathered(b, k * top.in);
       const Scalar* r = &ws.rows(b * order + k, 0);
       for (int v = 0; v < n; ++v) {
         if (r[v] == Scalar(0)) continue;
-        Scalar* __restrict h = &grad_h(static_cast<Eigen::Index>(v) * batch + b, 0);
+        Scalar* __restrict h =
+            &grad_support(ws.compact_index[static_cast<std::size_t>(v) * batch + b], 0);
         for (int f = 0; f < top.in; ++f) h[f] += r[v] * g[f];
       }
     }
   }
-  grad_h.array() *= relu_mask<Scalar>(ws.pre[last - 1]);
+  grad_support.array() *= (ws.pre[below].topRows(count).array() > Scalar(0)).template cast<Scalar>();
+  accumulate(layers_[below], ws.support_in.topRows(count), grad_support);
+  if (below == 0) return;
 
-  for (int l = last - 1; l >= 0; --l) {
+  // Scatter d stacked input back to every node, then the full layers further down.
+  const LayerView& below_layer = layers_[below];
+  ensure_rows<Scalar>(ws.grad_support_in, static_cast<Eigen::Index>(n) * batch,
+                     static_cast<Eigen::Index>(order) * below_layer.in);
+  ws.grad_support_in.topRows(count).noalias() = grad_support * theta_of(below_layer).transpose();
+  Matrix& grad_stacked = ws.grad_stacked[below];
+  grad_stacked.setZero(static_cast<Eigen::Index>(n) * batch, ws.grad_support_in.cols());
+  for (std::size_t i = 0; i < ws.support.size(); ++i) {
+    grad_stacked.row(ws.support[i]) = ws.grad_support_in.row(static_cast<Eigen::Index>(i));
+  }
+  chebyshev_backward<Scalar>(graph, grad_stacked, batch, below_layer.in, order);
+  ws.grad_pre[below - 1] =
+      grad_stacked.leftCols(below_layer.in).array() * relu_mask<Scalar>(ws.pre[below - 1]);
+
+  for (int l = below - 1; l >= 0; --l) {
     const LayerView& layer = layers_[l];
-    const Matrix& grad_pre = ws.grad_pre[l];
-    Eigen::Map<Matrix>(gradient.data() + layer.theta,
-                       static_cast<Eigen::Index>(order) * layer.in, layer.out)
-        .noalias() += ws.stacked[l].transpose() * grad_pre;
-    Eigen::Map<Vector>(gradient.data() + layer.bias, layer.out) +=
-        grad_pre.colwise().sum().transpose();
+    accumulate(layer, ws.stacked[l], ws.grad_pre[l]);
     if (l == 0) break;
-    const Eigen::Map<const Matrix> theta(parameters_.data() + layer.theta,
-                                         static_cast<Eigen::Index>(order) * layer.in, layer.out);
-    Matrix& grad_stacked = ws.grad_stacked[l];
-    grad_stacked.noalias() = grad_pre * theta.transpose();
-    chebyshev_backward<Scalar>(graph, grad_stacked, batch, layer.in, order);
-    ws.grad_pre[l - 1] = grad_stacked.leftCols(layer.in).array() * relu_mask<Scalar>(ws.pre[l - 1]);
+    Matrix& grad_in = ws.grad_stacked[l];
+    grad_in.noalias() = ws.grad_pre[l] * theta_of(layer).transpose();
+    chebyshev_backward<Scalar>(graph, grad_in, batch, layer.in, order);
+    ws.grad_pre[l - 1] = grad_in.leftCols(layer.in).array() * relu_mask<Scalar>(ws.pre[l - 1]);
   }
 }
 

@@ -9,7 +9,29 @@
 #include "magex/core/error.hpp"
 #include "magex/learn/action_selection.hpp"
 
+#if defined(__SSE2__)
+#include <xmmintrin.h>
+#endif
+
 namespace magex::learn {
+namespace {
+
+// Adam's first moments of parameters whose gradient is zero (dead ReLUs) decay by 0.9 per update
+// into subnormal floats within a few hundred updates, and subnormal arithmetic is 10-100 times
+// slower on x86. Flush-to-zero and denormals-are-zero for the duration of an update; the caller's
+// floating-point mode is restored on exit. Affects only values below 1.2e-38.
+class FlushSubnormals {
+ public:
+#if defined(__SSE2__)
+  FlushSubnormals() : saved_(_mm_getcsr()) { _mm_setcsr(saved_ | 0x8040u); }
+  ~FlushSubnormals() { _mm_setcsr(saved_); }
+
+ private:
+  unsigned int saved_;
+#endif
+};
+
+}  // namespace
 
 void DqnConfig::validate() const {
   adam.validate();
@@ -69,16 +91,24 @@ void DqnLearner::td_targets(std::span<const Transition* const> batch, std::span<
     // Terminal transitions need no bootstrap, so only the others enter the forward pass.
     members_.clear();
     states_.clear();
+    masks_.clear();
     for (int i : group_members_[g]) {
       targets[i] = batch[i]->reward;
       if (!batch[i]->done) {
         members_.push_back(i);
         states_.push_back(&batch[i]->next_state);
+        masks_.emplace_back(batch[i]->next_valid);
       }
     }
     if (members_.empty()) continue;
-    target_.q_values_batch(graph, states_, eval_workspace_, q_next_);
-    if (config_.double_dqn) online_.q_values_batch(graph, states_, eval_online_workspace_, q_next_online_);
+    // With masking, invalid nodes never enter the max, so they need not be evaluated.
+    const std::span<const std::span<const std::uint8_t>> masks =
+        config_.mask_invalid_actions ? std::span<const std::span<const std::uint8_t>>(masks_)
+                                     : std::span<const std::span<const std::uint8_t>>();
+    target_.q_values_batch(graph, states_, eval_workspace_, q_next_, masks);
+    if (config_.double_dqn) {
+      online_.q_values_batch(graph, states_, eval_online_workspace_, q_next_online_, masks);
+    }
     for (std::size_t j = 0; j < members_.size(); ++j) {
       const Transition& t = *batch[members_[j]];
       const std::span<const std::uint8_t> valid =
@@ -102,6 +132,7 @@ void DqnLearner::td_targets(std::span<const Transition* const> batch, std::span<
 
 double DqnLearner::update(std::span<const Transition* const> batch) {
   MAGEX_CHECK(!batch.empty());
+  const FlushSubnormals flush;
   targets_.resize(batch.size());
   q_.resize(batch.size());
   grad_q_.resize(batch.size());

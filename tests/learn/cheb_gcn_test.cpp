@@ -268,3 +268,49 @@ TEST(ChebGcnConfig, RejectsBadShapes) {
 
 }  // namespace
 }  // namespace magex::learn
+
+namespace magex::learn {
+namespace {
+
+TEST(ChebGcn, MaskedForwardEvaluatesOnlyValidNodesWithTheSameValues) {
+  for (const auto& widths : {std::vector<int>{8}, std::vector<int>{8, 6}, std::vector<int>{8, 6, 5}}) {
+    const ChebGcn net(testing::custom_config(4, 3, widths), 2);
+    const ScaledLaplacian graph = testing::random_laplacian(15, 0.2, 8);
+    std::vector<FeatureMatrix> states{testing::random_features(15, 4, 1),
+                                      testing::random_features(15, 4, 2),
+                                      testing::random_features(15, 4, 3)};
+    const std::vector<const FeatureMatrix*> ptrs{&states[0], &states[1], &states[2]};
+    std::vector<std::vector<std::uint8_t>> valid(3, std::vector<std::uint8_t>(15, 0));
+    Rng rng(4);
+    for (auto& mask : valid) {
+      for (auto& m : mask) m = rng.bernoulli(0.5) ? 1 : 0;
+    }
+    valid[2].clear();  // all valid
+    const std::vector<std::span<const std::uint8_t>> masks(valid.begin(), valid.end());
+    ChebGcn::Workspace ws;
+    ChebGcn::Matrix full, masked;
+    net.q_values_batch(graph, ptrs, ws, full);
+    net.q_values_batch(graph, ptrs, ws, masked, masks);
+    for (int b = 0; b < 3; ++b) {
+      for (int v = 0; v < 15; ++v) {
+        if (valid[b].empty() || valid[b][v] != 0) {
+          EXPECT_NEAR(masked(b, v), full(b, v), 1e-5f) << b << " " << v;
+        } else {
+          EXPECT_EQ(masked(b, v), -std::numeric_limits<float>::infinity()) << b << " " << v;
+        }
+      }
+    }
+    ChebGcn::Vector single;
+    net.q_values(graph, states[0], ws, single, valid[0]);
+    for (int v = 0; v < 15; ++v) {
+      if (valid[0][v] != 0) {
+        EXPECT_NEAR(single(v), full(0, v), 1e-5f) << v;
+      } else {
+        EXPECT_EQ(single(v), -std::numeric_limits<float>::infinity()) << v;
+      }
+    }
+  }
+}
+
+}  // namespace
+}  // namespace magex::learn

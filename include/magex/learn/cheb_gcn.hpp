@@ -3,6 +3,7 @@
 
 #include <Eigen/Dense>
 #include <cstdint>
+#include <limits>
 #include <span>
 #include <string>
 #include <vector>
@@ -47,7 +48,13 @@ struct ChebGcnWorkspace {
   std::vector<RowMatrix<Scalar>> grad_pre;      ///< per layer: d loss / d pre-activation
   std::vector<RowMatrix<Scalar>> grad_stacked;  ///< per layer: d loss / d stacked input
   RowMatrix<Scalar> grad_gathered;              ///< d loss / d gathered
+  std::vector<int> support;                ///< rows v B + b evaluated by a row-subset layer
+  std::vector<int> compact_index;          ///< row v B + b -> its index in support, or -1
+  RowMatrix<Scalar> support_in;            ///< stacked input rows of the support
+  RowMatrix<Scalar> support_h;             ///< layer output on the support
+  RowMatrix<Scalar> grad_support_in;       ///< d loss / d support_in
   RowMatrix<Scalar> head_in;               ///< activations entering the head
+  RowMatrix<Scalar> q_rows;                ///< masked single-state output
   Eigen::Matrix<Scalar, Eigen::Dynamic, 1> q;  ///< head output
   int nodes = 0;
   int batch = 0;
@@ -83,12 +90,19 @@ class BasicChebGcn {
   std::span<const Scalar> parameters() const { return parameters_; }
   std::size_t parameter_count() const { return parameters_.size(); }
 
-  /// Q(s, v) for every node v of one state: `features` is n x F_0; q becomes size n.
-  void q_values(const Laplacian& graph, const Matrix& features, Workspace& ws, Vector& q) const;
+  /// Q(s, v) for every node v of one state: `features` is n x F_0; q becomes size n. With a
+  /// non-empty `valid` mask (size n, 1 = valid) only valid nodes are evaluated; the others are
+  /// -infinity.
+  void q_values(const Laplacian& graph, const Matrix& features, Workspace& ws, Vector& q,
+                std::span<const std::uint8_t> valid = {}) const;
 
   /// Q for B states sharing one graph: states[b] is n x F_0; q becomes B x n (row b = state b).
+  /// With `valid` (one mask per state, 1 = valid; an empty mask = all valid), the last layer and
+  /// the head run only at valid nodes and invalid entries are -infinity: the same values at the
+  /// valid nodes for less work.
   void q_values_batch(const Laplacian& graph, std::span<const Matrix* const> states,
-                      Workspace& ws, Matrix& q) const;
+                      Workspace& ws, Matrix& q,
+                      std::span<const std::span<const std::uint8_t>> valid = {}) const;
 
   /// Q(s_b, a_b) for B states sharing one graph, keeping in `ws` what backward_chosen needs.
   /// Precondition: 0 <= actions[b] < n. q becomes size B.
@@ -110,6 +124,7 @@ class BasicChebGcn {
   void stack_inputs(std::span<const Matrix* const> states, Workspace& ws) const;
   void forward_layers(const Laplacian& graph, int full_layers, Workspace& ws) const;
   void prepare(const Laplacian& graph, int batch, Workspace& ws) const;
+  void subset_layer(int l, Workspace& ws) const;
 
   ChebGcnConfig config_;
   std::vector<LayerView> layers_;

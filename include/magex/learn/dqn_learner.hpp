@@ -77,6 +77,7 @@ class DqnLearner {
   std::vector<int> group_of_;
   std::vector<int> members_;
   std::vector<const FeatureMatrix*> states_;
+  std::vector<std::span<const std::uint8_t>> masks_;
   std::vector<int> actions_;
   std::vector<float> targets_;
   std::vector<float> q_;
