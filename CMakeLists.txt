@@ -14,6 +14,9 @@ option(MAGEX_BUILD_TESTS "Build the GoogleTest suites" ON)
 option(MAGEX_BUILD_BENCH "Build the Google Benchmark binaries" OFF)
 option(MAGEX_WERROR "Treat warnings as errors" OFF)
 option(MAGEX_SANITIZE "Build with address and undefined-behaviour sanitizers" OFF)
+# Opt-in: -march=native lets Eigen use AVX2/FMA (the network meets its speed targets with it,
+# docs/learn.md). Off by default: results then depend on the CPU's instruction set.
+option(MAGEX_NATIVE "Optimise for this machine's CPU (-march=native)" OFF)
 
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(PNG REQUIRED)
@@ -32,6 +35,9 @@ if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU" AND CMAKE_CXX_COMPILER_VERSION VERSION_L
 endif()
 if(MAGEX_WERROR)
   target_compile_options(magex_options INTERFACE -Werror)
+endif()
+if(MAGEX_NATIVE)
+  target_compile_options(magex_options INTERFACE -march=native)
 endif()
 if(MAGEX_SANITIZE)
   target_compile_options(magex_options INTERFACE -fsanitize=address,undefined -fno-omit-frame-pointer
