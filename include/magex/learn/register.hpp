@@ -1,0 +1,10 @@
+// SPDX-License-Identifier: MIT
+#pragma once
+
+namespace magex::learn {
+
+/// Adds the learned planners ("magdqn") to plan::PlannerRegistry. Idempotent and thread-safe
+/// (the registry locks); call once before creating planners by name.
+void register_planners();
+
+}  // namespace magex::learn
