@@ -67,11 +67,13 @@ PlanResult FrontierPlanner::plan(const sim::World& world, std::span<const int> i
     double v_max = 0.0;
     for (std::size_t i : frontier_)
       v_max = std::max(v_max, field.distance(i));
-    const double scale = v_max > 0.0 ? config_.frontier_beta / v_max : 0.0;
+    const double inv_v_max = v_max > 0.0 ? 1.0 / v_max : 0.0;
+    const bool squared = variant_ == Variant::kPaper;
     std::size_t best = frontier_.size();
     double best_score = -std::numeric_limits<double>::infinity();
     for (std::size_t k = 0; k < frontier_.size(); ++k) {  // strict > keeps row-major order on ties
-      const double score = utility_[k] - scale * field.distance(frontier_[k]);
+      const double v = field.distance(frontier_[k]) * inv_v_max;  // in [0, 1]
+      const double score = utility_[k] - config_.frontier_beta * (squared ? v * v : v);
       if (score > best_score) {
         best_score = score;
         best = k;
@@ -87,6 +89,7 @@ PlanResult FrontierPlanner::plan(const sim::World& world, std::span<const int> i
 }
 
 bool FrontierPlanner::on_agent_step(const sim::World& world, int agent) {
+  if (variant_ == Variant::kPaper) return false;  // drives on to its frontier cell
   const sim::AgentState& a = world.agent(agent);
   return a.target.has_value() && world.is_detected(world.map().index(*a.target));
 }

@@ -79,9 +79,15 @@ PlannerRegistry& PlannerRegistry::instance() {
 PlannerRegistry::PlannerRegistry() {
   add("frontier", "grid frontiers with utility discount (Burgard et al. 2005)",
       [](const PlannerConfig& c) { return std::make_unique<FrontierPlanner>(c); });
+  add("frontier-paper",
+      "the frontier baseline as the MAG-DQN paper prints it: squared cost, no replanning when "
+      "the target is seen",
+      [](const PlannerConfig& c) {
+        return std::make_unique<FrontierPlanner>(c, FrontierPlanner::Variant::kPaper);
+      });
   add("graph-frontier", "nearest unexplored region node not taken by another agent",
       [](const PlannerConfig& c) { return std::make_unique<GraphFrontierPlanner>(c); });
-  add("hungarian", "optimal assignment of idle agents to unexplored nodes (Kuhn 1955)",
+  add("hungarian", "optimal assignment of agents to unexplored nodes at each decision event (Kuhn 1955)",
       [](const PlannerConfig& c) { return std::make_unique<HungarianPlanner>(c); });
   add("mtsp", "min-max multi-agent routes over the unexplored nodes, replanned",
       [](const PlannerConfig& c) { return std::make_unique<MtspPlanner>(c); });

@@ -18,8 +18,8 @@
 namespace magex::plan {
 namespace {
 
-const std::vector<std::string> kPlanners = {"frontier", "graph-frontier", "hungarian", "mtsp",
-                                            "nearest"};
+const std::vector<std::string> kPlanners = {"frontier", "frontier-paper", "graph-frontier",
+                                            "hungarian", "mtsp", "nearest"};
 
 struct Scenario {
   std::string kind;

@@ -89,15 +89,16 @@ TEST(PlannerConfig, RejectsNegativeMtspIterations) {
 TEST(PlannerRegistry, ListsTheBuiltInPlannersSorted) {
   EXPECT_EQ(
       PlannerRegistry::instance().names(),
-      (std::vector<std::string>{"frontier", "graph-frontier", "hungarian", "mtsp", "nearest"}));
+      (std::vector<std::string>{"frontier", "frontier-paper", "graph-frontier", "hungarian", "mtsp",
+                                "nearest"}));
 }
 
 TEST(PlannerRegistry, UnknownNameListsTheKnownOnes) {
   const std::string msg =
       config_error([] { (void)PlannerRegistry::instance().create("hungarain", PlannerConfig{}); });
   EXPECT_EQ(msg,
-            "unknown planner 'hungarain'; known: frontier, graph-frontier, hungarian, mtsp, "
-            "nearest");
+            "unknown planner 'hungarain'; known: frontier, frontier-paper, graph-frontier, "
+            "hungarian, mtsp, nearest");
 }
 
 TEST(PlannerRegistry, CreatesEachPlannerUnderItsOwnName) {
@@ -108,7 +109,7 @@ TEST(PlannerRegistry, CreatesEachPlannerUnderItsOwnName) {
     EXPECT_EQ(planner->name(), name);
     EXPECT_FALSE(registry.description(name).empty()) << name;
     EXPECT_TRUE(registry.contains(name));
-    const bool graph = name != "frontier" && name != "nearest";
+    const bool graph = name != "frontier" && name != "frontier-paper" && name != "nearest";
     EXPECT_EQ(planner->capabilities().needs_region_graph, graph) << name;
     EXPECT_FALSE(planner->capabilities().learned) << name;
   }

@@ -114,6 +114,19 @@ TEST(FrontierPlanner, ReplansWhenTheTargetIsDetected) {
   EXPECT_TRUE(planner.on_agent_step(world, 0));
 }
 
+TEST(FrontierPlanner, PaperVariantDrivesOnToItsTarget) {
+  const map::GridMap& m = corridor();
+  const sim::Lidar lidar(3);
+  sim::World world(m, lidar, Cell{20, 0}, 1);
+  world.sense_from(Cell{20, 0});
+  FrontierPlanner planner{PlannerConfig{}, FrontierPlanner::Variant::kPaper};
+  EXPECT_EQ(planner.name(), "frontier-paper");
+  planner.reset(problem_for(m, nullptr, Cell{20, 0}, 1));
+  world.mutable_agent(0).target = Cell{24, 0};
+  world.sense_from(Cell{21, 0});
+  EXPECT_FALSE(planner.on_agent_step(world, 0));
+}
+
 TEST(FrontierPlanner, ReportsNoFrontierWhenAllIsDetected) {
   const map::GridMap m = map::GridMap::from_ascii("...\n");
   const sim::Lidar lidar(5);

@@ -25,10 +25,18 @@ namespace magex::plan {
 /// target is detected. Deviations: the map is known, so "explored" means "detected by the lidar"
 /// rather than built from scans; the MAG-DQN paper prints the cost squared (beta V^2), which we do
 /// not follow (Burgard's own rule is linear).
+///
+/// Variant kPaper ("frontier-paper") is the baseline as the MAG-DQN paper describes it (Section
+/// III-C): the cost term squared, beta (V / V_max)^2, and each agent "moves to that target", i.e.
+/// it keeps its frontier cell until it reaches it instead of replanning when the cell is seen.
 class FrontierPlanner final : public Planner {
  public:
-  explicit FrontierPlanner(const PlannerConfig& config) : config_(config) {}
-  std::string name() const override { return "frontier"; }
+  enum class Variant { kBurgard, kPaper };
+  explicit FrontierPlanner(const PlannerConfig& config, Variant variant = Variant::kBurgard)
+      : config_(config), variant_(variant) {}
+  std::string name() const override {
+    return variant_ == Variant::kPaper ? "frontier-paper" : "frontier";
+  }
   Capabilities capabilities() const override { return {}; }
   void reset(const Problem& problem) override;
   PlanResult plan(const sim::World& world, std::span<const int> idle_agents) override;
@@ -36,6 +44,7 @@ class FrontierPlanner final : public Planner {
 
  private:
   PlannerConfig config_;
+  Variant variant_;
   std::vector<std::size_t> frontier_;
   std::vector<double> utility_;
 };
