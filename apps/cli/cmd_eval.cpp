@@ -5,6 +5,7 @@
 #include "commands.hpp"
 #include "magex/core/error.hpp"
 #include "magex/exp/eval_runner.hpp"
+#include "magex/exp/trial.hpp"
 #include "magex/exp/summary.hpp"
 
 namespace magex::cli {
@@ -50,7 +51,7 @@ void add_eval_command(CLI::App& parent) {
   app->add_option("--agents", o->agents, "team sizes, N or MIN-MAX")->capture_default_str();
   app->add_option("--trials", o->config.trials, "random starts per map and team size")
       ->capture_default_str();
-  app->add_option("--planners", o->planners, "comma-separated planner names")
+  app->add_option("--planners", o->planners, "comma-separated planner names: " + known_planners())
       ->capture_default_str();
   app->add_option("--seed", o->config.seed, "root seed of the starts")->capture_default_str();
   app->add_option("--threads", o->config.threads, "worker threads; 0 = all cores")

@@ -33,7 +33,7 @@ void run(const TraceOptions& o) {
   o.planner.validate();
   const auto names = split_list(o.planners);
   if (names.empty()) throw ConfigError("planners", "(none)", "give at least one planner");
-  for (const auto& n : names) (void)plan::PlannerRegistry::instance().create(n, o.planner);
+  for (const auto& n : names) (void)exp::planner_registry().create(n, o.planner);
   const auto prepared = exp::prepare(o.source, o.segmentation, o.sim.sensor_range_cells);
   const auto dir = prepare_out_dir(o.out, "trace");
   const Cell start = exp::trial_start(prepared.map, prepared.name, o.seed, o.trial);
@@ -89,7 +89,7 @@ void add_trace_command(CLI::App& parent) {
   add_sim_options(*app, o->sim);
   add_segmentation_options(*app, o->segmentation);
   add_planner_options(*app, o->planner);
-  app->add_option("--planners", o->planners, "comma-separated planner names")
+  app->add_option("--planners", o->planners, "comma-separated planner names: " + known_planners())
       ->capture_default_str();
   app->add_option("--agents", o->agents, "team size")->check(CLI::Range(1, 64))->capture_default_str();
   app->add_option("--trial", o->trial, "which trial's start (as in eval)")

@@ -7,6 +7,7 @@
 #include "magex/core/error.hpp"
 #include "magex/core/files.hpp"
 #include "magex/exp/manifest.hpp"
+#include "magex/exp/trial.hpp"
 
 namespace magex::cli {
 
@@ -160,6 +161,12 @@ std::pair<int, int> parse_agent_range(const std::string& text) {
   if (std::regex_match(text, m, single)) return {std::stoi(m[1]), std::stoi(m[1])};
   if (std::regex_match(text, m, range)) return {std::stoi(m[1]), std::stoi(m[2])};
   throw ConfigError("agents", "'" + text + "'", "expected N or MIN-MAX, e.g. 1-10");
+}
+
+std::string known_planners() {
+  std::string out;
+  for (const auto& name : exp::planner_registry().names()) out += (out.empty() ? "" : ", ") + name;
+  return out;
 }
 
 std::vector<std::string> split_list(const std::string& text) {

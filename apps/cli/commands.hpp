@@ -51,6 +51,9 @@ void add_planner_options(CLI::App& app, plan::PlannerConfig& config);
 /// Parses a team-size range "N" or "MIN-MAX"; throws ConfigError otherwise.
 std::pair<int, int> parse_agent_range(const std::string& text);
 
+/// The registered planner names, comma-separated, for help texts.
+std::string known_planners();
+
 /// Splits a comma-separated list, dropping empty items.
 std::vector<std::string> split_list(const std::string& text);
 

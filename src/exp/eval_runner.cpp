@@ -86,7 +86,7 @@ void EvalConfig::validate() const {
   }
   if (trials < 1) throw ConfigError("trials", std::to_string(trials), "must be >= 1");
   if (planners.empty()) throw ConfigError("planners", "(none)", "give at least one planner");
-  const auto& registry = plan::PlannerRegistry::instance();
+  const auto& registry = planner_registry();
   std::set<std::string> seen;
   for (const auto& p : planners) {
     if (!registry.contains(p)) registry.create(p, planner);  // throws the unknown-planner error

@@ -3,10 +3,20 @@
 
 #include <chrono>
 
+#include "magex/learn/register.hpp"
 #include "magex/seg/region_graph_builder.hpp"
 #include "magex/seg/segmenter.hpp"
 
 namespace magex::exp {
+
+plan::PlannerRegistry& planner_registry() {
+  static const bool registered = [] {
+    learn::register_planners();
+    return true;
+  }();
+  (void)registered;
+  return plan::PlannerRegistry::instance();
+}
 
 PreparedMap prepare(const MapSource& source, const SegmentationSettings& segmentation,
                     int sensor_range_cells) {
@@ -27,7 +37,7 @@ PreparedMap prepare(const MapSource& source, const SegmentationSettings& segment
 TrialOutcome run_trial(const PreparedMap& prepared, const std::string& planner_name,
                        const plan::PlannerConfig& planner_config, const sim::SimConfig& sim_config,
                        Cell start, int agents, std::uint64_t trial_seed) {
-  auto planner = plan::PlannerRegistry::instance().create(planner_name, planner_config);
+  auto planner = planner_registry().create(planner_name, planner_config);
   plan::Problem problem;
   problem.map = &prepared.map;
   problem.graph = &prepared.graph;

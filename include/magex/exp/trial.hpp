@@ -26,6 +26,9 @@ struct PreparedMap {
   double segmentation_s = 0.0;  ///< time spent segmenting and building the graph
 };
 
+/// The planner registry with every module's planners in it (the learned ones included).
+plan::PlannerRegistry& planner_registry();
+
 /// Loads, segments and builds the region graph of a map.
 PreparedMap prepare(const MapSource& source, const SegmentationSettings& segmentation,
                     int sensor_range_cells);
