@@ -3,16 +3,18 @@
 
 #include <memory>
 
-#include "magex/core/error.hpp"
+#include "magex/learn/magdqn_planner.hpp"
 #include "magex/plan/planner.hpp"
 
 namespace magex::learn {
 
 void register_planners() {
   plan::PlannerRegistry::instance().add(
-      "magdqn", "MAG-DQN: graph-convolutional DQN policy over the region graph (needs --model)",
-      [](const plan::PlannerConfig&) -> std::unique_ptr<plan::Planner> {
-        throw PlanningError("magdqn: the planner is not built yet");
+      "magdqn",
+      "MAG-DQN (Luo et al. 2019): greedy policy of a trained Chebyshev-GCN Q-network over the "
+      "region graph; needs --model",
+      [](const plan::PlannerConfig& config) -> std::unique_ptr<plan::Planner> {
+        return std::make_unique<MagDqnPlanner>(config);
       });
 }
 

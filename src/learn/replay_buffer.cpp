@@ -42,4 +42,13 @@ void ReplayBuffer::sample(std::size_t count, Rng& rng, std::vector<const Transit
   for (std::size_t i = 0; i < count; ++i) out[i] = &items_[rng.uniform_index(items_.size())];
 }
 
+void ReplayBuffer::restore(std::vector<Transition> slots, std::size_t next, std::uint64_t pushed) {
+  MAGEX_CHECK_LE(slots.size(), capacity_);
+  MAGEX_CHECK(next == 0 || next < slots.size());
+  items_ = std::move(slots);
+  items_.reserve(capacity_);
+  next_ = next;
+  pushed_ = pushed;
+}
+
 }  // namespace magex::learn

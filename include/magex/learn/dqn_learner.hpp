@@ -60,6 +60,8 @@ class DqnLearner {
   const Adam& optimizer() const { return adam_; }
   /// Updates performed so far.
   std::int64_t updates() const { return updates_; }
+  /// Sets the update counter (checkpoint restore; the target sync phase follows it).
+  void restore_updates(std::int64_t updates) { updates_ = updates; }
   /// L2 norm of the last update's gradient, before clipping.
   double last_gradient_norm() const { return last_gradient_norm_; }
 

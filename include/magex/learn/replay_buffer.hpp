@@ -49,6 +49,13 @@ class ReplayBuffer {
   /// size() >= 1. Pointers stay valid until the slot is overwritten by a later push.
   void sample(std::size_t count, Rng& rng, std::vector<const Transition*>& out) const;
 
+  /// Checkpoint access: the transitions in storage order (not age order), the slot the next push
+  /// overwrites once full, and a restore from those that samples exactly as the original.
+  std::span<const Transition> slots() const { return items_; }
+  std::size_t next_slot() const { return next_; }
+  /// Replaces the contents. Precondition: slots.size() <= capacity(), next < max(1, size).
+  void restore(std::vector<Transition> slots, std::size_t next, std::uint64_t pushed);
+
  private:
   std::size_t capacity_;
   std::size_t next_ = 0;  ///< slot the next push writes once full

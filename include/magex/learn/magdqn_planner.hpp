@@ -1,0 +1,112 @@
+// SPDX-License-Identifier: MIT
+#pragma once
+
+#include <cstdint>
+#include <memory>
+#include <optional>
+#include <span>
+#include <string>
+#include <vector>
+
+#include "magex/learn/cheb_gcn.hpp"
+#include "magex/learn/node_features.hpp"
+#include "magex/learn/scaled_laplacian.hpp"
+#include "magex/plan/graph_planner.hpp"
+#include "magex/seg/region_graph.hpp"
+
+namespace magex::learn {
+
+/// The scaled Laplacian of a region graph (seg::to_graph, graph::spectral_graph), as the network
+/// reads it. Throws PlanningError for a graph without nodes.
+std::shared_ptr<const ScaledLaplacian> region_graph_operator(const seg::RegionGraph& graph);
+
+/// Lets the trainer take over MAG-DQN's decisions and see the episode as it unfolds. The planner
+/// calls choose() for every decision it makes, on_step() after every agent step, and
+/// on_all_explored() once, when the last node counts as explored.
+class DecisionHook {
+ public:
+  DecisionHook() = default;
+  DecisionHook(const DecisionHook&) = delete;
+  DecisionHook& operator=(const DecisionHook&) = delete;
+  virtual ~DecisionHook() = default;
+  /// The node for `agent` given its state (n x F features) and the valid nodes (1 = may be
+  /// chosen, at least one); empty leaves the agent waiting.
+  virtual std::optional<int> choose(const sim::World& world, int agent, const FeatureMatrix& state,
+                                    std::span<const std::uint8_t> valid) = 0;
+  virtual void on_step(const sim::World& /*world*/, int /*agent*/) {}
+  virtual void on_all_explored(const sim::World& /*world*/) {}
+};
+
+/// MAG-DQN (Luo, Tian, Wang, Li and Liu 2019, IEEE ICA, "Multi-agent exploration of known
+/// indoor maps with graph neural networks", Sections II-C and III-B): each idle agent picks the
+/// region-graph node with the largest Q(s_i, v) of a Chebyshev graph-convolutional Q-network,
+/// where s_i holds, per node, the one-hot {unexplored, explored, occupied or targeted by another
+/// agent, occupied by agent i} (feature set "paper"; see FeatureSet for the richer sets).
+///
+/// Built on plan::GraphPlanner, so the explored rule, the replanning when a target node becomes
+/// explored, and the clean-up fallback are exactly those of the Hungarian baseline.
+///
+/// Decisions: idle agents decide in index order; each sees the nodes chosen by the agents before
+/// it (and the targets of busy agents, and the nodes other agents stand in) as "another agent",
+/// the paper's state. The argmax runs over the unexplored nodes that no other agent targets
+/// (masking; the paper does not say, and an explored or already targeted node only adds
+/// distance); when none is left the agent waits and is asked again at the next event, as under
+/// Hungarian. Path distances (feature sets paper+distance and extended) are the region graph's
+/// centre-to-centre distances from the node the agent stands in. Deviation from the paper:
+/// decisions are asynchronous (continuous time), not in lock-step rounds.
+///
+/// The same weights serve every graph and team size. Not thread-safe: one per trial.
+class MagDqnPlanner final : public plan::GraphPlanner {
+ public:
+  /// Loads the model from config.model_path. Throws ConfigError when no path is given and one
+  /// InputError (see load_model) for a missing, truncated or mismatched file; `expected`, when
+  /// given, is the shape the caller requires (another feature set or K is refused).
+  explicit MagDqnPlanner(const plan::PlannerConfig& config,
+                         const std::optional<ChebGcnConfig>& expected = std::nullopt);
+  /// Uses a network in memory (trainer, evaluation). `hook`, when not null, makes the decisions
+  /// instead of the greedy argmax and must outlive the planner.
+  MagDqnPlanner(const plan::PlannerConfig& config, ChebGcn network, DecisionHook* hook = nullptr);
+
+  std::string name() const override { return "magdqn"; }
+  plan::Capabilities capabilities() const override;
+  /// As GraphPlanner::reset, and computes the graph's operator unless set_operator() gave one
+  /// for this graph.
+  void reset(const plan::Problem& problem) override;
+  bool on_agent_step(const sim::World& world, int agent) override;
+
+  /// Makes the next reset() on `graph` use `op` (the trainer shares one per map).
+  void set_operator(const seg::RegionGraph* graph, std::shared_ptr<const ScaledLaplacian> op);
+  const std::shared_ptr<const ScaledLaplacian>& graph_operator() const { return operator_; }
+  const ChebGcn& network() const { return network_; }
+  FeatureSet feature_set() const { return features_; }
+
+  /// The state of `agent` with `pending` nodes counting as targeted by another agent, into
+  /// `out` (n x F). Call after the tracker is up to date (inside plan() or on_agent_step()).
+  void build_state(const sim::World& world, int agent, std::span<const int> pending,
+                   FeatureMatrix& out);
+
+ protected:
+  void assign_nodes(const sim::World& world, std::span<const int> idle_agents,
+                    const std::vector<int>& available, plan::PlanResult& out) override;
+
+ private:
+  ChebGcn network_;
+  FeatureSet features_;
+  DecisionHook* hook_ = nullptr;
+  const seg::RegionGraph* operator_graph_ = nullptr;
+  std::shared_ptr<const ScaledLaplacian> operator_;
+  bool all_explored_reported_ = false;
+  // Reused buffers.
+  std::vector<std::uint8_t> explored_;
+  std::vector<int> others_;
+  std::vector<double> distance_;
+  std::vector<double> undetected_;
+  std::vector<double> segment_cells_;
+  std::vector<std::uint8_t> valid_;
+  std::vector<int> pending_;
+  FeatureMatrix state_;
+  ChebGcn::Workspace workspace_;
+  ChebGcn::Vector q_;
+};
+
+}  // namespace magex::learn

@@ -1,0 +1,178 @@
+// SPDX-License-Identifier: MIT
+#pragma once
+
+#include <cstdint>
+#include <filesystem>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "magex/learn/cheb_gcn.hpp"
+#include "magex/learn/dqn_learner.hpp"
+#include "magex/learn/epsilon_schedule.hpp"
+#include "magex/learn/node_features.hpp"
+#include "magex/learn/replay_buffer.hpp"
+#include "magex/learn/scaled_laplacian.hpp"
+#include "magex/map/grid_map.hpp"
+#include "magex/plan/planner.hpp"
+#include "magex/seg/region_graph.hpp"
+#include "magex/sim/episode.hpp"
+#include "magex/sim/sim_config.hpp"
+
+namespace magex::learn {
+
+/// The reward of a transition (the paper gives none). With d the distance the agent walked
+/// between its two decisions (in units of the map's mean region-graph edge length) and c the
+/// newly detected cells (in units of the mean segment size):
+enum class RewardKind {
+  kTeam,      ///< "team": -d + beta c, c counting every agent's detections in that interval
+  kAgent,     ///< "agent": -d + beta c, c counting only this agent's own detections
+  kDistance,  ///< "distance": -d; only the terminal bonus rewards finishing
+};
+/// "team", "agent" or "distance".
+std::string to_string(RewardKind kind);
+/// Parses a reward name; throws ConfigError naming the key 'reward' and the known names.
+RewardKind parse_reward(const std::string& name);
+
+/// How a transition lasting tau time units is discounted.
+enum class DiscountMode {
+  kPerDecision,  ///< "decision": gamma per transition, whatever its length (default)
+  kElapsed,      ///< "elapsed": gamma^(tau / mean edge length)
+};
+std::string to_string(DiscountMode mode);
+DiscountMode parse_discount_mode(const std::string& name);
+
+/// One shared network for every agent, or one per agent index.
+enum class TrainMode {
+  kCentralised,    ///< one network trained on every agent's transitions
+  kDecentralised,  ///< network i chooses for and learns from agent i only
+};
+std::string to_string(TrainMode mode);
+TrainMode parse_train_mode(const std::string& name);
+
+/// Settings of a MAG-DQN training run (Algorithm 2 of Luo et al. 2019, asynchronous).
+struct TrainConfig {
+  ChebGcnConfig network;     ///< the shape; network.feature_set is the FeatureSet's name
+  DqnConfig dqn;             ///< lr 0.01, gamma 0.7, batch 32, target sync, loss, Double DQN
+  std::int64_t episodes = 800;
+  double epsilon_start = 0.95;  ///< in [0, 1]
+  double epsilon_end = 0.05;    ///< in [0, 1]
+  int agents_min = 1;           ///< team size drawn uniformly in [agents_min, agents_max]
+  int agents_max = 10;
+  TrainMode mode = TrainMode::kCentralised;
+  RewardKind reward = RewardKind::kTeam;
+  double coverage_weight = 1.0;   ///< beta, >= 0
+  double terminal_bonus = 1.0;    ///< added to every agent's last transition when all is explored
+  DiscountMode discount_mode = DiscountMode::kPerDecision;
+  std::int64_t max_decisions = 100;  ///< the paper's cap of decisions per episode; 0 = none
+  int updates_per_transition = 1;    ///< gradient steps per stored transition, >= 0
+  std::uint64_t seed = 1;
+  plan::PlannerConfig planner;       ///< explored rule (as in evaluation)
+  sim::SimConfig sim;                ///< sensor range, coverage target
+  /// Throws ConfigError naming the first bad field.
+  void validate() const;
+  /// The epsilon schedule over `episodes`.
+  EpsilonSchedule epsilon() const;
+};
+
+/// A training map: a working map and its region graph (outliving the trainer).
+struct TrainingMap {
+  std::string name;
+  const map::GridMap* map = nullptr;
+  const seg::RegionGraph* graph = nullptr;
+};
+
+/// One row of train.csv.
+struct EpisodeLog {
+  std::int64_t episode = 0;
+  std::string map;
+  int agents = 0;
+  double epsilon = 0.0;
+  double episode_return = 0.0;  ///< sum of the rewards of every agent's transitions
+  double mean_distance = 0.0;
+  double coverage = 0.0;
+  double loss = 0.0;            ///< mean batch loss of the episode's updates (0 when none)
+  std::int64_t transitions = 0;
+  std::int64_t updates = 0;
+  sim::EpisodeStatus status = sim::EpisodeStatus::kStalled;
+};
+
+/// A closed transition as the trainer saw it (for tests and diagnostics).
+struct TransitionRecord {
+  int agent = 0;
+  int action = 0;
+  double start_time = 0.0;
+  double end_time = 0.0;
+  double reward = 0.0;
+  double discount = 0.0;
+  bool done = false;
+};
+
+/// One greedy comparison on a held-out start.
+struct EvalRow {
+  std::string map;
+  int agents = 0;
+  int trial = 0;
+  double magdqn_distance = 0.0;    ///< mean distance per agent
+  double hungarian_distance = 0.0;
+  double magdqn_coverage = 0.0;
+};
+
+/// MAG-DQN training with asynchronous decisions. Each episode draws (from the seed and the
+/// episode number alone) a map, a team size and a start cell, and runs the simulator with the
+/// MAG-DQN planner whose decisions are epsilon-greedy. Agent i's transition opens at its decision
+/// (s_i, a_i) and closes at its next decision (s'_i, the mask of s'_i) with the reward
+/// accumulated in between; it is pushed into the replay memory of agent i's network and
+/// updates_per_transition updates follow once the memory holds a batch. When every node counts
+/// explored (or the episode ends by a cap), every open transition closes as terminal.
+/// Deterministic for a seed; not thread-safe.
+class Trainer {
+ public:
+  /// Validates the config, builds each map's graph operator and the networks.
+  Trainer(const TrainConfig& config, std::vector<TrainingMap> maps);
+  ~Trainer();
+  Trainer(const Trainer&) = delete;
+  Trainer& operator=(const Trainer&) = delete;
+
+  /// Starts every network (and its target) from `network` (fine-tuning a saved model).
+  /// Precondition: same shape as config().network (load it with that as `expected`).
+  void set_initial_network(const ChebGcn& network);
+  /// Runs the next episode and returns its log row.
+  EpisodeLog run_episode();
+  /// Episodes run so far (the next episode's number).
+  std::int64_t episode() const { return episode_; }
+  const TrainConfig& config() const { return config_; }
+  /// Networks: 1 (centralised) or agents_max (decentralised).
+  int num_networks() const { return static_cast<int>(learners_.size()); }
+  const ChebGcn& network(int index = 0) const;
+  /// The transitions closed during the last episode, in closing order.
+  const std::vector<TransitionRecord>& last_transitions() const { return records_; }
+  /// Greedy MAG-DQN (network 0, or network i for agent i when decentralised, as trained) against
+  /// Hungarian on `trials` held-out starts per map and team size.
+  std::vector<EvalRow> evaluate(int trials, const std::vector<int>& team_sizes) const;
+
+  /// Writes networks, target networks, optimiser state, update counts, the replay memories and
+  /// the episode counter to `path` (binary, atomically). Randomness is derived from the seed and
+  /// the episode number, so a resumed run continues exactly as an uninterrupted one.
+  void save_checkpoint(const std::filesystem::path& path) const;
+  /// Restores a checkpoint written with the same config and maps. Throws InputError for a
+  /// missing, truncated or foreign file.
+  void load_checkpoint(const std::filesystem::path& path);
+
+ private:
+  class Session;
+  friend class Session;
+  int network_for(int agent) const;
+
+  TrainConfig config_;
+  std::vector<TrainingMap> maps_;
+  std::vector<std::shared_ptr<const ScaledLaplacian>> operators_;
+  std::vector<double> distance_scale_;  ///< per map: mean edge length, cells
+  std::vector<double> cell_scale_;      ///< per map: mean segment size, cells
+  std::vector<std::unique_ptr<DqnLearner>> learners_;
+  std::vector<std::unique_ptr<ReplayBuffer>> replays_;
+  std::int64_t episode_ = 0;
+  std::vector<TransitionRecord> records_;
+};
+
+}  // namespace magex::learn

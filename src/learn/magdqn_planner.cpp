@@ -1,0 +1,160 @@
+// SPDX-License-Identifier: MIT
+#include "magex/learn/magdqn_planner.hpp"
+
+#include <algorithm>
+#include <limits>
+#include <utility>
+
+#include "magex/core/error.hpp"
+#include "magex/graph/laplacian.hpp"
+#include "magex/learn/action_selection.hpp"
+#include "magex/learn/model_file.hpp"
+#include "magex/seg/region_graph_builder.hpp"
+
+namespace magex::learn {
+namespace {
+
+ChebGcn load_for_planner(const plan::PlannerConfig& config,
+                         const std::optional<ChebGcnConfig>& expected) {
+  if (config.model_path.empty()) {
+    throw ConfigError("model_path", "", "planner 'magdqn' needs a model file (--model PATH)");
+  }
+  return load_model(config.model_path, expected);
+}
+
+FeatureSet feature_set_of(const ChebGcn& network, const std::string& where) {
+  try {
+    return parse_feature_set(network.config().feature_set);
+  } catch (const ConfigError&) {
+    throw PlanningError("magdqn: " + where + ": the model's feature set '" +
+                        network.config().feature_set + "' is not one the planner can build");
+  }
+}
+
+}  // namespace
+
+std::shared_ptr<const ScaledLaplacian> region_graph_operator(const seg::RegionGraph& graph) {
+  if (graph.num_nodes() == 0) throw PlanningError("magdqn: the region graph has no nodes");
+  const graph::SpectralGraph spectral = graph::spectral_graph(seg::to_graph(graph));
+  return std::make_shared<const ScaledLaplacian>(spectral.scaled_laplacian);
+}
+
+MagDqnPlanner::MagDqnPlanner(const plan::PlannerConfig& config,
+                             const std::optional<ChebGcnConfig>& expected)
+    : MagDqnPlanner(config, load_for_planner(config, expected)) {}
+
+MagDqnPlanner::MagDqnPlanner(const plan::PlannerConfig& config, ChebGcn network,
+                             DecisionHook* hook)
+    : GraphPlanner(config),
+      network_(std::move(network)),
+      features_(feature_set_of(network_, config.model_path.empty() ? "network"
+                                                                    : config.model_path)),
+      hook_(hook) {}
+
+plan::Capabilities MagDqnPlanner::capabilities() const {
+  plan::Capabilities c = GraphPlanner::capabilities();
+  c.learned = true;
+  c.stochastic = hook_ != nullptr;
+  return c;
+}
+
+void MagDqnPlanner::set_operator(const seg::RegionGraph* graph,
+                                 std::shared_ptr<const ScaledLaplacian> op) {
+  operator_graph_ = graph;
+  operator_ = std::move(op);
+}
+
+void MagDqnPlanner::reset(const plan::Problem& problem) {
+  GraphPlanner::reset(problem);
+  if (operator_graph_ != problem.graph || operator_ == nullptr ||
+      operator_->nodes() != problem.graph->num_nodes()) {
+    operator_ = region_graph_operator(*problem.graph);
+    operator_graph_ = problem.graph;
+  }
+  all_explored_reported_ = false;
+}
+
+bool MagDqnPlanner::on_agent_step(const sim::World& world, int agent) {
+  const bool replan = GraphPlanner::on_agent_step(world, agent);
+  if (hook_ != nullptr) {
+    hook_->on_step(world, agent);
+    if (!all_explored_reported_ && tracker().all_explored()) {
+      all_explored_reported_ = true;
+      hook_->on_all_explored(world);
+    }
+  }
+  return replan;
+}
+
+void MagDqnPlanner::build_state(const sim::World& world, int agent, std::span<const int> pending,
+                                FeatureMatrix& out) {
+  const plan::NodeTracker& t = tracker();
+  const seg::RegionGraph& g = t.graph();
+  const int n = t.num_nodes();
+  explored_.assign(static_cast<std::size_t>(n), 0);
+  undetected_.assign(static_cast<std::size_t>(n), 0.0);
+  segment_cells_.assign(static_cast<std::size_t>(n), 1.0);
+  for (int v = 0; v < n; ++v) {
+    const auto k = static_cast<std::size_t>(v);
+    explored_[k] = t.is_explored(v) ? 1 : 0;
+    const int total = t.segment_cells(v);
+    segment_cells_[k] = std::max(total, 1);
+    undetected_[k] =
+        total > 0 ? 1.0 - static_cast<double>(t.detected_cells(v)) / static_cast<double>(total)
+                  : 0.0;
+  }
+  others_.clear();
+  for (int j = 0; j < world.num_agents(); ++j) {
+    if (j == agent) continue;
+    const int here = g.label(world.agent(j).position);
+    if (here >= 0) others_.push_back(here);
+    const int target = target_node(world, j);
+    if (target >= 0) others_.push_back(target);
+  }
+  others_.insert(others_.end(), pending.begin(), pending.end());
+  const int own = g.label(world.agent(agent).position);
+  distance_.assign(static_cast<std::size_t>(n), std::numeric_limits<double>::infinity());
+  if (own >= 0) {
+    for (int v = 0; v < n; ++v) distance_[static_cast<std::size_t>(v)] = g.distance(own, v);
+  }
+  NodeStateView view;
+  view.explored = explored_;
+  view.other_agent_nodes = others_;
+  view.own_node = own;
+  view.path_distance = distance_;
+  view.undetected_fraction = undetected_;
+  view.segment_cells = segment_cells_;
+  fill_node_features(features_, view, out);
+}
+
+void MagDqnPlanner::assign_nodes(const sim::World& world, std::span<const int> idle_agents,
+                                 const std::vector<int>& available, plan::PlanResult& out) {
+  if (operator_ == nullptr) throw PlanningError("magdqn: plan() called before reset()");
+  const int n = tracker().num_nodes();
+  pending_.clear();
+  for (int agent : idle_agents) {
+    valid_.assign(static_cast<std::size_t>(n), 0);
+    bool any = false;
+    for (int v : available) {
+      if (std::find(pending_.begin(), pending_.end(), v) == pending_.end()) {
+        valid_[static_cast<std::size_t>(v)] = 1;
+        any = true;
+      }
+    }
+    if (!any) continue;  // nothing left for this agent: it waits, as under Hungarian
+    build_state(world, agent, pending_, state_);
+    std::optional<int> choice;
+    if (hook_ != nullptr) {
+      choice = hook_->choose(world, agent, state_, valid_);
+    } else {
+      network_.q_values(*operator_, state_, workspace_, q_, valid_);
+      choice = masked_argmax(std::span<const float>(q_.data(), static_cast<std::size_t>(q_.size())),
+                             valid_);
+    }
+    if (!choice) continue;
+    pending_.push_back(*choice);
+    assign(agent, *choice, out);
+  }
+}
+
+}  // namespace magex::learn

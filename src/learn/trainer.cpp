@@ -1,0 +1,570 @@
+// SPDX-License-Identifier: MIT
+#include "magex/learn/trainer.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <cstring>
+#include <optional>
+#include <string_view>
+#include <utility>
+
+#include "magex/core/check.hpp"
+#include "magex/core/error.hpp"
+#include "magex/core/files.hpp"
+#include "magex/core/rng.hpp"
+#include "magex/learn/action_selection.hpp"
+#include "magex/learn/magdqn_planner.hpp"
+#include "magex/plan/hungarian_planner.hpp"
+
+namespace magex::learn {
+namespace {
+
+template <typename Enum, std::size_t N>
+Enum parse_named(const std::string& key, const std::string& text,
+                 const std::pair<const char*, Enum> (&names)[N]) {
+  std::string known;
+  for (const auto& [name, value] : names) {
+    if (text == name) return value;
+    known += (known.empty() ? "" : ", ") + std::string(name);
+  }
+  throw ConfigError(key, text, "must be one of " + known);
+}
+
+constexpr std::pair<const char*, RewardKind> kRewards[] = {
+    {"team", RewardKind::kTeam}, {"agent", RewardKind::kAgent},
+    {"distance", RewardKind::kDistance}};
+constexpr std::pair<const char*, DiscountMode> kDiscounts[] = {
+    {"decision", DiscountMode::kPerDecision}, {"elapsed", DiscountMode::kElapsed}};
+constexpr std::pair<const char*, TrainMode> kModes[] = {
+    {"centralised", TrainMode::kCentralised}, {"decentralised", TrainMode::kDecentralised}};
+
+template <typename Enum, std::size_t N>
+std::string name_of(Enum value, const std::pair<const char*, Enum> (&names)[N]) {
+  for (const auto& [name, v] : names) {
+    if (v == value) return name;
+  }
+  return "?";
+}
+
+// Free cells inside some segment: the cells a start may be drawn from.
+std::vector<Cell> start_cells(const TrainingMap& m) {
+  std::vector<Cell> cells;
+  for (int y = 0; y < m.graph->height; ++y) {
+    for (int x = 0; x < m.graph->width; ++x) {
+      const Cell c{x, y};
+      if (m.graph->label(c) >= 0 && m.map->is_free(c)) cells.push_back(c);
+    }
+  }
+  return cells;
+}
+
+// Binary checkpoint helpers.
+class Writer {
+ public:
+  template <typename T>
+  void put(const T& value) {
+    const auto* p = reinterpret_cast<const char*>(&value);
+    data_.append(p, sizeof(T));
+  }
+  template <typename T>
+  void put_span(std::span<const T> values) {
+    put<std::uint64_t>(values.size());
+    data_.append(reinterpret_cast<const char*>(values.data()), values.size_bytes());
+  }
+  void put_string(const std::string& s) {
+    put_span(std::span<const char>(s.data(), s.size()));
+  }
+  const std::string& data() const { return data_; }
+
+ private:
+  std::string data_;
+};
+
+class Reader {
+ public:
+  Reader(std::string data, std::filesystem::path path)
+      : data_(std::move(data)), path_(std::move(path)) {}
+  template <typename T>
+  T get() {
+    need(sizeof(T));
+    T value;
+    std::memcpy(&value, data_.data() + pos_, sizeof(T));
+    pos_ += sizeof(T);
+    return value;
+  }
+  template <typename T>
+  std::vector<T> get_vector(std::uint64_t max_count) {
+    const auto count = get<std::uint64_t>();
+    if (count > max_count) fail("implausible element count " + std::to_string(count));
+    need(count * sizeof(T));
+    std::vector<T> out(count);
+    if (count > 0) std::memcpy(out.data(), data_.data() + pos_, count * sizeof(T));
+    pos_ += count * sizeof(T);
+    return out;
+  }
+  std::string get_string() {
+    const auto v = get_vector<char>(1 << 20);
+    return std::string(v.begin(), v.end());
+  }
+  bool at_end() const { return pos_ == data_.size(); }
+  [[noreturn]] void fail(const std::string& what) const {
+    throw InputError(path_.string(), "not a usable training checkpoint: " + what);
+  }
+
+ private:
+  void need(std::uint64_t bytes) const {
+    if (bytes > data_.size() - pos_) fail("truncated");
+  }
+  std::string data_;
+  std::filesystem::path path_;
+  std::size_t pos_ = 0;
+};
+
+constexpr std::string_view kCheckpointMagic = "magex-train-checkpoint";
+constexpr std::uint32_t kCheckpointVersion = 1;
+
+}  // namespace
+
+std::string to_string(RewardKind kind) { return name_of(kind, kRewards); }
+RewardKind parse_reward(const std::string& name) { return parse_named("reward", name, kRewards); }
+std::string to_string(DiscountMode mode) { return name_of(mode, kDiscounts); }
+DiscountMode parse_discount_mode(const std::string& name) {
+  return parse_named("discount_mode", name, kDiscounts);
+}
+std::string to_string(TrainMode mode) { return name_of(mode, kModes); }
+TrainMode parse_train_mode(const std::string& name) { return parse_named("mode", name, kModes); }
+
+void TrainConfig::validate() const {
+  network.validate();
+  parse_feature_set(network.feature_set);
+  dqn.validate();
+  if (episodes < 1) throw ConfigError("episodes", std::to_string(episodes), "must be >= 1");
+  epsilon().validate();
+  if (agents_min < 1 || agents_max < agents_min) {
+    throw ConfigError("agents", std::to_string(agents_min) + "-" + std::to_string(agents_max),
+                      "must be 1 <= min <= max");
+  }
+  if (!(coverage_weight >= 0.0) || !std::isfinite(coverage_weight)) {
+    throw ConfigError("coverage_weight", std::to_string(coverage_weight), "must be >= 0");
+  }
+  if (!std::isfinite(terminal_bonus)) {
+    throw ConfigError("terminal_bonus", std::to_string(terminal_bonus), "must be finite");
+  }
+  if (max_decisions < 0) {
+    throw ConfigError("max_decisions", std::to_string(max_decisions), "must be >= 0");
+  }
+  if (updates_per_transition < 0) {
+    throw ConfigError("updates_per_transition", std::to_string(updates_per_transition),
+                      "must be >= 0");
+  }
+  planner.validate();
+  sim.validate();
+}
+
+EpsilonSchedule TrainConfig::epsilon() const {
+  EpsilonSchedule s;
+  s.start = epsilon_start;
+  s.end = epsilon_end;
+  s.episodes = episodes;
+  return s;
+}
+
+// One episode's bookkeeping: the decision hook that closes and opens transitions.
+class Trainer::Session final : public DecisionHook {
+ public:
+  Session(const Trainer& trainer, Trainer* learning, std::size_t map_index, int agents,
+          double epsilon, Rng& rng)
+      : trainer_(&trainer),
+        learning_(learning),
+        map_(map_index),
+        epsilon_(epsilon),
+        rng_(&rng),
+        open_(static_cast<std::size_t>(agents)),
+        own_cells_(static_cast<std::size_t>(agents), 0.0),
+        last_distance_(static_cast<std::size_t>(agents), 0.0) {}
+
+  std::optional<int> choose(const sim::World& world, int agent, const FeatureMatrix& state,
+                            std::span<const std::uint8_t> valid) override {
+    sync(world);
+    close(agent, world.time(), &state, valid, /*done=*/false, 0.0);
+    const ChebGcn& net = trainer_->network(trainer_->network_for(agent));
+    net.q_values(*trainer_->operators_[map_], state, workspace_, q_, valid);
+    const std::span<const float> q(q_.data(), static_cast<std::size_t>(q_.size()));
+    const std::optional<int> action =
+        epsilon_ > 0.0 ? epsilon_greedy(q, valid, epsilon_, *rng_) : masked_argmax(q, valid);
+    if (action) {
+      Open& o = open_[static_cast<std::size_t>(agent)];
+      o.active = true;
+      o.state = state;
+      o.action = *action;
+      o.time = world.time();
+      o.distance = world.agent(agent).distance;
+      o.team_cells = static_cast<double>(world.detected_count());
+      o.own_cells = own_cells_[static_cast<std::size_t>(agent)];
+    }
+    return action;
+  }
+
+  void on_step(const sim::World& world, int agent) override {
+    const auto detected = static_cast<double>(world.detected_count());
+    own_cells_[static_cast<std::size_t>(agent)] += detected - last_detected_;
+    last_detected_ = detected;
+    last_distance_[static_cast<std::size_t>(agent)] = world.agent(agent).distance;
+    last_time_ = world.time();
+  }
+
+  void on_all_explored(const sim::World& world) override {
+    sync(world);
+    close_all(world.time(), config().terminal_bonus);
+  }
+
+  // Closes what is still open after the episode (a cap was hit): terminal, no bonus.
+  void finish() { close_all(last_time_, 0.0); }
+
+  double episode_return() const { return return_; }
+  std::int64_t transitions() const { return transitions_; }
+  std::int64_t updates() const { return updates_; }
+  double mean_loss() const { return updates_ == 0 ? 0.0 : loss_sum_ / updates_; }
+  std::vector<TransitionRecord>& records() { return records_; }
+
+ private:
+  struct Open {
+    bool active = false;
+    FeatureMatrix state;
+    int action = 0;
+    double time = 0.0;
+    double distance = 0.0;
+    double team_cells = 0.0;
+    double own_cells = 0.0;
+  };
+
+  const TrainConfig& config() const { return trainer_->config_; }
+
+  void sync(const sim::World& world) {
+    for (int j = 0; j < world.num_agents(); ++j) {
+      last_distance_[static_cast<std::size_t>(j)] = world.agent(j).distance;
+    }
+    last_detected_ = static_cast<double>(world.detected_count());
+    last_time_ = world.time();
+  }
+
+  void close_all(double time, double bonus) {
+    for (std::size_t i = 0; i < open_.size(); ++i) {
+      close(static_cast<int>(i), time, nullptr, {}, /*done=*/true, bonus);
+    }
+  }
+
+  void close(int agent, double time, const FeatureMatrix* next, std::span<const std::uint8_t> valid,
+             bool done, double bonus) {
+    Open& o = open_[static_cast<std::size_t>(agent)];
+    if (!o.active) return;
+    o.active = false;
+    const double d_scale = trainer_->distance_scale_[map_];
+    const double c_scale = trainer_->cell_scale_[map_];
+    const double walked = (last_distance_[static_cast<std::size_t>(agent)] - o.distance) / d_scale;
+    double cells = 0.0;
+    if (config().reward == RewardKind::kTeam) cells = last_detected_ - o.team_cells;
+    if (config().reward == RewardKind::kAgent) {
+      cells = own_cells_[static_cast<std::size_t>(agent)] - o.own_cells;
+    }
+    const double reward = -walked + config().coverage_weight * cells / c_scale + bonus;
+    const double gamma = config().dqn.discount;
+    const double discount =
+        done ? 0.0
+             : config().discount_mode == DiscountMode::kPerDecision
+                   ? gamma
+                   : std::pow(gamma, std::max(time - o.time, 0.0) / d_scale);
+    TransitionRecord rec;
+    rec.agent = agent;
+    rec.action = o.action;
+    rec.start_time = o.time;
+    rec.end_time = time;
+    rec.reward = reward;
+    rec.discount = discount;
+    rec.done = done;
+    records_.push_back(rec);
+    return_ += reward;
+    ++transitions_;
+    if (learning_ == nullptr) return;
+    Transition t;
+    t.graph = trainer_->operators_[map_];
+    t.action = o.action;
+    t.reward = static_cast<float>(reward);
+    t.discount = static_cast<float>(discount);
+    t.done = done;
+    t.next_state = next != nullptr ? *next : o.state;
+    if (!done) t.next_valid.assign(valid.begin(), valid.end());
+    t.state = std::move(o.state);
+    const int k = learning_->network_for(agent);
+    ReplayBuffer& replay = *learning_->replays_[static_cast<std::size_t>(k)];
+    DqnLearner& learner = *learning_->learners_[static_cast<std::size_t>(k)];
+    replay.push(std::move(t));
+    const auto batch = static_cast<std::size_t>(config().dqn.batch_size);
+    if (replay.size() < batch) return;
+    for (int u = 0; u < config().updates_per_transition; ++u) {
+      replay.sample(batch, *rng_, batch_);
+      loss_sum_ += learner.update(batch_);
+      ++updates_;
+    }
+  }
+
+  const Trainer* trainer_;
+  Trainer* learning_;
+  std::size_t map_;
+  double epsilon_;
+  Rng* rng_;
+  std::vector<Open> open_;
+  std::vector<double> own_cells_;
+  std::vector<double> last_distance_;
+  double last_detected_ = 0.0;
+  double last_time_ = 0.0;
+  double return_ = 0.0;
+  double loss_sum_ = 0.0;
+  std::int64_t transitions_ = 0;
+  std::int64_t updates_ = 0;
+  std::vector<TransitionRecord> records_;
+  std::vector<const Transition*> batch_;
+  ChebGcn::Workspace workspace_;
+  ChebGcn::Vector q_;
+};
+
+Trainer::Trainer(const TrainConfig& config, std::vector<TrainingMap> maps)
+    : config_(config), maps_(std::move(maps)) {
+  config_.validate();
+  if (maps_.empty()) throw ConfigError("maps", "", "training needs at least one map");
+  for (const TrainingMap& m : maps_) {
+    MAGEX_CHECK(m.map != nullptr && m.graph != nullptr);
+    operators_.push_back(region_graph_operator(*m.graph));
+    double edge_sum = 0.0;
+    for (const seg::RegionEdge& e : m.graph->edges) edge_sum += e.distance;
+    const double edge_mean = m.graph->edges.empty()
+                                 ? 1.0
+                                 : edge_sum / static_cast<double>(m.graph->edges.size());
+    distance_scale_.push_back(std::max(edge_mean, 1.0));
+    double cells = 0.0;
+    for (const seg::RegionNode& node : m.graph->nodes) cells += node.cells;
+    cell_scale_.push_back(std::max(cells / m.graph->num_nodes(), 1.0));
+  }
+  const int networks = config_.mode == TrainMode::kCentralised ? 1 : config_.agents_max;
+  for (int k = 0; k < networks; ++k) {
+    const std::uint64_t seed = mix_seed(config_.seed, {hash_string("network"),
+                                                       static_cast<std::uint64_t>(k)});
+    learners_.push_back(std::make_unique<DqnLearner>(config_.network, config_.dqn, seed));
+    replays_.push_back(std::make_unique<ReplayBuffer>(config_.dqn.replay_capacity));
+  }
+}
+
+Trainer::~Trainer() = default;
+
+void Trainer::set_initial_network(const ChebGcn& network) {
+  for (auto& l : learners_) {
+    MAGEX_CHECK_EQ(network.parameter_count(), l->online().parameter_count());
+    std::copy(network.parameters().begin(), network.parameters().end(),
+              l->online().parameters().begin());
+    l->sync_target();
+  }
+}
+
+int Trainer::network_for(int agent) const {
+  return config_.mode == TrainMode::kCentralised ? 0 : std::min(agent, num_networks() - 1);
+}
+
+const ChebGcn& Trainer::network(int index) const {
+  MAGEX_CHECK(index >= 0 && index < num_networks());
+  return learners_[static_cast<std::size_t>(index)]->online();
+}
+
+EpisodeLog Trainer::run_episode() {
+  Rng rng(mix_seed(config_.seed, {hash_string("episode"), static_cast<std::uint64_t>(episode_)}));
+  const std::size_t m = rng.uniform_index(maps_.size());
+  const int agents = static_cast<int>(rng.uniform_int(config_.agents_min, config_.agents_max));
+  const std::vector<Cell> starts = start_cells(maps_[m]);
+  if (starts.empty()) throw PlanningError("map '" + maps_[m].name + "' has no start cell");
+  const Cell start = starts[rng.uniform_index(starts.size())];
+  const double epsilon = config_.epsilon().value(episode_);
+
+  Session session(*this, this, m, agents, epsilon, rng);
+  MagDqnPlanner planner(config_.planner, network(0), &session);
+  planner.set_operator(maps_[m].graph, operators_[m]);
+  plan::Problem problem;
+  problem.map = maps_[m].map;
+  problem.graph = maps_[m].graph;
+  problem.start = start;
+  problem.num_agents = agents;
+  problem.seed = rng.next_u64();
+  planner.reset(problem);
+  plan::PlannerController controller(planner);
+  sim::SimConfig sim = config_.sim;
+  sim.max_decisions = config_.max_decisions;
+  sim.record_trace = false;
+  const sim::EpisodeResult result = sim::run_episode(*maps_[m].map, start, agents, controller, sim);
+  session.finish();
+
+  EpisodeLog log;
+  log.episode = episode_;
+  log.map = maps_[m].name;
+  log.agents = agents;
+  log.epsilon = epsilon;
+  log.episode_return = session.episode_return();
+  log.mean_distance = result.mean_distance;
+  log.coverage = result.coverage;
+  log.loss = session.mean_loss();
+  log.transitions = session.transitions();
+  log.updates = session.updates();
+  log.status = result.status;
+  records_ = std::move(session.records());
+  ++episode_;
+  return log;
+}
+
+std::vector<EvalRow> Trainer::evaluate(int trials, const std::vector<int>& team_sizes) const {
+  std::vector<EvalRow> rows;
+  sim::SimConfig sim = config_.sim;
+  sim.max_decisions = 0;
+  sim.record_trace = false;
+  for (std::size_t m = 0; m < maps_.size(); ++m) {
+    const std::vector<Cell> starts = start_cells(maps_[m]);
+    if (starts.empty()) continue;
+    for (int agents : team_sizes) {
+      for (int trial = 0; trial < trials; ++trial) {
+        Rng rng(mix_seed(config_.seed, {hash_string("eval"), m, static_cast<std::uint64_t>(agents),
+                                        static_cast<std::uint64_t>(trial)}));
+        const Cell start = starts[rng.uniform_index(starts.size())];
+        plan::Problem problem;
+        problem.map = maps_[m].map;
+        problem.graph = maps_[m].graph;
+        problem.start = start;
+        problem.num_agents = agents;
+        EvalRow row;
+        row.map = maps_[m].name;
+        row.agents = agents;
+        row.trial = trial;
+        {
+          Session greedy(*this, nullptr, m, agents, 0.0, rng);
+          MagDqnPlanner planner(config_.planner, network(0), &greedy);
+          planner.set_operator(maps_[m].graph, operators_[m]);
+          planner.reset(problem);
+          plan::PlannerController controller(planner);
+          const auto r = sim::run_episode(*maps_[m].map, start, agents, controller, sim);
+          row.magdqn_distance = r.mean_distance;
+          row.magdqn_coverage = r.coverage;
+        }
+        {
+          plan::HungarianPlanner planner(config_.planner);
+          planner.reset(problem);
+          plan::PlannerController controller(planner);
+          row.hungarian_distance =
+              sim::run_episode(*maps_[m].map, start, agents, controller, sim).mean_distance;
+        }
+        rows.push_back(row);
+      }
+    }
+  }
+  return rows;
+}
+
+void Trainer::save_checkpoint(const std::filesystem::path& path) const {
+  Writer w;
+  w.put_string(std::string(kCheckpointMagic));
+  w.put<std::uint32_t>(kCheckpointVersion);
+  w.put<std::uint64_t>(config_.seed);
+  w.put_string(config_.network.feature_set + "/" + to_string(config_.mode));
+  w.put<std::uint64_t>(maps_.size());
+  for (const TrainingMap& m : maps_) w.put_string(m.name);
+  w.put<std::int64_t>(episode_);
+  w.put<std::uint64_t>(learners_.size());
+  for (std::size_t k = 0; k < learners_.size(); ++k) {
+    const DqnLearner& l = *learners_[k];
+    w.put_span(l.online().parameters());
+    w.put_span(l.target().parameters());
+    w.put<std::int64_t>(l.updates());
+    w.put<std::int64_t>(l.optimizer().steps());
+    w.put_span(l.optimizer().first_moment());
+    w.put_span(l.optimizer().second_moment());
+    const ReplayBuffer& r = *replays_[k];
+    w.put<std::uint64_t>(r.next_slot());
+    w.put<std::uint64_t>(r.pushed());
+    w.put<std::uint64_t>(r.slots().size());
+    for (const Transition& t : r.slots()) {
+      std::uint32_t map_index = 0;
+      while (map_index < operators_.size() && operators_[map_index] != t.graph) ++map_index;
+      MAGEX_CHECK_LT(map_index, operators_.size());
+      w.put<std::uint32_t>(map_index);
+      w.put<std::int32_t>(static_cast<std::int32_t>(t.state.cols()));
+      w.put_span(std::span<const float>(t.state.data(), static_cast<std::size_t>(t.state.size())));
+      w.put_span(std::span<const float>(t.next_state.data(),
+                                        static_cast<std::size_t>(t.next_state.size())));
+      w.put<std::int32_t>(t.action);
+      w.put<float>(t.reward);
+      w.put<float>(t.discount);
+      w.put<std::uint8_t>(t.done ? 1 : 0);
+      w.put_span(std::span<const std::uint8_t>(t.next_valid));
+    }
+  }
+  write_file_atomic(path, w.data());
+}
+
+void Trainer::load_checkpoint(const std::filesystem::path& path) {
+  Reader r(read_file(path), path);
+  if (r.get_string() != kCheckpointMagic) r.fail("wrong format");
+  if (r.get<std::uint32_t>() != kCheckpointVersion) r.fail("unsupported version");
+  if (r.get<std::uint64_t>() != config_.seed) r.fail("written for another --seed");
+  if (r.get_string() != config_.network.feature_set + "/" + to_string(config_.mode)) {
+    r.fail("written for another feature set or mode");
+  }
+  if (r.get<std::uint64_t>() != maps_.size()) r.fail("written for another list of maps");
+  for (const TrainingMap& m : maps_) {
+    if (r.get_string() != m.name) r.fail("written for another list of maps");
+  }
+  const auto episode = r.get<std::int64_t>();
+  if (r.get<std::uint64_t>() != learners_.size()) r.fail("written for another number of networks");
+  const std::size_t params = learners_.front()->online().parameter_count();
+  for (std::size_t k = 0; k < learners_.size(); ++k) {
+    DqnLearner& l = *learners_[k];
+    const auto online = r.get_vector<float>(params);
+    const auto target = r.get_vector<float>(params);
+    if (online.size() != params || target.size() != params) r.fail("written for another network");
+    const auto updates = r.get<std::int64_t>();
+    const auto steps = r.get<std::int64_t>();
+    const auto first = r.get_vector<float>(params);
+    const auto second = r.get_vector<float>(params);
+    if (first.size() != params || second.size() != params) r.fail("bad optimiser state");
+    const auto next = r.get<std::uint64_t>();
+    const auto pushed = r.get<std::uint64_t>();
+    const auto count = r.get<std::uint64_t>();
+    if (count > replays_[k]->capacity() || (next != 0 && next >= count)) r.fail("bad replay");
+    std::vector<Transition> slots(count);
+    for (Transition& t : slots) {
+      const auto map_index = r.get<std::uint32_t>();
+      if (map_index >= operators_.size()) r.fail("bad replay map index");
+      t.graph = operators_[map_index];
+      const int n = t.graph->nodes();
+      const auto cols = r.get<std::int32_t>();
+      if (cols != config_.network.input_features) r.fail("bad replay feature width");
+      const auto size = static_cast<std::uint64_t>(n) * static_cast<std::uint64_t>(cols);
+      const auto state = r.get_vector<float>(size);
+      const auto next_state = r.get_vector<float>(size);
+      if (state.size() != size || next_state.size() != size) r.fail("bad replay state size");
+      t.state = Eigen::Map<const FeatureMatrix>(state.data(), n, cols);
+      t.next_state = Eigen::Map<const FeatureMatrix>(next_state.data(), n, cols);
+      t.action = r.get<std::int32_t>();
+      t.reward = r.get<float>();
+      t.discount = r.get<float>();
+      t.done = r.get<std::uint8_t>() != 0;
+      t.next_valid = r.get_vector<std::uint8_t>(static_cast<std::uint64_t>(n));
+      if (t.action < 0 || t.action >= n || !(t.discount >= 0.0f && t.discount <= 1.0f) ||
+          (!t.next_valid.empty() && t.next_valid.size() != static_cast<std::size_t>(n))) {
+        r.fail("bad replay transition");
+      }
+    }
+    std::copy(online.begin(), online.end(), l.online().parameters().begin());
+    std::copy(target.begin(), target.end(), l.target().parameters().begin());
+    l.restore_updates(updates);
+    l.optimizer().restore(steps, first, second);
+    replays_[k]->restore(std::move(slots), next, pushed);
+  }
+  if (!r.at_end()) r.fail("trailing bytes");
+  episode_ = episode;
+}
+
+}  // namespace magex::learn
