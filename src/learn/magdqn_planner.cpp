@@ -74,15 +74,24 @@ void MagDqnPlanner::reset(const plan::Problem& problem) {
   all_explored_reported_ = false;
 }
 
+void MagDqnPlanner::report_all_explored(const sim::World& world) {
+  if (hook_ != nullptr && !all_explored_reported_ && tracker().all_explored()) {
+    all_explored_reported_ = true;
+    hook_->on_all_explored(world);
+  }
+}
+
+plan::PlanResult MagDqnPlanner::plan(const sim::World& world, std::span<const int> idle_agents) {
+  if (hook_ != nullptr) hook_->on_event(world);
+  plan::PlanResult result = GraphPlanner::plan(world, idle_agents);
+  report_all_explored(world);
+  return result;
+}
+
 bool MagDqnPlanner::on_agent_step(const sim::World& world, int agent) {
   const bool replan = GraphPlanner::on_agent_step(world, agent);
-  if (hook_ != nullptr) {
-    hook_->on_step(world, agent);
-    if (!all_explored_reported_ && tracker().all_explored()) {
-      all_explored_reported_ = true;
-      hook_->on_all_explored(world);
-    }
-  }
+  if (hook_ != nullptr) hook_->on_event(world);
+  report_all_explored(world);
   return replan;
 }
 

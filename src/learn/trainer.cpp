@@ -185,7 +185,6 @@ class Trainer::Session final : public DecisionHook {
 
   std::optional<int> choose(const sim::World& world, int agent, const FeatureMatrix& state,
                             std::span<const std::uint8_t> valid) override {
-    sync(world);
     close(agent, world.time(), &state, valid, /*done=*/false, 0.0);
     const ChebGcn& net = trainer_->network(trainer_->network_for(agent));
     net.q_values(*trainer_->operators_[map_], state, workspace_, q_, valid);
@@ -205,16 +204,35 @@ class Trainer::Session final : public DecisionHook {
     return action;
   }
 
-  void on_step(const sim::World& world, int agent) override {
-    const auto detected = static_cast<double>(world.detected_count());
-    own_cells_[static_cast<std::size_t>(agent)] += detected - last_detected_;
-    last_detected_ = detected;
-    last_distance_[static_cast<std::size_t>(agent)] = world.agent(agent).distance;
-    last_time_ = world.time();
+  // Credits each newly detected cell to the agent that detected it: detection happens when an
+  // agent enters a cell, so the cells first detected now, within the sensor range of an agent
+  // that moved since the last event, are that agent's (the lowest index on a tie).
+  void on_event(const sim::World& world) override {
+    const double now = world.time();
+    const int r = world.lidar().range_cells();
+    const map::GridMap& m = world.map();
+    if (credited_.empty()) {
+      credited_.assign(m.width() * static_cast<std::size_t>(m.height()), 0);
+      positions_.assign(open_.size(), world.start());
+    }
+    for (int j = 0; j < world.num_agents(); ++j) {
+      const Cell p = world.agent(j).position;
+      if (p == positions_[static_cast<std::size_t>(j)]) continue;
+      positions_[static_cast<std::size_t>(j)] = p;
+      for (int y = std::max(0, p.y - r); y <= std::min(m.height() - 1, p.y + r); ++y) {
+        for (int x = std::max(0, p.x - r); x <= std::min(m.width() - 1, p.x + r); ++x) {
+          const std::size_t idx = m.index(Cell{x, y});
+          if (credited_[idx] || world.first_detected()[idx] != now) continue;
+          credited_[idx] = 1;
+          own_cells_[static_cast<std::size_t>(j)] += 1.0;
+        }
+      }
+    }
+    sync(world);
   }
 
   void on_all_explored(const sim::World& world) override {
-    sync(world);
+    on_event(world);
     close_all(world.time(), config().terminal_bonus);
   }
 
@@ -316,6 +334,8 @@ class Trainer::Session final : public DecisionHook {
   std::vector<Open> open_;
   std::vector<double> own_cells_;
   std::vector<double> last_distance_;
+  std::vector<std::uint8_t> credited_;  // per cell: credited to an agent
+  std::vector<Cell> positions_;         // per agent: position at the last event
   double last_detected_ = 0.0;
   double last_time_ = 0.0;
   double return_ = 0.0;
@@ -380,7 +400,14 @@ EpisodeLog Trainer::run_episode() {
   const int agents = static_cast<int>(rng.uniform_int(config_.agents_min, config_.agents_max));
   const std::vector<Cell> starts = start_cells(maps_[m]);
   if (starts.empty()) throw PlanningError("map '" + maps_[m].name + "' has no start cell");
-  const Cell start = starts[rng.uniform_index(starts.size())];
+  Cell start = starts[rng.uniform_index(starts.size())];
+  if (config_.start) {
+    start = *config_.start;
+    if (std::find(starts.begin(), starts.end(), start) == starts.end()) {
+      throw PlanningError("map '" + maps_[m].name + "': the start (" + std::to_string(start.x) +
+                          ", " + std::to_string(start.y) + ") is not a free cell of a segment");
+    }
+  }
   const double epsilon = config_.epsilon().value(episode_);
 
   Session session(*this, this, m, agents, epsilon, rng);

@@ -21,8 +21,9 @@ namespace magex::learn {
 std::shared_ptr<const ScaledLaplacian> region_graph_operator(const seg::RegionGraph& graph);
 
 /// Lets the trainer take over MAG-DQN's decisions and see the episode as it unfolds. The planner
-/// calls choose() for every decision it makes, on_step() after every agent step, and
-/// on_all_explored() once, when the last node counts as explored.
+/// calls on_event() after every agent step and before every round of decisions (the simulator
+/// does not report arrivals at a target as steps), choose() for every decision it makes, and
+/// on_all_explored() once, as soon as the last node counts as explored.
 class DecisionHook {
  public:
   DecisionHook() = default;
@@ -33,7 +34,7 @@ class DecisionHook {
   /// chosen, at least one); empty leaves the agent waiting.
   virtual std::optional<int> choose(const sim::World& world, int agent, const FeatureMatrix& state,
                                     std::span<const std::uint8_t> valid) = 0;
-  virtual void on_step(const sim::World& /*world*/, int /*agent*/) {}
+  virtual void on_event(const sim::World& /*world*/) {}
   virtual void on_all_explored(const sim::World& /*world*/) {}
 };
 
@@ -72,6 +73,7 @@ class MagDqnPlanner final : public plan::GraphPlanner {
   /// As GraphPlanner::reset, and computes the graph's operator unless set_operator() gave one
   /// for this graph.
   void reset(const plan::Problem& problem) override;
+  plan::PlanResult plan(const sim::World& world, std::span<const int> idle_agents) override;
   bool on_agent_step(const sim::World& world, int agent) override;
 
   /// Makes the next reset() on `graph` use `op` (the trainer shares one per map).
@@ -95,6 +97,8 @@ class MagDqnPlanner final : public plan::GraphPlanner {
   DecisionHook* hook_ = nullptr;
   const seg::RegionGraph* operator_graph_ = nullptr;
   std::shared_ptr<const ScaledLaplacian> operator_;
+  void report_all_explored(const sim::World& world);
+
   bool all_explored_reported_ = false;
   // Reused buffers.
   std::vector<std::uint8_t> explored_;

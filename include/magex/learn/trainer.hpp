@@ -4,9 +4,11 @@
 #include <cstdint>
 #include <filesystem>
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
+#include "magex/core/cell.hpp"
 #include "magex/learn/cheb_gcn.hpp"
 #include "magex/learn/dqn_learner.hpp"
 #include "magex/learn/epsilon_schedule.hpp"
@@ -67,6 +69,9 @@ struct TrainConfig {
   std::int64_t max_decisions = 100;  ///< the paper's cap of decisions per episode; 0 = none
   int updates_per_transition = 1;    ///< gradient steps per stored transition, >= 0
   std::uint64_t seed = 1;
+  /// Every episode starts here when set (tests, demonstrations); else a uniformly drawn cell
+  /// inside some segment of the drawn map. Must then be such a cell on every map.
+  std::optional<Cell> start;
   plan::PlannerConfig planner;       ///< explored rule (as in evaluation)
   sim::SimConfig sim;                ///< sensor range, coverage target
   /// Throws ConfigError naming the first bad field.

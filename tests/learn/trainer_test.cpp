@@ -1,0 +1,321 @@
+// SPDX-License-Identifier: MIT
+#include "magex/learn/trainer.hpp"
+
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include "magex/core/error.hpp"
+#include "magex/learn/magdqn_planner.hpp"
+#include "magex/learn/model_file.hpp"
+#include "magex/map/grid_map.hpp"
+#include "magex/seg/region_graph.hpp"
+#include "magex/sim/episode.hpp"
+
+namespace magex::learn {
+namespace {
+
+using ::testing::HasSubstr;
+
+// A 13-cell corridor cut into four segments: A = x 0-2 (centre 1), B = 3-5 (4), C = 6-8 (7),
+// D = 9-12 (11). Edges A-B 3, B-C 3, C-D 4 cells.
+struct Corridor {
+  map::GridMap map = map::GridMap::from_ascii(".............\n");
+  seg::RegionGraph graph;
+  Corridor() {
+    graph.width = 13;
+    graph.height = 1;
+    graph.labels = {0, 0, 0, 1, 1, 1, 2, 2, 2, 3, 3, 3, 3};
+    const int centres[] = {1, 4, 7, 11};
+    const int cells[] = {3, 3, 3, 4};
+    for (int v = 0; v < 4; ++v) graph.nodes.push_back({v, Cell{centres[v], 0}, cells[v]});
+    graph.edges = {{0, 1, 3.0, 1.0}, {1, 2, 3.0, 1.0}, {2, 3, 4.0, 1.0}};
+    for (int i = 0; i < 4; ++i) {
+      for (int j = 0; j < 4; ++j) graph.centre_distance.push_back(std::abs(centres[i] - centres[j]));
+    }
+  }
+  std::vector<TrainingMap> maps() const { return {{"corridor", &map, &graph}}; }
+};
+
+// A one-layer network with Q(s, v) = -(normalised distance of v): greedy = nearest node.
+ChebGcn nearest_network() {
+  ChebGcnConfig c;
+  c.feature_set = "paper+distance";
+  c.input_features = 5;
+  c.chebyshev_order = 1;
+  c.layer_widths = {1};
+  ChebGcn net(c, 1);
+  const std::vector<float> p = {0, 0, 0, 0, 1, /*bias*/ 0, /*head w*/ -1, /*head c*/ 0};
+  EXPECT_EQ(net.parameter_count(), p.size());
+  std::copy(p.begin(), p.end(), net.parameters().begin());
+  return net;
+}
+
+TrainConfig hand_config(RewardKind reward) {
+  TrainConfig c;
+  c.network = nearest_network().config();
+  c.episodes = 1;
+  c.epsilon_start = 0.0;
+  c.epsilon_end = 0.0;
+  c.agents_min = c.agents_max = 2;
+  c.reward = reward;
+  c.coverage_weight = 1.0;
+  c.terminal_bonus = 1.0;
+  c.discount_mode = DiscountMode::kElapsed;
+  c.max_decisions = 0;
+  c.updates_per_transition = 0;  // keep the hand-made network
+  c.start = Cell{4, 0};
+  c.planner.explored_rule = plan::ExploredRule::kCentreVisited;
+  c.sim.sensor_range_cells = 0;  // an agent detects only the cells it enters
+  return c;
+}
+
+// Two agents start in B's centre. At t = 0 agent 0 takes A (nearest, tie with C to the lower
+// index), agent 1 takes C. Both arrive at t = 3; agent 0 decides again and takes D (10 cells
+// away), agent 1 has nothing left and waits. At t = 13 D's centre is visited: every node is
+// explored, so both open transitions close as terminal with the bonus. Distance unit = mean
+// edge length 10/3 cells; cell unit = mean segment size 13/4 cells.
+TEST(Trainer, AsynchronousTransitionsOfAHandMadeEpisode) {
+  const Corridor corridor;
+  const double d = 10.0 / 3.0;
+  const double cell = 13.0 / 4.0;
+  struct Expected {
+    int agent;
+    int action;
+    double start;
+    double end;
+    double team;   // reward under "team"
+    double own;    // reward under "agent"
+    double plain;  // reward under "distance"
+    double discount;
+    bool done;
+  };
+  // Cells newly detected: t 0-3: 3, 2, 1 (agent 0) and 5, 6, 7 (agent 1); t 3-13: 8-11.
+  const std::vector<Expected> expected = {
+      {0, 0, 0.0, 3.0, -3 / d + 6 / cell, -3 / d + 3 / cell, -3 / d, std::pow(0.7, 3 / d), false},
+      {0, 3, 3.0, 13.0, -10 / d + 4 / cell + 1, -10 / d + 4 / cell + 1, -10 / d + 1, 0.0, true},
+      {1, 2, 0.0, 13.0, -3 / d + 10 / cell + 1, -3 / d + 3 / cell + 1, -3 / d + 1, 0.0, true},
+  };
+  for (RewardKind kind : {RewardKind::kTeam, RewardKind::kAgent, RewardKind::kDistance}) {
+    SCOPED_TRACE(to_string(kind));
+    Trainer trainer(hand_config(kind), corridor.maps());
+    trainer.set_initial_network(nearest_network());
+    const EpisodeLog log = trainer.run_episode();
+    EXPECT_EQ(log.agents, 2);
+    EXPECT_EQ(log.transitions, 3);
+    const auto& got = trainer.last_transitions();
+    ASSERT_EQ(got.size(), expected.size());
+    double total = 0.0;
+    for (std::size_t i = 0; i < got.size(); ++i) {
+      SCOPED_TRACE(i);
+      const Expected& e = expected[i];
+      const double reward =
+          kind == RewardKind::kTeam ? e.team : kind == RewardKind::kAgent ? e.own : e.plain;
+      EXPECT_EQ(got[i].agent, e.agent);
+      EXPECT_EQ(got[i].action, e.action);
+      EXPECT_DOUBLE_EQ(got[i].start_time, e.start);
+      EXPECT_DOUBLE_EQ(got[i].end_time, e.end);
+      EXPECT_NEAR(got[i].reward, reward, 1e-12);
+      EXPECT_NEAR(got[i].discount, e.discount, 1e-12);
+      EXPECT_EQ(got[i].done, e.done);
+      total += reward;
+    }
+    EXPECT_NEAR(log.episode_return, total, 1e-9);
+  }
+}
+
+TEST(Trainer, PerDecisionDiscountIsGamma) {
+  const Corridor corridor;
+  TrainConfig c = hand_config(RewardKind::kTeam);
+  c.discount_mode = DiscountMode::kPerDecision;
+  c.dqn.discount = 0.5;
+  Trainer trainer(c, corridor.maps());
+  trainer.set_initial_network(nearest_network());
+  trainer.run_episode();
+  ASSERT_EQ(trainer.last_transitions().size(), 3u);
+  EXPECT_DOUBLE_EQ(trainer.last_transitions()[0].discount, 0.5);
+  EXPECT_DOUBLE_EQ(trainer.last_transitions()[1].discount, 0.0);
+}
+
+TrainConfig learning_config(TrainMode mode) {
+  TrainConfig c;
+  c.episodes = 6;
+  c.agents_min = 1;
+  c.agents_max = 3;
+  c.mode = mode;
+  c.dqn.batch_size = 4;
+  c.dqn.target_sync_updates = 5;
+  c.seed = 7;
+  c.sim.sensor_range_cells = 1;
+  return c;
+}
+
+std::vector<float> parameters(const Trainer& t, int k) {
+  const auto p = t.network(k).parameters();
+  return {p.begin(), p.end()};
+}
+
+TEST(Trainer, FixedSeedRunsAreIdentical) {
+  const Corridor corridor;
+  for (TrainMode mode : {TrainMode::kCentralised, TrainMode::kDecentralised}) {
+    SCOPED_TRACE(to_string(mode));
+    Trainer a(learning_config(mode), corridor.maps());
+    Trainer b(learning_config(mode), corridor.maps());
+    std::int64_t updates = 0;
+    for (int e = 0; e < 6; ++e) {
+      const EpisodeLog la = a.run_episode();
+      const EpisodeLog lb = b.run_episode();
+      EXPECT_EQ(la.agents, lb.agents);
+      EXPECT_EQ(la.episode_return, lb.episode_return);
+      EXPECT_EQ(la.loss, lb.loss);
+      EXPECT_EQ(la.mean_distance, lb.mean_distance);
+      updates += la.updates;
+    }
+    EXPECT_GT(updates, 0);  // the networks did learn
+    ASSERT_EQ(a.num_networks(), mode == TrainMode::kCentralised ? 1 : 3);
+    for (int k = 0; k < a.num_networks(); ++k) EXPECT_EQ(parameters(a, k), parameters(b, k));
+  }
+}
+
+TEST(Trainer, ResumedRunMatchesAnUninterruptedOne) {
+  const Corridor corridor;
+  const auto path = std::filesystem::path(::testing::TempDir()) / "magex_trainer_resume.bin";
+  Trainer straight(learning_config(TrainMode::kDecentralised), corridor.maps());
+  for (int e = 0; e < 6; ++e) straight.run_episode();
+  {
+    Trainer first(learning_config(TrainMode::kDecentralised), corridor.maps());
+    for (int e = 0; e < 3; ++e) first.run_episode();
+    first.save_checkpoint(path);
+  }
+  Trainer resumed(learning_config(TrainMode::kDecentralised), corridor.maps());
+  resumed.load_checkpoint(path);
+  EXPECT_EQ(resumed.episode(), 3);
+  for (int e = 0; e < 3; ++e) resumed.run_episode();
+  for (int k = 0; k < straight.num_networks(); ++k) {
+    EXPECT_EQ(parameters(straight, k), parameters(resumed, k));
+  }
+}
+
+TEST(Trainer, RefusesTruncatedAndForeignCheckpoints) {
+  const Corridor corridor;
+  const auto path = std::filesystem::path(::testing::TempDir()) / "magex_trainer_bad.bin";
+  Trainer t(learning_config(TrainMode::kCentralised), corridor.maps());
+  t.run_episode();
+  t.save_checkpoint(path);
+  TrainConfig other = learning_config(TrainMode::kCentralised);
+  other.seed = 8;
+  Trainer foreign(other, corridor.maps());
+  EXPECT_THAT([&] { foreign.load_checkpoint(path); },
+              ::testing::ThrowsMessage<InputError>(HasSubstr("another --seed")));
+  std::filesystem::resize_file(path, std::filesystem::file_size(path) / 2);
+  Trainer same(learning_config(TrainMode::kCentralised), corridor.maps());
+  EXPECT_THAT([&] { same.load_checkpoint(path); },
+              ::testing::ThrowsMessage<InputError>(HasSubstr("truncated")));
+}
+
+TEST(TrainConfig, RejectsBadValues) {
+  TrainConfig c;
+  c.episodes = 0;
+  EXPECT_THAT([&] { c.validate(); }, ::testing::ThrowsMessage<ConfigError>(HasSubstr("episodes")));
+  c = TrainConfig{};
+  c.epsilon_start = 1.5;
+  EXPECT_THROW(c.validate(), ConfigError);
+  c = TrainConfig{};
+  c.agents_min = 3;
+  c.agents_max = 2;
+  EXPECT_THAT([&] { c.validate(); }, ::testing::ThrowsMessage<ConfigError>(HasSubstr("agents")));
+  EXPECT_THAT([] { parse_reward("tem"); },
+              ::testing::ThrowsMessage<ConfigError>(HasSubstr("team, agent, distance")));
+  EXPECT_EQ(parse_train_mode("decentralised"), TrainMode::kDecentralised);
+  EXPECT_EQ(parse_discount_mode("elapsed"), DiscountMode::kElapsed);
+}
+
+TEST(MagDqnPlanner, SavedAndLoadedModelsDecideAlike) {
+  const Corridor corridor;
+  TrainConfig c = learning_config(TrainMode::kCentralised);
+  c.network.feature_set = "extended";
+  c.network.input_features = 7;
+  Trainer trainer(c, corridor.maps());
+  for (int e = 0; e < 4; ++e) trainer.run_episode();
+  const auto path = std::filesystem::path(::testing::TempDir()) / "magex_magdqn_model.json";
+  save_model(path, trainer.network());
+  plan::PlannerConfig pc;
+  pc.model_path = path.string();
+  for (int agents : {1, 2, 3}) {
+    std::vector<std::vector<sim::DecisionRecord>> logs;
+    for (int which = 0; which < 2; ++which) {
+      std::unique_ptr<MagDqnPlanner> planner =
+          which == 0 ? std::make_unique<MagDqnPlanner>(pc, trainer.network())
+                     : std::make_unique<MagDqnPlanner>(pc);
+      plan::Problem p;
+      p.map = &corridor.map;
+      p.graph = &corridor.graph;
+      p.start = Cell{5, 0};
+      p.num_agents = agents;
+      planner->reset(p);
+      plan::PlannerController controller(*planner);
+      sim::SimConfig sim;
+      sim.sensor_range_cells = 1;
+      const auto r = sim::run_episode(corridor.map, p.start, agents, controller, sim);
+      EXPECT_EQ(r.status, sim::EpisodeStatus::kCovered);
+      logs.push_back(r.decision_log);
+    }
+    ASSERT_EQ(logs[0].size(), logs[1].size());
+    EXPECT_FALSE(logs[0].empty());
+    for (std::size_t i = 0; i < logs[0].size(); ++i) {
+      EXPECT_EQ(logs[0][i].agent, logs[1][i].agent);
+      EXPECT_EQ(logs[0][i].target, logs[1][i].target);
+      EXPECT_EQ(logs[0][i].t, logs[1][i].t);
+    }
+  }
+}
+
+TEST(MagDqnPlanner, RefusesModelsForOtherFeaturesAndMissingFiles) {
+  const auto path = std::filesystem::path(::testing::TempDir()) / "magex_magdqn_paper.json";
+  save_model(path, ChebGcn(ChebGcnConfig{}, 3));  // feature set "paper"
+  plan::PlannerConfig pc;
+  pc.model_path = path.string();
+  ChebGcnConfig wanted;
+  wanted.feature_set = "paper+distance";
+  wanted.input_features = 5;
+  EXPECT_THAT([&] { MagDqnPlanner planner(pc, wanted); },
+              ::testing::ThrowsMessage<InputError>(HasSubstr("feature set 'paper'")));
+  EXPECT_NO_THROW(MagDqnPlanner planner(pc));
+  pc.model_path = (std::filesystem::path(::testing::TempDir()) / "no_such_model.json").string();
+  EXPECT_THAT([&] { MagDqnPlanner planner(pc); },
+              ::testing::ThrowsMessage<InputError>(HasSubstr("no_such_model.json")));
+  pc.model_path.clear();
+  EXPECT_THAT([&] { MagDqnPlanner planner(pc); },
+              ::testing::ThrowsMessage<ConfigError>(HasSubstr("model")));
+}
+
+TEST(MagDqnPlanner, TargetsOnlyUnexploredUntargetedNodes) {
+  const Corridor corridor;
+  plan::PlannerConfig pc;
+  pc.explored_rule = plan::ExploredRule::kCentreVisited;
+  MagDqnPlanner planner(pc, nearest_network());
+  plan::Problem p;
+  p.map = &corridor.map;
+  p.graph = &corridor.graph;
+  p.start = Cell{4, 0};
+  p.num_agents = 4;
+  planner.reset(p);
+  plan::PlannerController controller(planner);
+  sim::SimConfig sim;
+  sim.sensor_range_cells = 0;
+  const auto r = sim::run_episode(corridor.map, p.start, 4, controller, sim);
+  // At t = 0: three unexplored nodes A, C, D for four agents; agent 3 waits.
+  ASSERT_GE(r.decision_log.size(), 3u);
+  EXPECT_EQ(r.decision_log[0].target, (Cell{1, 0}));
+  EXPECT_EQ(r.decision_log[1].target, (Cell{7, 0}));
+  EXPECT_EQ(r.decision_log[2].target, (Cell{11, 0}));
+  EXPECT_EQ(r.decision_log[2].agent, 2);
+  EXPECT_EQ(r.status, sim::EpisodeStatus::kCovered);
+}
+
+}  // namespace
+}  // namespace magex::learn
