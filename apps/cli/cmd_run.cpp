@@ -10,6 +10,7 @@
 #include "magex/core/error.hpp"
 #include "magex/exp/episode_io.hpp"
 #include "magex/exp/manifest.hpp"
+#include "magex/exp/trial.hpp"
 #include "magex/exp/trials_csv.hpp"
 #include "magex/map/map_io.hpp"
 #include "magex/sim/episode.hpp"
@@ -68,20 +69,8 @@ void run(const RunOptions& o) {
   const double episode_s =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
 
-  exp::TrialRow row;
-  row.map = loaded.name;
-  row.planner = o.planner;
-  row.agents = o.agents;
-  row.trial = 0;
-  row.seed = o.seed;
-  row.start_x = start.x;
-  row.start_y = start.y;
-  row.mean_distance = result.mean_distance;
-  row.makespan = result.makespan;
-  row.coverage = result.coverage;
-  row.decisions = result.decisions;
+  exp::TrialRow row = exp::make_trial_row(loaded.name, o.planner, o.agents, 0, o.seed, start, result);
   row.wall_s = episode_s;
-  row.status = sim::to_string(result.status);
   exp::TrialsCsvWriter(out_dir / "trials.csv").append(row);
   exp::write_trace_csv(out_dir / "trace.csv", result.trace);
   map::write_map(out_dir / "map.pgm", loaded.map);

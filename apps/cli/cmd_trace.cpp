@@ -45,20 +45,9 @@ void run(const TraceOptions& o) {
   for (const auto& name : names) {
     auto outcome = exp::run_trial(prepared, name, o.planner, o.sim, start, o.agents,
                                   exp::trial_seed(prepared.name, o.seed, o.trial));
-    exp::TrialRow row;
-    row.map = prepared.name;
-    row.planner = name;
-    row.agents = o.agents;
-    row.trial = o.trial;
-    row.seed = o.seed;
-    row.start_x = start.x;
-    row.start_y = start.y;
-    row.mean_distance = outcome.episode.mean_distance;
-    row.makespan = outcome.episode.makespan;
+    exp::TrialRow row = exp::make_trial_row(prepared.name, name, o.agents, o.trial, o.seed,
+                                            start, outcome.episode);
     row.lower_bound = bound;
-    row.coverage = outcome.episode.coverage;
-    row.decisions = outcome.episode.decisions;
-    row.status = sim::to_string(outcome.episode.status);
     writer.append(row);
     exp::write_trace_csv(dir / ("trace_" + name + ".csv"), outcome.episode.trace);
     std::printf("%-16s distance per agent %8.2f  makespan %8.2f  (lower bound %.2f)  %s\n",

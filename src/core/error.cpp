@@ -3,6 +3,7 @@
 
 #include <cstdio>
 #include <cstdlib>
+#include <sstream>
 #include <string>
 
 #include "magex/core/check.hpp"
@@ -29,6 +30,12 @@ ConfigError::ConfigError(const std::string& key, const std::string& value,
     : Error("option '" + key + "' = " + value + ": " + expectation) {}
 
 ConfigError::ConfigError(const std::string& message) : Error(message) {}
+
+std::string format_number(double value) {
+  std::ostringstream os;
+  os << value;
+  return os.str();
+}
 
 namespace detail {
 

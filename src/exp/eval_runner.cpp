@@ -235,26 +235,18 @@ EvalOutcome run_eval(const EvalConfig& config, const std::filesystem::path& out_
       const PreparedMap& pm = maps[job.map_index];
       const StartInfo& si = starts[job.map_index][static_cast<std::size_t>(job.trial)];
       TrialRow row;
-      row.map = pm.name;
-      row.planner = job.planner;
-      row.agents = job.agents;
-      row.trial = job.trial;
-      row.seed = config.seed;
-      row.start_x = si.start.x;
-      row.start_y = si.start.y;
-      row.lower_bound = si.lower_bound;
       const auto t0 = Clock::now();
       try {
         const auto result = run_trial(pm, job.planner, config.planner, sim_config, si.start,
                                       job.agents, trial_seed(pm.name, config.seed, job.trial));
-        row.mean_distance = result.episode.mean_distance;
-        row.makespan = result.episode.makespan;
-        row.coverage = result.episode.coverage;
-        row.decisions = result.episode.decisions;
-        row.status = sim::to_string(result.episode.status);
+        row = make_trial_row(pm.name, job.planner, job.agents, job.trial, config.seed, si.start,
+                             result.episode);
       } catch (const std::exception& e) {
+        row = make_trial_row(pm.name, job.planner, job.agents, job.trial, config.seed, si.start,
+                             sim::EpisodeResult{});
         row.status = std::string("error:") + e.what();
       }
+      row.lower_bound = si.lower_bound;
       if (config.wall_time) row.wall_s = std::chrono::duration<double>(Clock::now() - t0).count();
       std::lock_guard lock(mutex);
       writer.append(row);

@@ -34,6 +34,25 @@ PreparedMap prepare(const MapSource& source, const SegmentationSettings& segment
   return out;
 }
 
+TrialRow make_trial_row(const std::string& map_name, const std::string& planner, int agents,
+                        int trial, std::uint64_t seed, Cell start,
+                        const sim::EpisodeResult& result) {
+  TrialRow row;
+  row.map = map_name;
+  row.planner = planner;
+  row.agents = agents;
+  row.trial = trial;
+  row.seed = seed;
+  row.start_x = start.x;
+  row.start_y = start.y;
+  row.mean_distance = result.mean_distance;
+  row.makespan = result.makespan;
+  row.coverage = result.coverage;
+  row.decisions = result.decisions;
+  row.status = sim::to_string(result.status);
+  return row;
+}
+
 TrialOutcome run_trial(const PreparedMap& prepared, const std::string& planner_name,
                        const plan::PlannerConfig& planner_config, const sim::SimConfig& sim_config,
                        Cell start, int agents, std::uint64_t trial_seed) {

@@ -3,7 +3,6 @@
 
 #include <algorithm>
 #include <cmath>
-#include <sstream>
 #include <string>
 #include <utility>
 
@@ -15,15 +14,6 @@
 #include "magex/plan/nearest_planner.hpp"
 
 namespace magex::plan {
-namespace {
-
-std::string format_double(double value) {
-  std::ostringstream os;
-  os << value;
-  return os.str();
-}
-
-}  // namespace
 
 std::string to_string(ExploredRule rule) {
   switch (rule) {
@@ -46,14 +36,14 @@ ExploredRule parse_explored_rule(const std::string& text) {
 void PlannerConfig::validate() const {
   // Written as negated ranges so that NaN fails too.
   if (!(explored_fraction > 0.0 && explored_fraction <= 1.0)) {
-    throw ConfigError("explored_fraction", format_double(explored_fraction), "must be in (0, 1]");
+    throw ConfigError("explored_fraction", format_number(explored_fraction), "must be in (0, 1]");
   }
   if (!(frontier_beta >= 0.0 && std::isfinite(frontier_beta))) {
-    throw ConfigError("frontier_beta", format_double(frontier_beta), "must be finite and >= 0");
+    throw ConfigError("frontier_beta", format_number(frontier_beta), "must be finite and >= 0");
   }
   if (!(frontier_discount_radius_cells > 0.0 && std::isfinite(frontier_discount_radius_cells))) {
     throw ConfigError("frontier_discount_radius_cells",
-                      format_double(frontier_discount_radius_cells), "must be finite and > 0");
+                      format_number(frontier_discount_radius_cells), "must be finite and > 0");
   }
   if (mtsp_iterations < 0) {
     throw ConfigError("mtsp_iterations", std::to_string(mtsp_iterations), "must be >= 0");

@@ -5,6 +5,7 @@
 #include <cmath>
 #include <limits>
 
+#include "magex/core/bresenham.hpp"
 #include "magex/core/error.hpp"
 #include "magex/core/rng.hpp"
 #include "seg/detail/assign.hpp"
@@ -35,7 +36,7 @@ void absorb(Cluster& c, Point p) {
 
 // Lines that cross an obstacle or a door cell are obstructed (Cri2).
 bool line_is_clear(const map::GridMap& map, const DoorMap& doors, Cell a, Cell b) {
-  return detail::walk_line(a, b, [&](Cell c) { return map.is_free(c) && !doors.is_door(c); });
+  return walk_bresenham_line(a, b, [&](Cell c) { return map.is_free(c) && !doors.is_door(c); });
 }
 
 // The index of the nearest cluster within `radius` that `accept` admits, or -1.

@@ -6,6 +6,7 @@
 #include <numbers>
 #include <string>
 
+#include "magex/core/bresenham.hpp"
 #include "magex/core/error.hpp"
 #include "seg/detail/assign.hpp"
 #include "seg/detail/grid_search.hpp"
@@ -51,7 +52,7 @@ void mark_line(const map::GridMap& map, Cell a, Cell b, std::vector<std::uint8_t
   auto mark = [&](Cell c) {
     if (map.is_free(c)) mask[map.index(c)] = 1;
   };
-  detail::walk_line(a, b, [&](Cell c) {
+  walk_bresenham_line(a, b, [&](Cell c) {
     if (!first && c.x != previous.x && c.y != previous.y) mark(Cell{c.x, previous.y});
     mark(c);
     previous = c;

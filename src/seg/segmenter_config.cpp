@@ -2,37 +2,28 @@
 #include "magex/seg/segmenter_config.hpp"
 
 #include <cmath>
-#include <sstream>
 #include <string>
 
 #include "magex/core/error.hpp"
 
 namespace magex::seg {
 
-namespace {
-std::string text(double v) {
-  std::ostringstream os;
-  os << v;
-  return os.str();
-}
-}  // namespace
-
 void SegmenterConfig::validate() const {
   if (!(sampling_density > 0.0 && sampling_density <= 1.0)) {
-    throw ConfigError("sampling_density", text(sampling_density), "must be in (0, 1]");
+    throw ConfigError("sampling_density", format_number(sampling_density), "must be in (0, 1]");
   }
   if (!(lower_vigilance > 0.0 && lower_vigilance < 1.0)) {
-    throw ConfigError("lower_vigilance", text(lower_vigilance), "must be in (0, 1)");
+    throw ConfigError("lower_vigilance", format_number(lower_vigilance), "must be in (0, 1)");
   }
   if (!(upper_vigilance > 0.0 && upper_vigilance < 1.0)) {
-    throw ConfigError("upper_vigilance", text(upper_vigilance), "must be in (0, 1)");
+    throw ConfigError("upper_vigilance", format_number(upper_vigilance), "must be in (0, 1)");
   }
   if (!(vigilance_scale_cells > 0.0) || !std::isfinite(vigilance_scale_cells)) {
-    throw ConfigError("vigilance_scale_cells", text(vigilance_scale_cells), "must be > 0");
+    throw ConfigError("vigilance_scale_cells", format_number(vigilance_scale_cells), "must be > 0");
   }
   door.validate();
   if (!(resplit_min_visible_fraction >= 0.0 && resplit_min_visible_fraction <= 1.0)) {
-    throw ConfigError("resplit_min_visible_fraction", text(resplit_min_visible_fraction),
+    throw ConfigError("resplit_min_visible_fraction", format_number(resplit_min_visible_fraction),
                       "must be in [0, 1]");
   }
   if (sensor_range_cells < 1) {
@@ -47,7 +38,7 @@ void SegmenterConfig::validate() const {
                           ")");
   }
   if (!(distance_step_cells > 0.0) || !std::isfinite(distance_step_cells)) {
-    throw ConfigError("distance_step_cells", text(distance_step_cells), "must be > 0");
+    throw ConfigError("distance_step_cells", format_number(distance_step_cells), "must be > 0");
   }
 }
 

@@ -4,34 +4,18 @@
 #include <algorithm>
 #include <cstdlib>
 
+#include "magex/core/bresenham.hpp"
 #include "magex/core/check.hpp"
 
 namespace magex::sim {
 
 std::vector<Cell> bresenham_line(Cell a, Cell b) {
-  const int dx = std::abs(b.x - a.x);
-  const int dy = -std::abs(b.y - a.y);
-  const int sx = a.x < b.x ? 1 : -1;
-  const int sy = a.y < b.y ? 1 : -1;
-  int err = dx + dy;
-  int x = a.x;
-  int y = a.y;
   std::vector<Cell> line;
-  line.reserve(static_cast<std::size_t>(std::max(dx, -dy)) + 1);
-  while (true) {
-    line.push_back({x, y});
-    if (x == b.x && y == b.y)
-      break;
-    const int e2 = 2 * err;
-    if (e2 >= dy) {
-      err += dy;
-      x += sx;
-    }
-    if (e2 <= dx) {
-      err += dx;
-      y += sy;
-    }
-  }
+  line.reserve(static_cast<std::size_t>(std::max(std::abs(b.x - a.x), std::abs(b.y - a.y))) + 1);
+  walk_bresenham_line(a, b, [&line](Cell c) {
+    line.push_back(c);
+    return true;
+  });
   return line;
 }
 

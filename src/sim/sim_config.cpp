@@ -2,28 +2,18 @@
 #include "magex/sim/sim_config.hpp"
 
 #include <cmath>
-#include <sstream>
 #include <string>
 
 #include "magex/core/error.hpp"
 
 namespace magex::sim {
-namespace {
-
-std::string format_double(double value) {
-  std::ostringstream os;
-  os << value;
-  return os.str();
-}
-
-}  // namespace
 
 void SimConfig::validate() const {
   if (sensor_range_cells < 0) {
     throw ConfigError("sensor_range_cells", std::to_string(sensor_range_cells), "must be >= 0");
   }
   if (!(coverage_target > 0.0 && coverage_target <= 1.0)) {
-    throw ConfigError("coverage_target", format_double(coverage_target), "must be in (0, 1]");
+    throw ConfigError("coverage_target", format_number(coverage_target), "must be in (0, 1]");
   }
   if (max_steps < 0) {
     throw ConfigError("max_steps", std::to_string(max_steps), "must be >= 0 (0: no explicit cap)");

@@ -22,16 +22,9 @@ namespace {
 using ::testing::HasSubstr;
 using ::testing::StartsWith;
 
-struct Outcome {
-  int code = 0;
-  std::string output;
-};
+using Outcome = testing::CliOutcome;
 
-Outcome magex_cli(const std::string& args) {
-  Outcome o;
-  o.code = testing::run_command(testing::cli_path() + " " + args, &o.output);
-  return o;
-}
+Outcome magex_cli(const std::string& args) { return testing::run_cli(args); }
 
 /// The error line: exactly one line, starting with "error: ".
 std::string single_error_line(const Outcome& o) {

@@ -85,14 +85,5 @@ TEST(DistanceTransform, EqualsBruteForceWithBorderAsWall) {
   }
 }
 
-TEST(WalkLine, FollowsTheFormatsBresenham) {
-  std::vector<Cell> cells;
-  walk_line(Cell{0, 0}, Cell{3, 1}, [&](Cell c) {
-    cells.push_back(c);
-    return true;
-  });
-  EXPECT_EQ(cells, (std::vector<Cell>{{0, 0}, {1, 0}, {2, 1}, {3, 1}}));
-}
-
 }  // namespace
 }  // namespace magex::seg::detail

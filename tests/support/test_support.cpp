@@ -44,4 +44,10 @@ int run_command(const std::string& command, std::string* output) {
 
 std::string cli_path() { return MAGEX_CLI; }
 
+CliOutcome run_cli(const std::string& args) {
+  CliOutcome o;
+  o.code = run_command(cli_path() + " " + args, &o.output);
+  return o;
+}
+
 }  // namespace magex::testing

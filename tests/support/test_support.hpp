@@ -21,6 +21,14 @@ int run_command(const std::string& command, std::string* output = nullptr);
 /// The magex command-line program built with the tests.
 std::string cli_path();
 
+/// What a run of the magex program gave: its exit code and its stdout and stderr together.
+struct CliOutcome {
+  int code = 0;
+  std::string output;
+};
+/// Runs `magex ARGS` (arguments as one shell string).
+CliOutcome run_cli(const std::string& args);
+
 }  // namespace magex::testing
 
 /// Skips the current test with a message when the shared maps are absent.

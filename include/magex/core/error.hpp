@@ -37,4 +37,8 @@ class PlanningError : public Error {
   using Error::Error;
 };
 
+/// A number as error messages show it: the shortest form that reads back as the same value
+/// (iostream default, 6 significant digits), e.g. "-3", "0.15", "nan".
+std::string format_number(double value);
+
 }  // namespace magex

@@ -12,6 +12,7 @@
 #include "magex/plan/planner.hpp"
 #include "magex/seg/region_graph.hpp"
 #include "magex/exp/segmentation_settings.hpp"
+#include "magex/exp/trials_csv.hpp"
 #include "magex/sim/episode.hpp"
 #include "magex/sim/lidar.hpp"
 
@@ -38,6 +39,13 @@ struct TrialOutcome {
   sim::EpisodeResult episode;
   Cell start;
 };
+
+/// A trials.csv row for a finished episode: the identity fields, then mean distance, makespan,
+/// coverage, decisions and status from the result (lower bound and wall time are left to the
+/// caller).
+TrialRow make_trial_row(const std::string& map_name, const std::string& planner, int agents,
+                        int trial, std::uint64_t seed, Cell start,
+                        const sim::EpisodeResult& result);
 
 /// Runs one trial: `planner_name` (from the registry) with `agents` agents from `start`.
 TrialOutcome run_trial(const PreparedMap& prepared, const std::string& planner_name,

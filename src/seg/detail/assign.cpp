@@ -5,6 +5,7 @@
 #include <cmath>
 #include <limits>
 
+#include "magex/core/bresenham.hpp"
 #include "magex/core/check.hpp"
 
 namespace magex::seg::detail {
@@ -182,7 +183,7 @@ int visible_cells(const map::GridMap& map, const Segmentation& s, int id, Cell f
       const int dx = x - from.x;
       const int dy = y - from.y;
       if (dx * dx + dy * dy > r2 || s.label(Cell{x, y}) != id) continue;
-      if (walk_line(from, Cell{x, y}, [&](Cell c) { return map.is_free(c); })) ++count;
+      if (walk_bresenham_line(from, Cell{x, y}, [&](Cell c) { return map.is_free(c); })) ++count;
     }
   }
   return count;
@@ -215,7 +216,7 @@ void resplit_by_visibility(const map::GridMap& map, Segmentation& s, double min_
         const int dy = c.y - centre.y;
         const bool seen_cell =
             dx * dx + dy * dy <= range_cells * range_cells &&
-            walk_line(centre, c, [&](Cell k) { return map.is_free(k); });
+            walk_bresenham_line(centre, c, [&](Cell k) { return map.is_free(k); });
         if (!seen_cell && search.distance()[i] > far_d) {
           far_d = search.distance()[i];
           far = i;

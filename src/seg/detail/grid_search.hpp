@@ -43,32 +43,6 @@ class GridSearch {
   std::vector<std::vector<std::uint32_t>> buckets_;
 };
 
-/// Calls visit(cell) for every cell of the integer Bresenham line from a to b, both included, in
-/// the all-octant form of FORMATS.md; stops early and returns false when visit returns false.
-template <typename Visit>
-bool walk_line(Cell a, Cell b, Visit&& visit) {
-  const int dx = a.x < b.x ? b.x - a.x : a.x - b.x;
-  const int dy = -(a.y < b.y ? b.y - a.y : a.y - b.y);
-  const int sx = a.x < b.x ? 1 : -1;
-  const int sy = a.y < b.y ? 1 : -1;
-  int err = dx + dy;
-  int x = a.x;
-  int y = a.y;
-  while (true) {
-    if (!visit(Cell{x, y})) return false;
-    if (x == b.x && y == b.y) return true;
-    const int e2 = 2 * err;
-    if (e2 >= dy) {
-      err += dy;
-      x += sx;
-    }
-    if (e2 <= dx) {
-      err += dx;
-      y += sy;
-    }
-  }
-}
-
 /// Exact Euclidean distance transform with its feature transform (Felzenszwalb and Huttenlocher
 /// 2012, "Distance transforms of sampled functions"): for every cell, the distance between cell
 /// centres to the nearest cell whose `is_obstacle` byte is nonzero, and that cell. Cells outside
