@@ -12,6 +12,7 @@
 #include "commands.hpp"
 #include "magex/core/error.hpp"
 #include "magex/core/files.hpp"
+#include "magex/core/log.hpp"
 #include "magex/exp/manifest.hpp"
 #include "magex/exp/trial.hpp"
 #include "magex/learn/model_file.hpp"
@@ -31,7 +32,7 @@ struct TrainOptions {
   std::string agents = "1-10";
   std::string mode = "centralised";
   std::string features = "paper";
-  std::string reward = "team";
+  std::string reward = "distance";
   std::string discount = "decision";
   std::string loss = "squared";
   std::vector<int> widths{32, 32};
@@ -39,6 +40,7 @@ struct TrainOptions {
   std::int64_t eval_every = 0;
   int eval_trials = 3;
   std::string eval_agents = "2,5";
+  std::int64_t stop_after = 0;
   bool resume = false;
   std::string out;
 };
@@ -100,6 +102,7 @@ void run(TrainOptions& o) {
   if (o.checkpoint_every < 1) {
     throw ConfigError("checkpoint_every", std::to_string(o.checkpoint_every), "must be >= 1");
   }
+  if (o.stop_after < 0) throw ConfigError("stop_after", std::to_string(o.stop_after), "must be >= 0");
   if (o.eval_every < 0) throw ConfigError("eval_every", std::to_string(o.eval_every), "must be >= 0");
   if (o.eval_trials < 1) throw ConfigError("eval_trials", std::to_string(o.eval_trials), "must be >= 1");
   std::vector<int> eval_agents;
@@ -131,8 +134,9 @@ void run(TrainOptions& o) {
   }
   for (const exp::PreparedMap& p : prepared) {
     maps.push_back({p.name, &p.map, &p.graph});
-    std::fprintf(stderr, "map %s: %dx%d cells, %d nodes\n", p.name.c_str(), p.map.width(),
-                 p.map.height(), p.graph.num_nodes());
+    log_info("map " + p.name + ": " + std::to_string(p.map.width()) + "x" +
+             std::to_string(p.map.height()) + " cells, " + std::to_string(p.graph.num_nodes()) +
+             " nodes");
   }
   learn::Trainer trainer(c, maps);
   if (initial) trainer.set_initial_network(*initial);
@@ -142,7 +146,7 @@ void run(TrainOptions& o) {
   const auto eval_csv = dir / "eval.csv";
   if (o.resume && std::filesystem::exists(checkpoint)) {
     trainer.load_checkpoint(checkpoint);
-    std::fprintf(stderr, "resuming at episode %lld\n", static_cast<long long>(trainer.episode()));
+    log_info("resuming at episode " + std::to_string(trainer.episode()));
   }
   truncate_log(train_csv, kTrainHeader, trainer.episode());
   if (o.eval_every > 0) truncate_log(eval_csv, kEvalHeader, trainer.episode());
@@ -178,7 +182,9 @@ void run(TrainOptions& o) {
   manifest.started_utc = exp::utc_now_iso8601();
   exp::write_manifest(dir, manifest);
 
-  while (trainer.episode() < c.episodes) {
+  std::int64_t ran = 0;
+  while (trainer.episode() < c.episodes && (o.stop_after == 0 || ran < o.stop_after)) {
+    ++ran;
     const auto t0 = std::chrono::steady_clock::now();
     const learn::EpisodeLog log = trainer.run_episode();
     const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
@@ -189,12 +195,14 @@ void run(TrainOptions& o) {
                             fmt(log.coverage) + "," + fmt(log.loss) + "," +
                             std::to_string(log.transitions) + "," + std::to_string(log.updates) +
                             "," + sim::to_string(log.status));
-    std::fprintf(stderr,
-                 "episode %lld/%lld %s agents=%d eps=%.3f return=%.3f distance=%.1f "
-                 "coverage=%.3f loss=%.4g (%.2f s)\n",
-                 static_cast<long long>(log.episode + 1), static_cast<long long>(c.episodes),
-                 log.map.c_str(), log.agents, log.epsilon, log.episode_return, log.mean_distance,
-                 log.coverage, log.loss, wall);
+    char line[512];
+    std::snprintf(line, sizeof(line),
+                  "episode %lld/%lld %s agents=%d eps=%.3f return=%.3f distance=%.1f "
+                  "coverage=%.3f loss=%.4g (%.3f s)",
+                  static_cast<long long>(log.episode + 1), static_cast<long long>(c.episodes),
+                  log.map.c_str(), log.agents, log.epsilon, log.episode_return, log.mean_distance,
+                  log.coverage, log.loss, wall);
+    log_info(line);
     const std::int64_t done = trainer.episode();
     if (o.eval_every > 0 && (done % o.eval_every == 0 || done == c.episodes)) {
       double sum_m = 0.0;
@@ -209,10 +217,12 @@ void run(TrainOptions& o) {
         sum_m += r.magdqn_distance;
         sum_h += r.hungarian_distance;
       }
-      std::fprintf(stderr, "eval after %lld episodes: magdqn/hungarian distance = %.3f\n",
-                   static_cast<long long>(done), sum_h > 0.0 ? sum_m / sum_h : 0.0);
+      char line2[160];
+      std::snprintf(line2, sizeof(line2), "eval after %lld episodes: magdqn/hungarian distance = %.3f",
+                    static_cast<long long>(done), sum_h > 0.0 ? sum_m / sum_h : 0.0);
+      log_info(line2);
     }
-    if (done % o.checkpoint_every == 0 || done == c.episodes) {
+    if (done % o.checkpoint_every == 0 || done == c.episodes || ran == o.stop_after) {
       save_models(trainer, dir);
       trainer.save_checkpoint(checkpoint);
     }
@@ -220,8 +230,8 @@ void run(TrainOptions& o) {
   manifest.finished_utc = exp::utc_now_iso8601();
   manifest.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
   exp::write_manifest(dir, manifest);
-  std::printf("trained %lld episodes; model in %s/model.json, log in %s\n",
-              static_cast<long long>(c.episodes), dir.string().c_str(), train_csv.string().c_str());
+  std::printf("trained to episode %lld of %lld; model in %s/model.json, log in %s\n",
+              static_cast<long long>(trainer.episode()), static_cast<long long>(c.episodes), dir.string().c_str(), train_csv.string().c_str());
 }
 
 void add_train_command(CLI::App& parent) {
@@ -287,6 +297,9 @@ void add_train_command(CLI::App& parent) {
   app->add_option("--eval-trials", o->eval_trials, "held-out starts per map and team size")
       ->capture_default_str();
   app->add_option("--eval-agents", o->eval_agents, "team sizes of the evaluation, e.g. 2,5")
+      ->capture_default_str();
+  app->add_option("--stop-after", o->stop_after,
+                  "stop (with a checkpoint) after N episodes of this invocation; 0 = run to the end")
       ->capture_default_str();
   app->add_flag("--resume", o->resume, "continue from DIR/checkpoint.bin");
   app->add_option("--out", o->out, "output folder (default runs/train-<utc>)")->type_name("DIR");

@@ -62,7 +62,7 @@ struct TrainConfig {
   int agents_min = 1;           ///< team size drawn uniformly in [agents_min, agents_max]
   int agents_max = 10;
   TrainMode mode = TrainMode::kCentralised;
-  RewardKind reward = RewardKind::kTeam;
+  RewardKind reward = RewardKind::kDistance;
   double coverage_weight = 1.0;   ///< beta, >= 0
   double terminal_bonus = 1.0;    ///< added to every agent's last transition when all is explored
   DiscountMode discount_mode = DiscountMode::kPerDecision;

@@ -1,0 +1,109 @@
+// SPDX-License-Identifier: MIT
+// `magex train` end to end: bad input, byte-identical logs for a seed, resume, and the model.
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <filesystem>
+#include <string>
+
+#include "magex/core/files.hpp"
+#include "test_support.hpp"
+
+namespace magex {
+namespace {
+
+using ::testing::HasSubstr;
+using ::testing::StartsWith;
+
+// A few quick episodes on a small generated map.
+const std::string kSmall =
+    "train --map-size 60x50 --map-seed 3 --agents 1-3 --episodes 6 --batch 8 --seed 5 -q";
+
+TEST(Train, BadArgumentsGiveOneErrorLine) {
+  const auto truncated = testing::make_temp_dir("train") / "truncated.json";
+  write_file_atomic(truncated, "{\"format\":\"magex-chebgcn\",\"format_version\":1,\"feat");
+  const struct {
+    std::string args;
+    int code;
+    std::string message;
+  } cases[] = {
+      {"--episodes 0", 2, "'episodes' = 0: must be >= 1"},
+      {"--epsilon-start 1.5", 2, "1.5"},
+      {"--epsilon-end -0.1", 2, "-0.1"},
+      {"--mode both", 2, "'mode' = both: must be one of centralised, decentralised"},
+      {"--reward tem", 2, "'reward' = tem"},
+      {"--features fancy", 2, "fancy"},
+      {"--agents 0", 2, "agents' = 0-0: must be 1 <= min <= max"},
+      {"--model /nonexistent/model.json", 3, "/nonexistent/model.json: no such file"},
+      {"--model " + truncated.string(), 3, truncated.string()},
+      {"--map /nonexistent/lab.png", 3, "/nonexistent/lab.png: no such file"},
+  };
+  for (const auto& c : cases) {
+    const auto o = testing::run_cli("train --map-size 60x50 --map-seed 3 -q " + c.args + " --out " +
+                                    testing::make_temp_dir("train").string() + "/out");
+    EXPECT_EQ(o.code, c.code) << c.args << "\n" << o.output;
+    EXPECT_THAT(o.output, StartsWith("error: ")) << c.args;
+    EXPECT_EQ(std::count(o.output.begin(), o.output.end(), '\n'), 1) << c.args << "\n" << o.output;
+    EXPECT_THAT(o.output, HasSubstr(c.message)) << c.args;
+  }
+}
+
+TEST(Train, ModelForOtherFeaturesIsRefused) {
+  const auto dir = testing::make_temp_dir("train");
+  ASSERT_EQ(testing::run_cli(kSmall + " --out " + (dir / "a").string()).code, 0);
+  const auto model = dir / "a" / "model.json";
+  ASSERT_TRUE(std::filesystem::exists(model));
+  const auto o = testing::run_cli(kSmall + " --features paper+distance --model " +
+                                  model.string() + " --out " + (dir / "b").string());
+  EXPECT_EQ(o.code, 3) << o.output;
+  EXPECT_THAT(o.output, HasSubstr("feature set 'paper'"));
+  EXPECT_EQ(std::count(o.output.begin(), o.output.end(), '\n'), 1) << o.output;
+}
+
+TEST(Train, SameSeedGivesIdenticalLogAndModel) {
+  const auto dir = testing::make_temp_dir("train");
+  for (const char* run : {"a", "b"}) {
+    const auto o = testing::run_cli(kSmall + " --mode decentralised --out " + (dir / run).string());
+    ASSERT_EQ(o.code, 0) << o.output;
+  }
+  const std::string a = read_file(dir / "a" / "train.csv");
+  EXPECT_EQ(a, read_file(dir / "b" / "train.csv"));
+  EXPECT_EQ(std::count(a.begin(), a.end(), '\n'), 7);  // header + 6 episodes
+  EXPECT_THAT(a, StartsWith("episode,map,agents,epsilon,return,mean_distance,coverage,loss"));
+  EXPECT_EQ(read_file(dir / "a" / "model.json"), read_file(dir / "b" / "model.json"));
+  EXPECT_TRUE(std::filesystem::exists(dir / "a" / "model-agent2.json"));
+}
+
+TEST(Train, ResumeContinuesAsAnUninterruptedRun) {
+  const auto dir = testing::make_temp_dir("train");
+  ASSERT_EQ(testing::run_cli(kSmall + " --out " + (dir / "full").string()).code, 0);
+  const auto part = (dir / "part").string();
+  ASSERT_EQ(testing::run_cli(kSmall + " --stop-after 4 --out " + part).code, 0);
+  EXPECT_NE(read_file(dir / "part" / "model.json"), read_file(dir / "full" / "model.json"));
+  const auto o = testing::run_cli(kSmall + " --resume --out " + part);
+  ASSERT_EQ(o.code, 0) << o.output;
+  EXPECT_EQ(read_file(dir / "part" / "train.csv"), read_file(dir / "full" / "train.csv"));
+  EXPECT_EQ(read_file(dir / "part" / "model.json"), read_file(dir / "full" / "model.json"));
+}
+
+TEST(Train, WithoutResumeAnExistingRunIsNotOverwritten) {
+  const auto dir = testing::make_temp_dir("train") / "out";
+  ASSERT_EQ(testing::run_cli(kSmall + " --out " + dir.string()).code, 0);
+  const auto o = testing::run_cli(kSmall + " --out " + dir.string());
+  EXPECT_NE(o.code, 0);
+  EXPECT_THAT(o.output, StartsWith("error: "));
+}
+
+TEST(Train, PeriodicEvaluationWritesEvalCsv) {
+  const auto dir = testing::make_temp_dir("train") / "out";
+  const auto o = testing::run_cli(kSmall + " --eval-every 3 --eval-trials 2 --eval-agents 2 --out " +
+                                  dir.string());
+  ASSERT_EQ(o.code, 0) << o.output;
+  const std::string eval = read_file(dir / "eval.csv");
+  EXPECT_THAT(eval, StartsWith("episode,map,agents,trial,magdqn_distance,hungarian_distance"));
+  EXPECT_EQ(std::count(eval.begin(), eval.end(), '\n'), 5);  // header + 2 evaluations x 2 trials
+}
+
+}  // namespace
+}  // namespace magex
