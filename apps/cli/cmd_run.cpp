@@ -69,7 +69,8 @@ void run(const RunOptions& o) {
   const double episode_s =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
 
-  exp::TrialRow row = exp::make_trial_row(loaded.name, o.planner, o.agents, 0, o.seed, start, result);
+  exp::TrialRow row = exp::make_trial_row(loaded.name, o.planner, o.agents, 0, o.seed, start, result,
+                                          plan::PlannerConfig{}.explored_rule);
   row.wall_s = episode_s;
   exp::TrialsCsvWriter(out_dir / "trials.csv").append(row);
   exp::write_trace_csv(out_dir / "trace.csv", result.trace);

@@ -46,7 +46,7 @@ void run(const TraceOptions& o) {
     auto outcome = exp::run_trial(prepared, name, o.planner, o.sim, start, o.agents,
                                   exp::trial_seed(prepared.name, o.seed, o.trial));
     exp::TrialRow row = exp::make_trial_row(prepared.name, name, o.agents, o.trial, o.seed,
-                                            start, outcome.episode);
+                                            start, outcome.episode, o.planner.explored_rule);
     row.lower_bound = bound;
     writer.append(row);
     exp::write_trace_csv(dir / ("trace_" + name + ".csv"), outcome.episode.trace);

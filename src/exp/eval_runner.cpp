@@ -240,10 +240,10 @@ EvalOutcome run_eval(const EvalConfig& config, const std::filesystem::path& out_
         const auto result = run_trial(pm, job.planner, config.planner, sim_config, si.start,
                                       job.agents, trial_seed(pm.name, config.seed, job.trial));
         row = make_trial_row(pm.name, job.planner, job.agents, job.trial, config.seed, si.start,
-                             result.episode);
+                             result.episode, config.planner.explored_rule);
       } catch (const std::exception& e) {
         row = make_trial_row(pm.name, job.planner, job.agents, job.trial, config.seed, si.start,
-                             sim::EpisodeResult{});
+                             sim::EpisodeResult{}, config.planner.explored_rule);
         row.status = std::string("error:") + e.what();
       }
       row.lower_bound = si.lower_bound;

@@ -36,7 +36,7 @@ PreparedMap prepare(const MapSource& source, const SegmentationSettings& segment
 
 TrialRow make_trial_row(const std::string& map_name, const std::string& planner, int agents,
                         int trial, std::uint64_t seed, Cell start,
-                        const sim::EpisodeResult& result) {
+                        const sim::EpisodeResult& result, plan::ExploredRule explored_rule) {
   TrialRow row;
   row.map = map_name;
   row.planner = planner;
@@ -50,6 +50,7 @@ TrialRow make_trial_row(const std::string& map_name, const std::string& planner,
   row.coverage = result.coverage;
   row.decisions = result.decisions;
   row.status = sim::to_string(result.status);
+  row.explored_rule = plan::to_string(explored_rule);
   return row;
 }
 

@@ -16,8 +16,8 @@ namespace {
 
 constexpr const char* kHeader =
     "map,planner,agents,trial,seed,start_x,start_y,mean_distance,makespan,lower_bound,coverage,"
-    "decisions,wall_s,status";
-constexpr int kColumns = 14;
+    "decisions,wall_s,status,explored_rule";
+constexpr int kColumns = 15;
 
 std::string fixed(double value, int digits) {
   if (std::isnan(value)) return "nan";
@@ -96,7 +96,7 @@ std::string to_csv_line(const TrialRow& row) {
       << fixed(row.mean_distance, 4) << ',' << fixed(row.makespan, 4) << ','
       << (row.lower_bound ? fixed(*row.lower_bound, 4) : "") << ',' << fixed(row.coverage, 6)
       << ',' << row.decisions << ',' << (row.wall_s ? fixed(*row.wall_s, 4) : "") << ','
-      << quoted(row.status);
+      << quoted(row.status) << ',' << quoted(row.explored_rule);
   return out.str();
 }
 
@@ -121,6 +121,7 @@ TrialRow parse_trial_row(const std::string& line, const std::string& path, int l
   row.decisions = parse_number<std::int64_t>(f[11], "decisions", path, line_number);
   if (!f[12].empty()) row.wall_s = parse_double(f[12], "wall_s", path, line_number);
   row.status = f[13];
+  row.explored_rule = f[14];
   return row;
 }
 

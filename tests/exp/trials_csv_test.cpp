@@ -29,20 +29,22 @@ TrialRow sample_row() {
   row.decisions = 42;
   row.wall_s = 0.25;
   row.status = "ok";
+  row.explored_rule = "segment";
   return row;
 }
 
 TEST(TrialsCsv, HeaderIsTheFormatsContract) {
   EXPECT_EQ(trials_csv_header(),
             "map,planner,agents,trial,seed,start_x,start_y,mean_distance,makespan,lower_bound,"
-            "coverage,decisions,wall_s,status");
+            "coverage,decisions,wall_s,status,explored_rule");
 }
 
 TEST(TrialsCsv, LineRoundTrips) {
   const TrialRow row = sample_row();
   const std::string line = to_csv_line(row);
   EXPECT_EQ(line,
-            "lab_f_scan,hungarian,4,7,123,10,20,293.5212,310.2500,120.5000,1.000000,42,0.2500,ok");
+            "lab_f_scan,hungarian,4,7,123,10,20,293.5212,310.2500,120.5000,1.000000,42,0.2500,ok,"
+            "segment");
   const TrialRow back = parse_trial_row(line, "t.csv", 2);
   EXPECT_EQ(to_csv_line(back), line);
 }

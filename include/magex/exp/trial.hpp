@@ -45,7 +45,7 @@ struct TrialOutcome {
 /// caller).
 TrialRow make_trial_row(const std::string& map_name, const std::string& planner, int agents,
                         int trial, std::uint64_t seed, Cell start,
-                        const sim::EpisodeResult& result);
+                        const sim::EpisodeResult& result, plan::ExploredRule explored_rule);
 
 /// Runs one trial: `planner_name` (from the registry) with `agents` agents from `start`.
 TrialOutcome run_trial(const PreparedMap& prepared, const std::string& planner_name,

@@ -25,6 +25,9 @@ struct TrialRow {
   std::int64_t decisions = 0;
   std::optional<double> wall_s;       ///< empty when timing is left out (deterministic output)
   std::string status = "ok";          ///< ok, step_cap, stalled or error:<message>
+  /// When a region node counted as explored (plan::to_string(ExploredRule)): one rule shared by
+  /// every graph planner of a run, recorded with each result (column added after FORMATS.md's).
+  std::string explored_rule;
 };
 
 /// The header line of trials.csv.
