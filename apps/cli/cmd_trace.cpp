@@ -62,6 +62,8 @@ void run(const TraceOptions& o) {
     panels.push_back({title, results[i].trace});
   }
   viz::RenderOptions render;
+  // Wide maps (lab_b_scan is 153 x 43) read best stacked; others two panels a row.
+  render.panels_per_row = prepared.map.width() > 2 * prepared.map.height() ? 1 : 2;
   render.title = prepared.name + ", " + std::to_string(o.agents) + " agents from (" +
                  std::to_string(start.x) + ", " + std::to_string(start.y) + ")";
   viz::render_traces(dir / "traces.png", prepared.map, panels, o.agents, start, render);
