@@ -19,7 +19,7 @@ build: setup $(BUILD_DIR)/CMakeCache.txt
 	cmake --build $(BUILD_DIR) -j$(JOBS)
 
 demo: build
-	$(BUILD_DIR)/magex run --out runs/demo-$$(date -u +%Y%m%d-%H%M%S)
+	$(BUILD_DIR)/magex reproduce --quick --out runs/demo-$$(date -u +%Y%m%d-%H%M%S)
 
 test: build
 	cd $(BUILD_DIR) && ctest --output-on-failure -j$(JOBS) -LE slow --timeout 600

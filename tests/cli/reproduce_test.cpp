@@ -1,0 +1,64 @@
+// SPDX-License-Identifier: MIT
+// `magex reproduce` end to end on the embedded map (the shared maps are hidden from it).
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
+#include <string>
+
+#include "magex/core/files.hpp"
+#include "magex/exp/trials_csv.hpp"
+#include "test_support.hpp"
+
+namespace magex {
+namespace {
+
+using ::testing::HasSubstr;
+
+const std::string kNoShared = "MAGEX_SHARED_DIR=/nonexistent-shared ";
+
+testing::CliOutcome reproduce(const std::string& args) {
+  testing::CliOutcome o;
+  // Run from a folder without ../shared/maps so that the embedded default is used.
+  o.code = testing::run_command("cd / && " + kNoShared + testing::cli_path() + " reproduce " + args,
+                                &o.output);
+  return o;
+}
+
+TEST(Reproduce, QuickRunWritesTheReportFiguresAndTrials) {
+  const auto dir = testing::make_temp_dir("repro") / "out";
+  const auto o = reproduce("--quick -q --out " + dir.string());
+  ASSERT_EQ(o.code, 0) << o.output;
+  const std::string report = read_file(dir / "REPORT.md");
+  EXPECT_THAT(report, HasSubstr("## Table I: distance per agent"));
+  EXPECT_THAT(report, HasSubstr("| Hungarian (paper) | 1.000 | 1.000 | 1.000 | 1.000 |"));
+  EXPECT_THAT(report, HasSubstr("| hungarian (ours) | 1.000 |"));
+  const auto rows = exp::read_trials_csv(dir / "eval" / "trials.csv");
+  EXPECT_EQ(rows.size(), 4u * 4u * 3u);  // planners x team sizes 1-4 x trials
+  for (const auto& row : rows) EXPECT_EQ(row.status, "ok");
+  for (const char* f : {"maps", "figures", "manifest.json"}) {
+    EXPECT_TRUE(std::filesystem::exists(dir / f)) << f;
+  }
+  bool has_fig3 = false;
+  for (const auto& e : std::filesystem::directory_iterator(dir / "maps")) {
+    has_fig3 |= std::filesystem::exists(e.path() / "segments.png");
+  }
+  EXPECT_TRUE(has_fig3);
+
+  // A rerun with the same folder reuses every stage and leaves the trials as they were.
+  const std::string trials = read_file(dir / "eval" / "trials.csv");
+  const auto again = reproduce("--quick -q --out " + dir.string());
+  ASSERT_EQ(again.code, 0) << again.output;
+  EXPECT_THAT(again.output, HasSubstr("table1"));
+  EXPECT_THAT(again.output, HasSubstr("(reused)"));
+  EXPECT_EQ(read_file(dir / "eval" / "trials.csv"), trials);
+}
+
+TEST(Reproduce, FullRunWithoutTheSharedMapsSaysWhatToDo) {
+  const auto o = reproduce("--out " + testing::make_temp_dir("repro").string());
+  EXPECT_EQ(o.code, 2);
+  EXPECT_THAT(o.output, HasSubstr("error: the shared maps were not found"));
+  EXPECT_THAT(o.output, HasSubstr("--quick"));
+}
+
+}  // namespace
+}  // namespace magex
