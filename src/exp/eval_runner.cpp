@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <atomic>
 #include <chrono>
+#include <exception>
 #include <cstdio>
 #include <map>
 #include <mutex>
@@ -227,7 +228,8 @@ EvalOutcome run_eval(const EvalConfig& config, const std::filesystem::path& out_
   sim::SimConfig sim_config = config.sim;
   sim_config.record_trace = false;
 
-  auto worker = [&] {
+  std::exception_ptr worker_failure;  // an I/O error while recording a row: stop everything
+  auto worker_loop = [&] {
     while (!stop.load()) {
       const std::size_t i = next.fetch_add(1);
       if (i >= todo.size()) return;
@@ -272,6 +274,15 @@ EvalOutcome run_eval(const EvalConfig& config, const std::filesystem::path& out_
       }
     }
   };
+  auto worker = [&] {
+    try {
+      worker_loop();
+    } catch (...) {
+      std::lock_guard lock(mutex);
+      if (!worker_failure) worker_failure = std::current_exception();
+      stop.store(true);
+    }
+  };
   const int threads = config.threads > 0
                           ? config.threads
                           : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
@@ -282,6 +293,7 @@ EvalOutcome run_eval(const EvalConfig& config, const std::filesystem::path& out_
       pool.emplace_back(worker);
     }
   }
+  if (worker_failure) std::rethrow_exception(worker_failure);
   outcome.ran = static_cast<int>(completed);
   if (config.fail_fast && !first_error.empty()) {
     throw PlanningError("trial failed (--fail-fast): " + first_error);
