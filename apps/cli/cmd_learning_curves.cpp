@@ -52,8 +52,10 @@ void run(CurvesOptions& o) {
   c.network.input_features = learn::feature_count(features);
   c.reward = learn::parse_reward(o.reward);
   std::vector<learn::TrainMode> modes;
-  for (const std::string& m : split_list(o.modes)) modes.push_back(learn::parse_train_mode(m));
-  if (modes.empty()) throw ConfigError("modes", o.modes, "must name at least one mode");
+  for (const std::string& m : split_list(o.modes))
+    modes.push_back(learn::parse_train_mode(m));
+  if (modes.empty())
+    throw ConfigError("modes", o.modes, "must name at least one mode");
   if (o.last < 1 || o.last > c.episodes) {
     throw ConfigError("last", std::to_string(o.last), "must be in [1, episodes]");
   }
@@ -74,12 +76,15 @@ void run(CurvesOptions& o) {
     std::istringstream in(read_file(csv));
     std::string line;
     std::getline(in, line);
-    if (line != kHeader) throw InputError(csv.string(), "unexpected header, expected " + std::string(kHeader));
+    if (line != kHeader)
+      throw InputError(csv.string(), "unexpected header, expected " + std::string(kHeader));
     while (std::getline(in, line)) {
       std::vector<std::string> f;
       std::stringstream ss(line);
-      for (std::string item; std::getline(ss, item, ',');) f.push_back(item);
-      if (f.size() != 7) continue;
+      for (std::string item; std::getline(ss, item, ',');)
+        f.push_back(item);
+      if (f.size() != 7)
+        continue;
       done[{f[0], std::stoi(f[1])}] = {std::stod(f[4]), std::stod(f[5])};
     }
   } else {
@@ -87,7 +92,8 @@ void run(CurvesOptions& o) {
   }
   for (learn::TrainMode mode : modes) {
     for (int n = lo; n <= hi; ++n) {
-      if (done.count({learn::to_string(mode), n})) continue;
+      if (done.count({learn::to_string(mode), n}))
+        continue;
       const auto t0 = std::chrono::steady_clock::now();
       learn::TrainConfig tc = c;
       tc.mode = mode;
@@ -114,8 +120,8 @@ void run(CurvesOptions& o) {
       const double wall =
           std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
       log_info(learn::to_string(mode) + " with " + std::to_string(n) + " agents: mean distance " +
-               fmt(mean) + " over the last " + std::to_string(o.last) + " episodes (" +
-               fmt(wall) + " s)");
+               fmt(mean) + " over the last " + std::to_string(o.last) + " episodes (" + fmt(wall) +
+               " s)");
     }
   }
   viz::LinePlot plot;

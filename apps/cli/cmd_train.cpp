@@ -65,8 +65,10 @@ void truncate_log(const std::filesystem::path& path, const char* header, std::in
     std::string line;
     std::getline(in, line);
     while (std::getline(in, line)) {
-      if (line.empty()) continue;
-      if (std::stoll(line.substr(0, line.find(','))) < episode) kept += line + "\n";
+      if (line.empty())
+        continue;
+      if (std::stoll(line.substr(0, line.find(','))) < episode)
+        kept += line + "\n";
     }
   }
   write_file_atomic(path, kept);
@@ -98,25 +100,32 @@ void run(TrainOptions& o) {
   } else {
     throw ConfigError("loss", o.loss, "must be one of squared, huber");
   }
-  if (o.generated < 0) throw ConfigError("generated", std::to_string(o.generated), "must be >= 0");
+  if (o.generated < 0)
+    throw ConfigError("generated", std::to_string(o.generated), "must be >= 0");
   if (o.checkpoint_every < 1) {
     throw ConfigError("checkpoint_every", std::to_string(o.checkpoint_every), "must be >= 1");
   }
-  if (o.stop_after < 0) throw ConfigError("stop_after", std::to_string(o.stop_after), "must be >= 0");
-  if (o.eval_every < 0) throw ConfigError("eval_every", std::to_string(o.eval_every), "must be >= 0");
-  if (o.eval_trials < 1) throw ConfigError("eval_trials", std::to_string(o.eval_trials), "must be >= 1");
+  if (o.stop_after < 0)
+    throw ConfigError("stop_after", std::to_string(o.stop_after), "must be >= 0");
+  if (o.eval_every < 0)
+    throw ConfigError("eval_every", std::to_string(o.eval_every), "must be >= 0");
+  if (o.eval_trials < 1)
+    throw ConfigError("eval_trials", std::to_string(o.eval_trials), "must be >= 1");
   std::vector<int> eval_agents;
   for (const std::string& s : split_list(o.eval_agents)) {
     const auto [a, b] = parse_agent_range(s);
-    for (int k = a; k <= b; ++k) eval_agents.push_back(k);
+    for (int k = a; k <= b; ++k)
+      eval_agents.push_back(k);
   }
   c.validate();
   o.segmentation.validate();
   std::optional<learn::ChebGcn> initial;
-  if (!c.planner.model_path.empty()) initial = learn::load_model(c.planner.model_path, c.network);
+  if (!c.planner.model_path.empty())
+    initial = learn::load_model(c.planner.model_path, c.network);
 
   std::vector<exp::MapSource> sources;
-  if (!o.maps.empty() || o.generated == 0) sources = map_sources(o.shared, o.maps);
+  if (!o.maps.empty() || o.generated == 0)
+    sources = map_sources(o.shared, o.maps);
   for (int g = 0; g < o.generated; ++g) {
     exp::MapSource s;
     s.floorplan_seed = mix_seed(c.seed, {hash_string("floorplan"), static_cast<std::uint64_t>(g)});
@@ -139,7 +148,8 @@ void run(TrainOptions& o) {
              " nodes");
   }
   learn::Trainer trainer(c, maps);
-  if (initial) trainer.set_initial_network(*initial);
+  if (initial)
+    trainer.set_initial_network(*initial);
 
   const auto checkpoint = dir / "checkpoint.bin";
   const auto train_csv = dir / "train.csv";
@@ -149,7 +159,8 @@ void run(TrainOptions& o) {
     log_info("resuming at episode " + std::to_string(trainer.episode()));
   }
   truncate_log(train_csv, kTrainHeader, trainer.episode());
-  if (o.eval_every > 0) truncate_log(eval_csv, kEvalHeader, trainer.episode());
+  if (o.eval_every > 0)
+    truncate_log(eval_csv, kEvalHeader, trainer.episode());
 
   exp::Manifest manifest;
   manifest.command = "train";
@@ -178,7 +189,8 @@ void run(TrainOptions& o) {
                      {"sensor_range_cells", c.sim.sensor_range_cells},
                      {"explored_rule", plan::to_string(c.planner.explored_rule)},
                      {"segmentation", o.segmentation.to_json()}};
-  for (const exp::PreparedMap& p : prepared) manifest.config["maps"].push_back(p.name);
+  for (const exp::PreparedMap& p : prepared)
+    manifest.config["maps"].push_back(p.name);
   manifest.started_utc = exp::utc_now_iso8601();
   exp::write_manifest(dir, manifest);
 
@@ -187,14 +199,14 @@ void run(TrainOptions& o) {
     ++ran;
     const auto t0 = std::chrono::steady_clock::now();
     const learn::EpisodeLog log = trainer.run_episode();
-    const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-    append_line_durable(train_csv,
-                        std::to_string(log.episode) + "," + log.map + "," +
-                            std::to_string(log.agents) + "," + fmt(log.epsilon) + "," +
-                            fmt(log.episode_return) + "," + fmt(log.mean_distance) + "," +
-                            fmt(log.coverage) + "," + fmt(log.loss) + "," +
-                            std::to_string(log.transitions) + "," + std::to_string(log.updates) +
-                            "," + sim::to_string(log.status));
+    const double wall =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    append_line_durable(
+        train_csv, std::to_string(log.episode) + "," + log.map + "," + std::to_string(log.agents) +
+                       "," + fmt(log.epsilon) + "," + fmt(log.episode_return) + "," +
+                       fmt(log.mean_distance) + "," + fmt(log.coverage) + "," + fmt(log.loss) +
+                       "," + std::to_string(log.transitions) + "," + std::to_string(log.updates) +
+                       "," + sim::to_string(log.status));
     char line[512];
     std::snprintf(line, sizeof(line),
                   "episode %lld/%lld %s agents=%d eps=%.3f return=%.3f distance=%.1f "
@@ -209,16 +221,15 @@ void run(TrainOptions& o) {
       double sum_h = 0.0;
       for (const learn::EvalRow& r : trainer.evaluate(o.eval_trials, eval_agents)) {
         append_line_durable(eval_csv, std::to_string(done) + "," + r.map + "," +
-                                          std::to_string(r.agents) + "," +
-                                          std::to_string(r.trial) + "," +
-                                          fmt(r.magdqn_distance) + "," +
-                                          fmt(r.hungarian_distance) + "," +
-                                          fmt(r.magdqn_coverage));
+                                          std::to_string(r.agents) + "," + std::to_string(r.trial) +
+                                          "," + fmt(r.magdqn_distance) + "," +
+                                          fmt(r.hungarian_distance) + "," + fmt(r.magdqn_coverage));
         sum_m += r.magdqn_distance;
         sum_h += r.hungarian_distance;
       }
       char line2[160];
-      std::snprintf(line2, sizeof(line2), "eval after %lld episodes: magdqn/hungarian distance = %.3f",
+      std::snprintf(line2, sizeof(line2),
+                    "eval after %lld episodes: magdqn/hungarian distance = %.3f",
                     static_cast<long long>(done), sum_h > 0.0 ? sum_m / sum_h : 0.0);
       log_info(line2);
     }
@@ -228,10 +239,12 @@ void run(TrainOptions& o) {
     }
   }
   manifest.finished_utc = exp::utc_now_iso8601();
-  manifest.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
+  manifest.wall_s =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
   exp::write_manifest(dir, manifest);
   std::printf("trained to episode %lld of %lld; model in %s/model.json, log in %s\n",
-              static_cast<long long>(trainer.episode()), static_cast<long long>(c.episodes), dir.string().c_str(), train_csv.string().c_str());
+              static_cast<long long>(trainer.episode()), static_cast<long long>(c.episodes),
+              dir.string().c_str(), train_csv.string().c_str());
 }
 
 void add_train_command(CLI::App& parent) {
@@ -298,8 +311,9 @@ void add_train_command(CLI::App& parent) {
       ->capture_default_str();
   app->add_option("--eval-agents", o->eval_agents, "team sizes of the evaluation, e.g. 2,5")
       ->capture_default_str();
-  app->add_option("--stop-after", o->stop_after,
-                  "stop (with a checkpoint) after N episodes of this invocation; 0 = run to the end")
+  app->add_option(
+         "--stop-after", o->stop_after,
+         "stop (with a checkpoint) after N episodes of this invocation; 0 = run to the end")
       ->capture_default_str();
   app->add_flag("--resume", o->resume, "continue from DIR/checkpoint.bin");
   app->add_option("--out", o->out, "output folder (default runs/train-<utc>)")->type_name("DIR");

@@ -34,7 +34,8 @@ FeatureSet feature_set_of(const ChebGcn& network, const std::string& where) {
 }  // namespace
 
 std::shared_ptr<const ScaledLaplacian> region_graph_operator(const seg::RegionGraph& graph) {
-  if (graph.num_nodes() == 0) throw PlanningError("magdqn: the region graph has no nodes");
+  if (graph.num_nodes() == 0)
+    throw PlanningError("magdqn: the region graph has no nodes");
   const graph::SpectralGraph spectral = graph::spectral_graph(seg::to_graph(graph));
   return std::make_shared<const ScaledLaplacian>(spectral.scaled_laplacian);
 }
@@ -43,12 +44,11 @@ MagDqnPlanner::MagDqnPlanner(const plan::PlannerConfig& config,
                              const std::optional<ChebGcnConfig>& expected)
     : MagDqnPlanner(config, load_for_planner(config, expected)) {}
 
-MagDqnPlanner::MagDqnPlanner(const plan::PlannerConfig& config, ChebGcn network,
-                             DecisionHook* hook)
+MagDqnPlanner::MagDqnPlanner(const plan::PlannerConfig& config, ChebGcn network, DecisionHook* hook)
     : GraphPlanner(config),
       network_(std::move(network)),
-      features_(feature_set_of(network_, config.model_path.empty() ? "network"
-                                                                    : config.model_path)),
+      features_(
+          feature_set_of(network_, config.model_path.empty() ? "network" : config.model_path)),
       hook_(hook) {}
 
 plan::Capabilities MagDqnPlanner::capabilities() const {
@@ -82,7 +82,8 @@ void MagDqnPlanner::report_all_explored(const sim::World& world) {
 }
 
 plan::PlanResult MagDqnPlanner::plan(const sim::World& world, std::span<const int> idle_agents) {
-  if (hook_ != nullptr) hook_->on_event(world);
+  if (hook_ != nullptr)
+    hook_->on_event(world);
   plan::PlanResult result = GraphPlanner::plan(world, idle_agents);
   report_all_explored(world);
   return result;
@@ -90,7 +91,8 @@ plan::PlanResult MagDqnPlanner::plan(const sim::World& world, std::span<const in
 
 bool MagDqnPlanner::on_agent_step(const sim::World& world, int agent) {
   const bool replan = GraphPlanner::on_agent_step(world, agent);
-  if (hook_ != nullptr) hook_->on_event(world);
+  if (hook_ != nullptr)
+    hook_->on_event(world);
   report_all_explored(world);
   return replan;
 }
@@ -114,17 +116,21 @@ void MagDqnPlanner::build_state(const sim::World& world, int agent, std::span<co
   }
   others_.clear();
   for (int j = 0; j < world.num_agents(); ++j) {
-    if (j == agent) continue;
+    if (j == agent)
+      continue;
     const int here = g.label(world.agent(j).position);
-    if (here >= 0) others_.push_back(here);
+    if (here >= 0)
+      others_.push_back(here);
     const int target = target_node(world, j);
-    if (target >= 0) others_.push_back(target);
+    if (target >= 0)
+      others_.push_back(target);
   }
   others_.insert(others_.end(), pending.begin(), pending.end());
   const int own = g.label(world.agent(agent).position);
   distance_.assign(static_cast<std::size_t>(n), std::numeric_limits<double>::infinity());
   if (own >= 0) {
-    for (int v = 0; v < n; ++v) distance_[static_cast<std::size_t>(v)] = g.distance(own, v);
+    for (int v = 0; v < n; ++v)
+      distance_[static_cast<std::size_t>(v)] = g.distance(own, v);
   }
   NodeStateView view;
   view.explored = explored_;
@@ -138,7 +144,8 @@ void MagDqnPlanner::build_state(const sim::World& world, int agent, std::span<co
 
 void MagDqnPlanner::assign_nodes(const sim::World& world, std::span<const int> idle_agents,
                                  const std::vector<int>& available, plan::PlanResult& out) {
-  if (operator_ == nullptr) throw PlanningError("magdqn: plan() called before reset()");
+  if (operator_ == nullptr)
+    throw PlanningError("magdqn: plan() called before reset()");
   const int n = tracker().num_nodes();
   pending_.clear();
   for (int agent : idle_agents) {
@@ -150,7 +157,8 @@ void MagDqnPlanner::assign_nodes(const sim::World& world, std::span<const int> i
         any = true;
       }
     }
-    if (!any) continue;  // nothing left for this agent: it waits, as under Hungarian
+    if (!any)
+      continue;  // nothing left for this agent: it waits, as under Hungarian
     build_state(world, agent, pending_, state_);
     std::optional<int> choice;
     if (hook_ != nullptr) {
@@ -160,7 +168,8 @@ void MagDqnPlanner::assign_nodes(const sim::World& world, std::span<const int> i
       choice = masked_argmax(std::span<const float>(q_.data(), static_cast<std::size_t>(q_.size())),
                              valid_);
     }
-    if (!choice) continue;
+    if (!choice)
+      continue;
     pending_.push_back(*choice);
     assign(agent, *choice, out);
   }

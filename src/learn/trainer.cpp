@@ -24,15 +24,16 @@ Enum parse_named(const std::string& key, const std::string& text,
                  const std::pair<const char*, Enum> (&names)[N]) {
   std::string known;
   for (const auto& [name, value] : names) {
-    if (text == name) return value;
+    if (text == name)
+      return value;
     known += (known.empty() ? "" : ", ") + std::string(name);
   }
   throw ConfigError(key, text, "must be one of " + known);
 }
 
-constexpr std::pair<const char*, RewardKind> kRewards[] = {
-    {"team", RewardKind::kTeam}, {"agent", RewardKind::kAgent},
-    {"distance", RewardKind::kDistance}};
+constexpr std::pair<const char*, RewardKind> kRewards[] = {{"team", RewardKind::kTeam},
+                                                           {"agent", RewardKind::kAgent},
+                                                           {"distance", RewardKind::kDistance}};
 constexpr std::pair<const char*, DiscountMode> kDiscounts[] = {
     {"decision", DiscountMode::kPerDecision}, {"elapsed", DiscountMode::kElapsed}};
 constexpr std::pair<const char*, TrainMode> kModes[] = {
@@ -41,7 +42,8 @@ constexpr std::pair<const char*, TrainMode> kModes[] = {
 template <typename Enum, std::size_t N>
 std::string name_of(Enum value, const std::pair<const char*, Enum> (&names)[N]) {
   for (const auto& [name, v] : names) {
-    if (v == value) return name;
+    if (v == value)
+      return name;
   }
   return "?";
 }
@@ -52,7 +54,8 @@ std::vector<Cell> start_cells(const TrainingMap& m) {
   for (int y = 0; y < m.graph->height; ++y) {
     for (int x = 0; x < m.graph->width; ++x) {
       const Cell c{x, y};
-      if (m.graph->label(c) >= 0 && m.map->is_free(c)) cells.push_back(c);
+      if (m.graph->label(c) >= 0 && m.map->is_free(c))
+        cells.push_back(c);
     }
   }
   return cells;
@@ -71,9 +74,7 @@ class Writer {
     put<std::uint64_t>(values.size());
     data_.append(reinterpret_cast<const char*>(values.data()), values.size_bytes());
   }
-  void put_string(const std::string& s) {
-    put_span(std::span<const char>(s.data(), s.size()));
-  }
+  void put_string(const std::string& s) { put_span(std::span<const char>(s.data(), s.size())); }
   const std::string& data() const { return data_; }
 
  private:
@@ -95,10 +96,12 @@ class Reader {
   template <typename T>
   std::vector<T> get_vector(std::uint64_t max_count) {
     const auto count = get<std::uint64_t>();
-    if (count > max_count) fail("implausible element count " + std::to_string(count));
+    if (count > max_count)
+      fail("implausible element count " + std::to_string(count));
     need(count * sizeof(T));
     std::vector<T> out(count);
-    if (count > 0) std::memcpy(out.data(), data_.data() + pos_, count * sizeof(T));
+    if (count > 0)
+      std::memcpy(out.data(), data_.data() + pos_, count * sizeof(T));
     pos_ += count * sizeof(T);
     return out;
   }
@@ -113,7 +116,8 @@ class Reader {
 
  private:
   void need(std::uint64_t bytes) const {
-    if (bytes > data_.size() - pos_) fail("truncated");
+    if (bytes > data_.size() - pos_)
+      fail("truncated");
   }
   std::string data_;
   std::filesystem::path path_;
@@ -125,20 +129,31 @@ constexpr std::uint32_t kCheckpointVersion = 1;
 
 }  // namespace
 
-std::string to_string(RewardKind kind) { return name_of(kind, kRewards); }
-RewardKind parse_reward(const std::string& name) { return parse_named("reward", name, kRewards); }
-std::string to_string(DiscountMode mode) { return name_of(mode, kDiscounts); }
+std::string to_string(RewardKind kind) {
+  return name_of(kind, kRewards);
+}
+RewardKind parse_reward(const std::string& name) {
+  return parse_named("reward", name, kRewards);
+}
+std::string to_string(DiscountMode mode) {
+  return name_of(mode, kDiscounts);
+}
 DiscountMode parse_discount_mode(const std::string& name) {
   return parse_named("discount_mode", name, kDiscounts);
 }
-std::string to_string(TrainMode mode) { return name_of(mode, kModes); }
-TrainMode parse_train_mode(const std::string& name) { return parse_named("mode", name, kModes); }
+std::string to_string(TrainMode mode) {
+  return name_of(mode, kModes);
+}
+TrainMode parse_train_mode(const std::string& name) {
+  return parse_named("mode", name, kModes);
+}
 
 void TrainConfig::validate() const {
   network.validate();
   parse_feature_set(network.feature_set);
   dqn.validate();
-  if (episodes < 1) throw ConfigError("episodes", std::to_string(episodes), "must be >= 1");
+  if (episodes < 1)
+    throw ConfigError("episodes", std::to_string(episodes), "must be >= 1");
   epsilon().validate();
   if (agents_min < 1 || agents_max < agents_min) {
     throw ConfigError("agents", std::to_string(agents_min) + "-" + std::to_string(agents_max),
@@ -217,12 +232,14 @@ class Trainer::Session final : public DecisionHook {
     }
     for (int j = 0; j < world.num_agents(); ++j) {
       const Cell p = world.agent(j).position;
-      if (p == positions_[static_cast<std::size_t>(j)]) continue;
+      if (p == positions_[static_cast<std::size_t>(j)])
+        continue;
       positions_[static_cast<std::size_t>(j)] = p;
       for (int y = std::max(0, p.y - r); y <= std::min(m.height() - 1, p.y + r); ++y) {
         for (int x = std::max(0, p.x - r); x <= std::min(m.width() - 1, p.x + r); ++x) {
           const std::size_t idx = m.index(Cell{x, y});
-          if (credited_[idx] || world.first_detected()[idx] != now) continue;
+          if (credited_[idx] || world.first_detected()[idx] != now)
+            continue;
           credited_[idx] = 1;
           own_cells_[static_cast<std::size_t>(j)] += 1.0;
         }
@@ -275,23 +292,24 @@ class Trainer::Session final : public DecisionHook {
   void close(int agent, double time, const FeatureMatrix* next, std::span<const std::uint8_t> valid,
              bool done, double bonus) {
     Open& o = open_[static_cast<std::size_t>(agent)];
-    if (!o.active) return;
+    if (!o.active)
+      return;
     o.active = false;
     const double d_scale = trainer_->distance_scale_[map_];
     const double c_scale = trainer_->cell_scale_[map_];
     const double walked = (last_distance_[static_cast<std::size_t>(agent)] - o.distance) / d_scale;
     double cells = 0.0;
-    if (config().reward == RewardKind::kTeam) cells = last_detected_ - o.team_cells;
+    if (config().reward == RewardKind::kTeam)
+      cells = last_detected_ - o.team_cells;
     if (config().reward == RewardKind::kAgent) {
       cells = own_cells_[static_cast<std::size_t>(agent)] - o.own_cells;
     }
     const double reward = -walked + config().coverage_weight * cells / c_scale + bonus;
     const double gamma = config().dqn.discount;
-    const double discount =
-        done ? 0.0
-             : config().discount_mode == DiscountMode::kPerDecision
-                   ? gamma
-                   : std::pow(gamma, std::max(time - o.time, 0.0) / d_scale);
+    const double discount = done ? 0.0
+                            : config().discount_mode == DiscountMode::kPerDecision
+                                ? gamma
+                                : std::pow(gamma, std::max(time - o.time, 0.0) / d_scale);
     TransitionRecord rec;
     rec.agent = agent;
     rec.action = o.action;
@@ -303,7 +321,8 @@ class Trainer::Session final : public DecisionHook {
     records_.push_back(rec);
     return_ += reward;
     ++transitions_;
-    if (learning_ == nullptr) return;
+    if (learning_ == nullptr)
+      return;
     Transition t;
     t.graph = trainer_->operators_[map_];
     t.action = o.action;
@@ -311,14 +330,16 @@ class Trainer::Session final : public DecisionHook {
     t.discount = static_cast<float>(discount);
     t.done = done;
     t.next_state = next != nullptr ? *next : o.state;
-    if (!done) t.next_valid.assign(valid.begin(), valid.end());
+    if (!done)
+      t.next_valid.assign(valid.begin(), valid.end());
     t.state = std::move(o.state);
     const int k = learning_->network_for(agent);
     ReplayBuffer& replay = *learning_->replays_[static_cast<std::size_t>(k)];
     DqnLearner& learner = *learning_->learners_[static_cast<std::size_t>(k)];
     replay.push(std::move(t));
     const auto batch = static_cast<std::size_t>(config().dqn.batch_size);
-    if (replay.size() < batch) return;
+    if (replay.size() < batch)
+      return;
     for (int u = 0; u < config().updates_per_transition; ++u) {
       replay.sample(batch, *rng_, batch_);
       loss_sum_ += learner.update(batch_);
@@ -351,24 +372,26 @@ class Trainer::Session final : public DecisionHook {
 Trainer::Trainer(const TrainConfig& config, std::vector<TrainingMap> maps)
     : config_(config), maps_(std::move(maps)) {
   config_.validate();
-  if (maps_.empty()) throw ConfigError("maps", "", "training needs at least one map");
+  if (maps_.empty())
+    throw ConfigError("maps", "", "training needs at least one map");
   for (const TrainingMap& m : maps_) {
     MAGEX_CHECK(m.map != nullptr && m.graph != nullptr);
     operators_.push_back(region_graph_operator(*m.graph));
     double edge_sum = 0.0;
-    for (const seg::RegionEdge& e : m.graph->edges) edge_sum += e.distance;
-    const double edge_mean = m.graph->edges.empty()
-                                 ? 1.0
-                                 : edge_sum / static_cast<double>(m.graph->edges.size());
+    for (const seg::RegionEdge& e : m.graph->edges)
+      edge_sum += e.distance;
+    const double edge_mean =
+        m.graph->edges.empty() ? 1.0 : edge_sum / static_cast<double>(m.graph->edges.size());
     distance_scale_.push_back(std::max(edge_mean, 1.0));
     double cells = 0.0;
-    for (const seg::RegionNode& node : m.graph->nodes) cells += node.cells;
+    for (const seg::RegionNode& node : m.graph->nodes)
+      cells += node.cells;
     cell_scale_.push_back(std::max(cells / m.graph->num_nodes(), 1.0));
   }
   const int networks = config_.mode == TrainMode::kCentralised ? 1 : config_.agents_max;
   for (int k = 0; k < networks; ++k) {
-    const std::uint64_t seed = mix_seed(config_.seed, {hash_string("network"),
-                                                       static_cast<std::uint64_t>(k)});
+    const std::uint64_t seed =
+        mix_seed(config_.seed, {hash_string("network"), static_cast<std::uint64_t>(k)});
     learners_.push_back(std::make_unique<DqnLearner>(config_.network, config_.dqn, seed));
     replays_.push_back(std::make_unique<ReplayBuffer>(config_.dqn.replay_capacity));
   }
@@ -399,7 +422,8 @@ EpisodeLog Trainer::run_episode() {
   const std::size_t m = rng.uniform_index(maps_.size());
   const int agents = static_cast<int>(rng.uniform_int(config_.agents_min, config_.agents_max));
   const std::vector<Cell> starts = start_cells(maps_[m]);
-  if (starts.empty()) throw PlanningError("map '" + maps_[m].name + "' has no start cell");
+  if (starts.empty())
+    throw PlanningError("map '" + maps_[m].name + "' has no start cell");
   Cell start = starts[rng.uniform_index(starts.size())];
   if (config_.start) {
     start = *config_.start;
@@ -451,7 +475,8 @@ std::vector<EvalRow> Trainer::evaluate(int trials, const std::vector<int>& team_
   sim.record_trace = false;
   for (std::size_t m = 0; m < maps_.size(); ++m) {
     const std::vector<Cell> starts = start_cells(maps_[m]);
-    if (starts.empty()) continue;
+    if (starts.empty())
+      continue;
     for (int agents : team_sizes) {
       for (int trial = 0; trial < trials; ++trial) {
         Rng rng(mix_seed(config_.seed, {hash_string("eval"), m, static_cast<std::uint64_t>(agents),
@@ -497,7 +522,8 @@ void Trainer::save_checkpoint(const std::filesystem::path& path) const {
   w.put<std::uint64_t>(config_.seed);
   w.put_string(config_.network.feature_set + "/" + to_string(config_.mode));
   w.put<std::uint64_t>(maps_.size());
-  for (const TrainingMap& m : maps_) w.put_string(m.name);
+  for (const TrainingMap& m : maps_)
+    w.put_string(m.name);
   w.put<std::int64_t>(episode_);
   w.put<std::uint64_t>(learners_.size());
   for (std::size_t k = 0; k < learners_.size(); ++k) {
@@ -514,7 +540,8 @@ void Trainer::save_checkpoint(const std::filesystem::path& path) const {
     w.put<std::uint64_t>(r.slots().size());
     for (const Transition& t : r.slots()) {
       std::uint32_t map_index = 0;
-      while (map_index < operators_.size() && operators_[map_index] != t.graph) ++map_index;
+      while (map_index < operators_.size() && operators_[map_index] != t.graph)
+        ++map_index;
       MAGEX_CHECK_LT(map_index, operators_.size());
       w.put<std::uint32_t>(map_index);
       w.put<std::int32_t>(static_cast<std::int32_t>(t.state.cols()));
@@ -533,45 +560,57 @@ void Trainer::save_checkpoint(const std::filesystem::path& path) const {
 
 void Trainer::load_checkpoint(const std::filesystem::path& path) {
   Reader r(read_file(path), path);
-  if (r.get_string() != kCheckpointMagic) r.fail("wrong format");
-  if (r.get<std::uint32_t>() != kCheckpointVersion) r.fail("unsupported version");
-  if (r.get<std::uint64_t>() != config_.seed) r.fail("written for another --seed");
+  if (r.get_string() != kCheckpointMagic)
+    r.fail("wrong format");
+  if (r.get<std::uint32_t>() != kCheckpointVersion)
+    r.fail("unsupported version");
+  if (r.get<std::uint64_t>() != config_.seed)
+    r.fail("written for another --seed");
   if (r.get_string() != config_.network.feature_set + "/" + to_string(config_.mode)) {
     r.fail("written for another feature set or mode");
   }
-  if (r.get<std::uint64_t>() != maps_.size()) r.fail("written for another list of maps");
+  if (r.get<std::uint64_t>() != maps_.size())
+    r.fail("written for another list of maps");
   for (const TrainingMap& m : maps_) {
-    if (r.get_string() != m.name) r.fail("written for another list of maps");
+    if (r.get_string() != m.name)
+      r.fail("written for another list of maps");
   }
   const auto episode = r.get<std::int64_t>();
-  if (r.get<std::uint64_t>() != learners_.size()) r.fail("written for another number of networks");
+  if (r.get<std::uint64_t>() != learners_.size())
+    r.fail("written for another number of networks");
   const std::size_t params = learners_.front()->online().parameter_count();
   for (std::size_t k = 0; k < learners_.size(); ++k) {
     DqnLearner& l = *learners_[k];
     const auto online = r.get_vector<float>(params);
     const auto target = r.get_vector<float>(params);
-    if (online.size() != params || target.size() != params) r.fail("written for another network");
+    if (online.size() != params || target.size() != params)
+      r.fail("written for another network");
     const auto updates = r.get<std::int64_t>();
     const auto steps = r.get<std::int64_t>();
     const auto first = r.get_vector<float>(params);
     const auto second = r.get_vector<float>(params);
-    if (first.size() != params || second.size() != params) r.fail("bad optimiser state");
+    if (first.size() != params || second.size() != params)
+      r.fail("bad optimiser state");
     const auto next = r.get<std::uint64_t>();
     const auto pushed = r.get<std::uint64_t>();
     const auto count = r.get<std::uint64_t>();
-    if (count > replays_[k]->capacity() || (next != 0 && next >= count)) r.fail("bad replay");
+    if (count > replays_[k]->capacity() || (next != 0 && next >= count))
+      r.fail("bad replay");
     std::vector<Transition> slots(count);
     for (Transition& t : slots) {
       const auto map_index = r.get<std::uint32_t>();
-      if (map_index >= operators_.size()) r.fail("bad replay map index");
+      if (map_index >= operators_.size())
+        r.fail("bad replay map index");
       t.graph = operators_[map_index];
       const int n = t.graph->nodes();
       const auto cols = r.get<std::int32_t>();
-      if (cols != config_.network.input_features) r.fail("bad replay feature width");
+      if (cols != config_.network.input_features)
+        r.fail("bad replay feature width");
       const auto size = static_cast<std::uint64_t>(n) * static_cast<std::uint64_t>(cols);
       const auto state = r.get_vector<float>(size);
       const auto next_state = r.get_vector<float>(size);
-      if (state.size() != size || next_state.size() != size) r.fail("bad replay state size");
+      if (state.size() != size || next_state.size() != size)
+        r.fail("bad replay state size");
       t.state = Eigen::Map<const FeatureMatrix>(state.data(), n, cols);
       t.next_state = Eigen::Map<const FeatureMatrix>(next_state.data(), n, cols);
       t.action = r.get<std::int32_t>();
@@ -590,7 +629,8 @@ void Trainer::load_checkpoint(const std::filesystem::path& path) {
     l.optimizer().restore(steps, first, second);
     replays_[k]->restore(std::move(slots), next, pushed);
   }
-  if (!r.at_end()) r.fail("trailing bytes");
+  if (!r.at_end())
+    r.fail("trailing bytes");
   episode_ = episode;
 }
 

@@ -54,8 +54,8 @@ TEST(Train, ModelForOtherFeaturesIsRefused) {
   ASSERT_EQ(testing::run_cli(kSmall + " --out " + (dir / "a").string()).code, 0);
   const auto model = dir / "a" / "model.json";
   ASSERT_TRUE(std::filesystem::exists(model));
-  const auto o = testing::run_cli(kSmall + " --features paper+distance --model " +
-                                  model.string() + " --out " + (dir / "b").string());
+  const auto o = testing::run_cli(kSmall + " --features paper+distance --model " + model.string() +
+                                  " --out " + (dir / "b").string());
   EXPECT_EQ(o.code, 3) << o.output;
   EXPECT_THAT(o.output, HasSubstr("feature set 'paper'"));
   EXPECT_EQ(std::count(o.output.begin(), o.output.end(), '\n'), 1) << o.output;
@@ -97,8 +97,8 @@ TEST(Train, WithoutResumeAnExistingRunIsNotOverwritten) {
 
 TEST(Train, PeriodicEvaluationWritesEvalCsv) {
   const auto dir = testing::make_temp_dir("train") / "out";
-  const auto o = testing::run_cli(kSmall + " --eval-every 3 --eval-trials 2 --eval-agents 2 --out " +
-                                  dir.string());
+  const auto o = testing::run_cli(
+      kSmall + " --eval-every 3 --eval-trials 2 --eval-agents 2 --out " + dir.string());
   ASSERT_EQ(o.code, 0) << o.output;
   const std::string eval = read_file(dir / "eval.csv");
   EXPECT_THAT(eval, StartsWith("episode,map,agents,trial,magdqn_distance,hungarian_distance"));

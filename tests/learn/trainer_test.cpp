@@ -32,10 +32,12 @@ struct Corridor {
     graph.labels = {0, 0, 0, 1, 1, 1, 2, 2, 2, 3, 3, 3, 3};
     const int centres[] = {1, 4, 7, 11};
     const int cells[] = {3, 3, 3, 4};
-    for (int v = 0; v < 4; ++v) graph.nodes.push_back({v, Cell{centres[v], 0}, cells[v]});
+    for (int v = 0; v < 4; ++v)
+      graph.nodes.push_back({v, Cell{centres[v], 0}, cells[v]});
     graph.edges = {{0, 1, 3.0, 1.0}, {1, 2, 3.0, 1.0}, {2, 3, 4.0, 1.0}};
     for (int i = 0; i < 4; ++i) {
-      for (int j = 0; j < 4; ++j) graph.centre_distance.push_back(std::abs(centres[i] - centres[j]));
+      for (int j = 0; j < 4; ++j)
+        graph.centre_distance.push_back(std::abs(centres[i] - centres[j]));
     }
   }
   std::vector<TrainingMap> maps() const { return {{"corridor", &map, &graph}}; }
@@ -113,8 +115,9 @@ TEST(Trainer, AsynchronousTransitionsOfAHandMadeEpisode) {
     for (std::size_t i = 0; i < got.size(); ++i) {
       SCOPED_TRACE(i);
       const Expected& e = expected[i];
-      const double reward =
-          kind == RewardKind::kTeam ? e.team : kind == RewardKind::kAgent ? e.own : e.plain;
+      const double reward = kind == RewardKind::kTeam    ? e.team
+                            : kind == RewardKind::kAgent ? e.own
+                                                         : e.plain;
       EXPECT_EQ(got[i].agent, e.agent);
       EXPECT_EQ(got[i].action, e.action);
       EXPECT_DOUBLE_EQ(got[i].start_time, e.start);
@@ -177,7 +180,8 @@ TEST(Trainer, FixedSeedRunsAreIdentical) {
     }
     EXPECT_GT(updates, 0);  // the networks did learn
     ASSERT_EQ(a.num_networks(), mode == TrainMode::kCentralised ? 1 : 3);
-    for (int k = 0; k < a.num_networks(); ++k) EXPECT_EQ(parameters(a, k), parameters(b, k));
+    for (int k = 0; k < a.num_networks(); ++k)
+      EXPECT_EQ(parameters(a, k), parameters(b, k));
   }
 }
 
@@ -185,16 +189,19 @@ TEST(Trainer, ResumedRunMatchesAnUninterruptedOne) {
   const Corridor corridor;
   const auto path = std::filesystem::path(::testing::TempDir()) / "magex_trainer_resume.bin";
   Trainer straight(learning_config(TrainMode::kDecentralised), corridor.maps());
-  for (int e = 0; e < 6; ++e) straight.run_episode();
+  for (int e = 0; e < 6; ++e)
+    straight.run_episode();
   {
     Trainer first(learning_config(TrainMode::kDecentralised), corridor.maps());
-    for (int e = 0; e < 3; ++e) first.run_episode();
+    for (int e = 0; e < 3; ++e)
+      first.run_episode();
     first.save_checkpoint(path);
   }
   Trainer resumed(learning_config(TrainMode::kDecentralised), corridor.maps());
   resumed.load_checkpoint(path);
   EXPECT_EQ(resumed.episode(), 3);
-  for (int e = 0; e < 3; ++e) resumed.run_episode();
+  for (int e = 0; e < 3; ++e)
+    resumed.run_episode();
   for (int k = 0; k < straight.num_networks(); ++k) {
     EXPECT_EQ(parameters(straight, k), parameters(resumed, k));
   }
@@ -240,7 +247,8 @@ TEST(MagDqnPlanner, SavedAndLoadedModelsDecideAlike) {
   c.network.feature_set = "extended";
   c.network.input_features = 7;
   Trainer trainer(c, corridor.maps());
-  for (int e = 0; e < 4; ++e) trainer.run_episode();
+  for (int e = 0; e < 4; ++e)
+    trainer.run_episode();
   const auto path = std::filesystem::path(::testing::TempDir()) / "magex_magdqn_model.json";
   save_model(path, trainer.network());
   plan::PlannerConfig pc;

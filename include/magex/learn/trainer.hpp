@@ -54,8 +54,8 @@ TrainMode parse_train_mode(const std::string& name);
 
 /// Settings of a MAG-DQN training run (Algorithm 2 of Luo et al. 2019, asynchronous).
 struct TrainConfig {
-  ChebGcnConfig network;     ///< the shape; network.feature_set is the FeatureSet's name
-  DqnConfig dqn;             ///< lr 0.01, gamma 0.7, batch 32, target sync, loss, Double DQN
+  ChebGcnConfig network;  ///< the shape; network.feature_set is the FeatureSet's name
+  DqnConfig dqn;          ///< lr 0.01, gamma 0.7, batch 32, target sync, loss, Double DQN
   std::int64_t episodes = 800;
   double epsilon_start = 0.95;  ///< in [0, 1]
   double epsilon_end = 0.05;    ///< in [0, 1]
@@ -63,8 +63,8 @@ struct TrainConfig {
   int agents_max = 10;
   TrainMode mode = TrainMode::kCentralised;
   RewardKind reward = RewardKind::kDistance;
-  double coverage_weight = 1.0;   ///< beta, >= 0
-  double terminal_bonus = 1.0;    ///< added to every agent's last transition when all is explored
+  double coverage_weight = 1.0;  ///< beta, >= 0
+  double terminal_bonus = 1.0;   ///< added to every agent's last transition when all is explored
   DiscountMode discount_mode = DiscountMode::kPerDecision;
   std::int64_t max_decisions = 100;  ///< the paper's cap of decisions per episode; 0 = none
   int updates_per_transition = 1;    ///< gradient steps per stored transition, >= 0
@@ -72,8 +72,8 @@ struct TrainConfig {
   /// Every episode starts here when set (tests, demonstrations); else a uniformly drawn cell
   /// inside some segment of the drawn map. Must then be such a cell on every map.
   std::optional<Cell> start;
-  plan::PlannerConfig planner;       ///< explored rule (as in evaluation)
-  sim::SimConfig sim;                ///< sensor range, coverage target
+  plan::PlannerConfig planner;  ///< explored rule (as in evaluation)
+  sim::SimConfig sim;           ///< sensor range, coverage target
   /// Throws ConfigError naming the first bad field.
   void validate() const;
   /// The epsilon schedule over `episodes`.
@@ -96,7 +96,7 @@ struct EpisodeLog {
   double episode_return = 0.0;  ///< sum of the rewards of every agent's transitions
   double mean_distance = 0.0;
   double coverage = 0.0;
-  double loss = 0.0;            ///< mean batch loss of the episode's updates (0 when none)
+  double loss = 0.0;  ///< mean batch loss of the episode's updates (0 when none)
   std::int64_t transitions = 0;
   std::int64_t updates = 0;
   sim::EpisodeStatus status = sim::EpisodeStatus::kStalled;
@@ -118,7 +118,7 @@ struct EvalRow {
   std::string map;
   int agents = 0;
   int trial = 0;
-  double magdqn_distance = 0.0;    ///< mean distance per agent
+  double magdqn_distance = 0.0;  ///< mean distance per agent
   double hungarian_distance = 0.0;
   double magdqn_coverage = 0.0;
 };
