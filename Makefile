@@ -35,7 +35,8 @@ bench: setup
 asan: setup
 	cmake -S . -B build/asan -DCMAKE_BUILD_TYPE=Debug -DMAGEX_SANITIZE=ON -DMAGEX_BUILD_TESTS=ON
 	cmake --build build/asan -j$(JOBS)
-	cd build/asan && ctest --output-on-failure -j$(JOBS) -LE slow --timeout 1200
+	cd build/asan && LSAN_OPTIONS=suppressions=$(CURDIR)/tests/lsan.supp \
+	  ctest --output-on-failure -j$(JOBS) -LE slow --timeout 1200
 
 clean:
 	rm -rf build

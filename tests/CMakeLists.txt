@@ -27,13 +27,8 @@ function(magex_add_tests module)
   if(module STREQUAL "cli")
     add_dependencies(magex_${module}_tests magex)
   endif()
-  set(env "OPENBLAS_NUM_THREADS=1")
-  if(MAGEX_SANITIZE)
-    # Inherited by the magex processes the CLI tests start.
-    list(APPEND env "LSAN_OPTIONS=suppressions=${CMAKE_CURRENT_SOURCE_DIR}/lsan.supp")
-  endif()
   gtest_discover_tests(magex_${module}_tests DISCOVERY_TIMEOUT 60
-                       PROPERTIES LABELS "unit" ENVIRONMENT "${env}")
+                       PROPERTIES LABELS "unit" ENVIRONMENT "OPENBLAS_NUM_THREADS=1")
 endfunction()
 
 foreach(module core map graph seg sim plan learn viz exp cli)
