@@ -138,6 +138,29 @@ Routes improve_routes(const RoutingProblem& problem, Routes r, int move_budget, 
     return r;
   std::vector<int> scratch_a;
   std::vector<int> scratch_b;
+  // Two different routes, drawn uniformly (a first, then b among the others).
+  const auto two_routes = [&] {
+    const auto a = static_cast<int>(rng.uniform_index(static_cast<std::uint64_t>(m)));
+    auto b = static_cast<int>(rng.uniform_index(static_cast<std::uint64_t>(m - 1)));
+    if (b >= a)
+      ++b;
+    return std::pair<int, int>{a, b};
+  };
+  // Routes a and b become scratch_a and scratch_b when that improves (makespan, total).
+  const auto accept_pair_if_better = [&](int a, int b) {
+    const double cost_a = route_cost(problem, a, scratch_a);
+    const double cost_b = route_cost(problem, b, scratch_b);
+    const double makespan = makespan_with(r, a, cost_a, b, cost_b);
+    const double total = r.total - r.cost[static_cast<std::size_t>(a)] -
+                         r.cost[static_cast<std::size_t>(b)] + cost_a + cost_b;
+    if (better(makespan, total, r)) {
+      r.routes[static_cast<std::size_t>(a)] = std::move(scratch_a);
+      r.routes[static_cast<std::size_t>(b)] = std::move(scratch_b);
+      r.cost[static_cast<std::size_t>(a)] = cost_a;
+      r.cost[static_cast<std::size_t>(b)] = cost_b;
+      summarise(r);
+    }
+  };
   // Iterated local search: after `patience` attempts without improvement the search restarts
   // from the best routes with two random relocations (a kick), so it can leave local optima that
   // no single move escapes; the best routes seen are returned.
@@ -234,10 +257,7 @@ Routes improve_routes(const RoutingProblem& problem, Routes r, int move_budget, 
       // Exchange: swap two nodes of two different routes.
       if (m < 2)
         continue;
-      const auto a = static_cast<int>(rng.uniform_index(static_cast<std::uint64_t>(m)));
-      auto b = static_cast<int>(rng.uniform_index(static_cast<std::uint64_t>(m - 1)));
-      if (b >= a)
-        ++b;
+      const auto [a, b] = two_routes();
       const std::vector<int>& ra = r.routes[static_cast<std::size_t>(a)];
       const std::vector<int>& rb = r.routes[static_cast<std::size_t>(b)];
       if (ra.empty() || rb.empty())
@@ -247,26 +267,12 @@ Routes improve_routes(const RoutingProblem& problem, Routes r, int move_budget, 
       scratch_a = ra;
       scratch_b = rb;
       std::swap(scratch_a[i], scratch_b[j]);
-      const double cost_a = route_cost(problem, a, scratch_a);
-      const double cost_b = route_cost(problem, b, scratch_b);
-      const double makespan = makespan_with(r, a, cost_a, b, cost_b);
-      const double total = r.total - r.cost[static_cast<std::size_t>(a)] -
-                           r.cost[static_cast<std::size_t>(b)] + cost_a + cost_b;
-      if (better(makespan, total, r)) {
-        r.routes[static_cast<std::size_t>(a)] = std::move(scratch_a);
-        r.routes[static_cast<std::size_t>(b)] = std::move(scratch_b);
-        r.cost[static_cast<std::size_t>(a)] = cost_a;
-        r.cost[static_cast<std::size_t>(b)] = cost_b;
-        summarise(r);
-      }
+      accept_pair_if_better(a, b);
     } else if (move == 3) {
       // 2-opt* between two routes: swap their tails (a[i..] with b[j..]).
       if (m < 2)
         continue;
-      const auto a = static_cast<int>(rng.uniform_index(static_cast<std::uint64_t>(m)));
-      auto b = static_cast<int>(rng.uniform_index(static_cast<std::uint64_t>(m - 1)));
-      if (b >= a)
-        ++b;
+      const auto [a, b] = two_routes();
       const std::vector<int>& ra = r.routes[static_cast<std::size_t>(a)];
       const std::vector<int>& rb = r.routes[static_cast<std::size_t>(b)];
       if (ra.empty() && rb.empty())
@@ -279,18 +285,7 @@ Routes improve_routes(const RoutingProblem& problem, Routes r, int move_budget, 
       scratch_a.insert(scratch_a.end(), rb.begin() + static_cast<std::ptrdiff_t>(j), rb.end());
       scratch_b.assign(rb.begin(), rb.begin() + static_cast<std::ptrdiff_t>(j));
       scratch_b.insert(scratch_b.end(), ra.begin() + static_cast<std::ptrdiff_t>(i), ra.end());
-      const double cost_a = route_cost(problem, a, scratch_a);
-      const double cost_b = route_cost(problem, b, scratch_b);
-      const double makespan = makespan_with(r, a, cost_a, b, cost_b);
-      const double total = r.total - r.cost[static_cast<std::size_t>(a)] -
-                           r.cost[static_cast<std::size_t>(b)] + cost_a + cost_b;
-      if (better(makespan, total, r)) {
-        r.routes[static_cast<std::size_t>(a)] = std::move(scratch_a);
-        r.routes[static_cast<std::size_t>(b)] = std::move(scratch_b);
-        r.cost[static_cast<std::size_t>(a)] = cost_a;
-        r.cost[static_cast<std::size_t>(b)] = cost_b;
-        summarise(r);
-      }
+      accept_pair_if_better(a, b);
     } else {
       // 2-opt on an open path: reverse route[i..j]; with j the last node this re-orders the tail.
       const auto a = static_cast<int>(rng.uniform_index(static_cast<std::uint64_t>(m)));
