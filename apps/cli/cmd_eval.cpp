@@ -31,11 +31,11 @@ void run(EvalOptions& o) {
   o.config.validate();
   const auto dir = prepare_out_dir(o.out, "eval", /*allow_existing=*/true);
   const auto outcome = exp::run_eval(o.config, dir, command_line());
-  const auto table = exp::make_summary(outcome.rows, exp::Metric::kMeanDistance,
-                                       o.config.maps.size() > 1 ? "" : outcome.rows.empty() ? "" : outcome.rows.front().map,
+  // All maps pooled (with one map, that map); per-map tables are in summary.md.
+  const auto table = exp::make_summary(outcome.rows, exp::Metric::kMeanDistance, "",
                                        o.config.planners, exp::team_sizes(o.config));
-  std::printf("distance per agent (cells), mean ± std over %d trials:\n\n%s\n", o.config.trials,
-              exp::to_markdown(table, "hungarian").c_str());
+  std::printf("distance per agent (cells), mean ± std over %d trials per map:\n\n%s\n",
+              o.config.trials, exp::to_markdown(table, "hungarian").c_str());
   std::printf("%d trials run, %d reused, %.1f s; results in %s/{trials.csv,summary.md,summary.csv}\n",
               outcome.ran, outcome.reused, outcome.wall_s, dir.string().c_str());
 }
