@@ -7,11 +7,11 @@
 #include "magex/core/error.hpp"
 #include "magex/exp/episode_io.hpp"
 #include "magex/exp/manifest.hpp"
+#include "magex/exp/trace_figure.hpp"
 #include "magex/exp/trial.hpp"
 #include "magex/exp/trials_csv.hpp"
 #include "magex/map/map_io.hpp"
 #include "magex/plan/lower_bound.hpp"
-#include "magex/viz/render.hpp"
 
 namespace magex::cli {
 namespace {
@@ -40,33 +40,19 @@ void run(const TraceOptions& o) {
   const double bound =
       plan::makespan_lower_bound(prepared.map, *prepared.lidar, start, o.sim.coverage_target);
 
-  std::vector<sim::EpisodeResult> results;
   exp::TrialsCsvWriter writer(dir / "trials.csv");
-  for (const auto& name : names) {
-    auto outcome = exp::run_trial(prepared, name, o.planner, o.sim, start, o.agents,
-                                  exp::trial_seed(prepared.name, o.seed, o.trial));
-    exp::TrialRow row = exp::make_trial_row(prepared.name, name, o.agents, o.trial, o.seed,
-                                            start, outcome.episode, o.planner.explored_rule);
-    row.lower_bound = bound;
-    writer.append(row);
-    exp::write_trace_csv(dir / ("trace_" + name + ".csv"), outcome.episode.trace);
-    std::printf("%-16s distance per agent %8.2f  makespan %8.2f  (lower bound %.2f)  %s\n",
-                name.c_str(), row.mean_distance, row.makespan, bound, row.status.c_str());
-    results.push_back(std::move(outcome.episode));
-  }
-  std::vector<viz::TracePanel> panels;
-  char title[128];
-  for (std::size_t i = 0; i < names.size(); ++i) {
-    std::snprintf(title, sizeof(title), "%s: %.1f per agent", names[i].c_str(),
-                  results[i].mean_distance);
-    panels.push_back({title, results[i].trace});
-  }
-  viz::RenderOptions render;
-  // Wide maps (lab_b_scan is 153 x 43) read best stacked; others two panels a row.
-  render.panels_per_row = prepared.map.width() > 2 * prepared.map.height() ? 1 : 2;
-  render.title = prepared.name + ", " + std::to_string(o.agents) + " agents from (" +
-                 std::to_string(start.x) + ", " + std::to_string(start.y) + ")";
-  viz::render_traces(dir / "traces.png", prepared.map, panels, o.agents, start, render);
+  exp::render_trace_figure(
+      prepared, names, o.planner, o.sim, start, o.agents,
+      exp::trial_seed(prepared.name, o.seed, o.trial), dir / "traces.png",
+      [&dir](const std::string& name) { return dir / ("trace_" + name + ".csv"); },
+      [&](const std::string& name, const sim::EpisodeResult& episode) {
+        exp::TrialRow row = exp::make_trial_row(prepared.name, name, o.agents, o.trial, o.seed,
+                                                start, episode, o.planner.explored_rule);
+        row.lower_bound = bound;
+        writer.append(row);
+        std::printf("%-16s distance per agent %8.2f  makespan %8.2f  (lower bound %.2f)  %s\n",
+                    name.c_str(), row.mean_distance, row.makespan, bound, row.status.c_str());
+      });
   map::write_map(dir / "map.pgm", prepared.map);
   std::printf("output in %s/{traces.png,trials.csv,trace_<planner>.csv,map.pgm}\n",
               dir.string().c_str());

@@ -12,6 +12,7 @@
 #include "magex/exp/episode_io.hpp"
 #include "magex/exp/manifest.hpp"
 #include "magex/exp/summary.hpp"
+#include "magex/exp/trace_figure.hpp"
 #include "magex/exp/trial.hpp"
 #include "magex/map/map_io.hpp"
 #include "magex/plan/lower_bound.hpp"
@@ -82,26 +83,11 @@ StageRecord figure4(const ReproduceConfig& config, const fs::path& dir,
   const PreparedMap prepared =
       prepare(config.eval.maps[index], config.eval.segmentation, config.eval.sim.sensor_range_cells);
   const Cell start = trial_start(prepared.map, prepared.name, config.eval.seed, 0);
-  std::vector<sim::EpisodeResult> results;
-  std::vector<viz::TracePanel> panels;
-  for (const auto& name : config.figure4_planners) {
-    results.push_back(run_trial(prepared, name, config.eval.planner, config.eval.sim, start,
-                                config.figure4_agents,
-                                trial_seed(prepared.name, config.eval.seed, 0))
-                          .episode);
-    write_trace_csv(dir / "figures" / ("fig4_" + figure_map + "_" + name + ".csv"),
-                    results.back().trace);
-  }
-  for (std::size_t i = 0; i < results.size(); ++i) {
-    panels.push_back({config.figure4_planners[i] + ": " +
-                          fmt("%.1f", results[i].mean_distance) + " per agent",
-                      results[i].trace});
-  }
-  viz::RenderOptions render;
-  render.panels_per_row = prepared.map.width() > 2 * prepared.map.height() ? 1 : 2;
-  render.title = prepared.name + ", " + std::to_string(config.figure4_agents) +
-                 " agents from (" + std::to_string(start.x) + ", " + std::to_string(start.y) + ")";
-  viz::render_traces(png, prepared.map, panels, config.figure4_agents, start, render);
+  render_trace_figure(prepared, config.figure4_planners, config.eval.planner, config.eval.sim,
+                      start, config.figure4_agents, trial_seed(prepared.name, config.eval.seed, 0),
+                      png, [&](const std::string& name) {
+                        return dir / "figures" / ("fig4_" + figure_map + "_" + name + ".csv");
+                      });
   record.wall_s = seconds_since(t0);
   return record;
 }
