@@ -112,25 +112,13 @@ void run(const SegmentOptions& o) {
   const auto t1 = std::chrono::steady_clock::now();
   seg::RegionGraph graph = seg::build_region_graph(loaded.map, segmentation, o.settings.graph);
   const auto t2 = std::chrono::steady_clock::now();
-  graph.segmenter = segmenter->name();
-  graph.params["seed"] = static_cast<double>(config.seed);
-  graph.params["sampling_density"] = config.sampling_density;
-  graph.params["lower_vigilance"] = config.lower_vigilance;
-  graph.params["upper_vigilance"] = config.upper_vigilance;
-  graph.params["vigilance_scale_cells"] = config.vigilance_scale_cells;
-  graph.params["resplit_min_visible_fraction"] = config.resplit_min_visible_fraction;
+  o.settings.annotate(graph, segmenter->name());
   const double seg_s = std::chrono::duration<double>(t1 - t0).count();
   const double graph_s = std::chrono::duration<double>(t2 - t1).count();
   const seg::SegmentVisibility visibility =
       seg::segment_visibility(loaded.map, segmentation, config.sensor_range_cells);
 
-  seg::write_labels_png(out_dir / "labels.png", graph.width, graph.height, graph.labels);
-  seg::write_graph_json(out_dir / "graph.json", graph);
-  map::write_map(out_dir / "map.pgm", loaded.map);
-  viz::RenderOptions render;
-  render.title = loaded.name + ": " + std::to_string(graph.num_nodes()) + " segments (" +
-                 segmenter->name() + ")";
-  viz::render_segments(out_dir / "segments.png", loaded.map, graph, render);
+  exp::write_segmentation_files(out_dir, loaded.name, loaded.map, graph);
 
   std::printf("map        %s (%d x %d cells, %zu free)\n", loaded.name.c_str(),
               loaded.map.width(), loaded.map.height(), loaded.map.count_free());

@@ -49,14 +49,7 @@ StageRecord segment_maps(const ReproduceConfig& config, const fs::path& dir,
     ensure_directory(map_dir);
     const PreparedMap prepared =
         prepare(source, config.eval.segmentation, config.eval.sim.sensor_range_cells);
-    map::write_map(map_dir / "map.pgm", prepared.map);
-    seg::write_labels_png(map_dir / "labels.png", prepared.graph.width, prepared.graph.height,
-                          prepared.graph.labels);
-    seg::write_graph_json(map_dir / "graph.json", prepared.graph);
-    viz::RenderOptions render;
-    render.title = prepared.name + ": " + std::to_string(prepared.graph.num_nodes()) +
-                   " segments (" + config.eval.segmentation.segmenter + ")";
-    viz::render_segments(map_dir / "segments.png", prepared.map, prepared.graph, render);
+    write_segmentation_files(map_dir, prepared.name, prepared.map, prepared.graph);
     log_info("reproduce: segmented " + prepared.name + " into " +
              std::to_string(prepared.graph.num_nodes()) + " segments");
   }

@@ -28,6 +28,7 @@ PreparedMap prepare(const MapSource& source, const SegmentationSettings& segment
   const auto t0 = std::chrono::steady_clock::now();
   const auto segmenter = seg::make_segmenter(segmentation.segmenter, segmentation.segmenter_config);
   out.graph = seg::build_region_graph(out.map, segmenter->segment(out.map), segmentation.graph);
+  segmentation.annotate(out.graph, segmenter->name());
   out.segmentation_s =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   out.lidar = std::make_shared<const sim::Lidar>(sensor_range_cells);
