@@ -85,9 +85,31 @@ magex_add_module(learn DEPS magex::core magex::graph magex::seg magex::sim magex
 magex_add_module(exp DEPS magex::core magex::map magex::graph magex::seg magex::sim magex::plan
                  magex::learn magex::viz EXTERNAL nlohmann_json::nlohmann_json)
 
+# MPI (issue 8, docs/dist.md): optional, on by default when an MPI (Debian: libopenmpi-dev) is
+# found. mpi.h is included by src/dist/communicator.cpp only; without MPI, magex::dist is a stub
+# (one rank) and magex builds and runs as before.
+find_package(MPI COMPONENTS CXX QUIET)
+if(MPI_CXX_FOUND)
+  set(MAGEX_WITH_MPI_DEFAULT ON)
+else()
+  set(MAGEX_WITH_MPI_DEFAULT OFF)
+endif()
+option(MAGEX_WITH_MPI "Build magex::dist with MPI (eval and train over mpirun ranks)"
+       ${MAGEX_WITH_MPI_DEFAULT})
+if(MAGEX_WITH_MPI AND NOT MPI_CXX_FOUND)
+  message(FATAL_ERROR "MAGEX_WITH_MPI=ON but no MPI was found; install libopenmpi-dev "
+                      "(scripts/setup.sh does) or configure with -DMAGEX_WITH_MPI=OFF")
+endif()
+magex_add_module(dist DEPS magex::exp magex::learn)
+if(MAGEX_WITH_MPI)
+  target_link_libraries(magex_dist PRIVATE MPI::MPI_CXX)
+  target_compile_definitions(magex_dist PRIVATE MAGEX_HAVE_MPI=1)
+endif()
+message(STATUS "magex: MPI ${MAGEX_WITH_MPI}")
+
 file(GLOB cli_sources CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/apps/cli/*.cpp)
 add_executable(magex ${cli_sources})
-target_link_libraries(magex PRIVATE magex::exp CLI11::CLI11 magex_options)
+target_link_libraries(magex PRIVATE magex::exp magex::dist CLI11::CLI11 magex_options)
 
 if(MAGEX_BUILD_TESTS)
   enable_testing()
@@ -95,4 +117,19 @@ if(MAGEX_BUILD_TESTS)
 endif()
 if(MAGEX_BUILD_BENCH)
   add_subdirectory(bench)
+endif()
+
+# libFuzzer targets (fuzz/, docs/fuzzing.md): clang only; every magex library is built with the
+# fuzzer's coverage instrumentation plus address and undefined-behaviour sanitizers.
+option(MAGEX_BUILD_FUZZ "Build the libFuzzer targets in fuzz/ (needs clang)" OFF)
+if(MAGEX_BUILD_FUZZ)
+  if(NOT CMAKE_CXX_COMPILER_ID MATCHES "Clang")
+    message(FATAL_ERROR "MAGEX_BUILD_FUZZ=ON needs clang (libFuzzer), found "
+                        "${CMAKE_CXX_COMPILER_ID}; configure a fresh build folder with "
+                        "-DCMAKE_C_COMPILER=clang -DCMAKE_CXX_COMPILER=clang++")
+  endif()
+  target_compile_options(magex_options INTERFACE -fsanitize=fuzzer-no-link,address,undefined
+                                                 -fno-sanitize-recover=all -fno-omit-frame-pointer -g)
+  target_link_options(magex_options INTERFACE -fsanitize=address,undefined)
+  add_subdirectory(fuzz)
 endif()
