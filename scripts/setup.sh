@@ -9,6 +9,7 @@ packages=(
   libeigen3-dev libcli11-dev nlohmann-json3-dev libyaml-cpp-dev
   libpng-dev libcairo2-dev
   libgtest-dev libgmock-dev libbenchmark-dev
+  libopenmpi-dev openmpi-bin
 )
 if [[ "${MAGEX_SETUP_EXTRA:-}" != "" ]]; then
   read -r -a extra <<<"${MAGEX_SETUP_EXTRA}"

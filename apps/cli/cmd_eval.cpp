@@ -4,6 +4,8 @@
 
 #include "commands.hpp"
 #include "magex/core/error.hpp"
+#include "magex/dist/communicator.hpp"
+#include "magex/dist/eval.hpp"
 #include "magex/exp/eval_runner.hpp"
 #include "magex/exp/trial.hpp"
 #include "magex/exp/summary.hpp"
@@ -29,8 +31,16 @@ void run(EvalOptions& o) {
   o.config.maps = map_sources(o.shared, o.maps);
   o.config.wall_time = !o.no_wall_time;
   o.config.validate();
+  // Under mpirun (docs/dist.md): rank 0 runs the sweep and writes the files, the other ranks
+  // run their share of the trials for it.
+  if (dist::is_distributed()) o.config.threads = dist::threads_per_rank(o.config.threads);
+  if (dist::is_distributed() && dist::rank() != 0) {
+    dist::serve_eval(o.config);
+    return;
+  }
+  const auto dispatcher = dist::make_eval_dispatcher();  // null for a single process
   const auto dir = prepare_out_dir(o.out, "eval", /*allow_existing=*/true);
-  const auto outcome = exp::run_eval(o.config, dir, command_line());
+  const auto outcome = exp::run_eval(o.config, dir, command_line(), dispatcher.get());
   // All maps pooled (with one map, that map); per-map tables are in summary.md.
   const auto table = exp::make_summary(outcome.rows, exp::Metric::kMeanDistance, "",
                                        o.config.planners, exp::team_sizes(o.config));

@@ -4,15 +4,24 @@
 #include <CLI/CLI.hpp>
 #include <cstdio>
 #include <exception>
+#include <optional>
 #include <string>
 
 #include "commands.hpp"
 #include "magex/core/error.hpp"
 #include "magex/core/log.hpp"
 #include "magex/core/version.hpp"
+#include "magex/dist/communicator.hpp"
 
 namespace {
 std::string g_command_line;
+
+// An error while MPI ranks depend on each other ends them all, so that none is left waiting
+// (docs/dist.md); otherwise the exit code as usual.
+int failed(int code) {
+  if (magex::dist::is_interdependent()) magex::dist::abort_all(code);
+  return code;
+}
 }  // namespace
 
 namespace magex::cli {
@@ -20,6 +29,14 @@ const std::string& command_line() { return g_command_line; }
 }  // namespace magex::cli
 
 int main(int argc, char** argv) {
+  // MPI when started by mpirun (magex::dist); nothing at all otherwise.
+  std::optional<magex::dist::Session> mpi;
+  try {
+    mpi.emplace(argc, argv);
+  } catch (const magex::Error& e) {
+    std::fprintf(stderr, "error: %s\n", e.what());
+    return 2;
+  }
   for (int i = 0; i < argc; ++i) {
     if (i > 0) g_command_line += ' ';
     g_command_line += argv[i];
@@ -49,22 +66,22 @@ int main(int argc, char** argv) {
     return app.exit(e);
   } catch (const CLI::ParseError& e) {
     std::fprintf(stderr, "error: %s (see 'magex --help')\n", e.what());
-    return 2;
+    return failed(2);
   } catch (const magex::ConfigError& e) {
     std::fprintf(stderr, "error: %s\n", e.what());
-    return 2;
+    return failed(2);
   } catch (const magex::InputError& e) {
     std::fprintf(stderr, "error: %s\n", e.what());
-    return 3;
+    return failed(3);
   } catch (const magex::PlanningError& e) {
     std::fprintf(stderr, "error: %s\n", e.what());
-    return 3;
+    return failed(3);
   } catch (const magex::Error& e) {
     std::fprintf(stderr, "error: %s\n", e.what());
-    return 1;
+    return failed(1);
   } catch (const std::exception& e) {
     std::fprintf(stderr, "error: unexpected failure: %s\n", e.what());
-    return 1;
+    return failed(1);
   }
   return 0;
 }

@@ -29,18 +29,6 @@ using Key = std::tuple<std::string, std::string, int, int>;  // map, planner, ag
 
 Key key_of(const TrialRow& row) { return {row.map, row.planner, row.agents, row.trial}; }
 
-struct Job {
-  std::size_t map_index;
-  std::string planner;
-  int agents;
-  int trial;
-};
-
-struct StartInfo {
-  Cell start;
-  double lower_bound;
-};
-
 std::string describe_difference(const nlohmann::json& old_config, const nlohmann::json& config) {
   for (auto it = config.begin(); it != config.end(); ++it) {
     if (!old_config.contains(it.key())) return "'" + it.key() + "' is new";
@@ -132,8 +120,115 @@ nlohmann::json EvalConfig::identity() const {
   };
 }
 
+EvalSweep::EvalSweep(const EvalConfig& config) : config_(config) {
+  config_.validate();
+  for (const auto& source : config_.maps) {
+    const auto t0 = Clock::now();
+    maps_.push_back(prepare(source, config_.segmentation, config_.sim.sensor_range_cells));
+    log_info("eval: map " + maps_.back().name + " " + std::to_string(maps_.back().map.width()) +
+             "x" + std::to_string(maps_.back().map.height()) + " cells, " +
+             std::to_string(maps_.back().graph.num_nodes()) + " segments (" +
+             format_duration(std::chrono::duration<double>(Clock::now() - t0).count()) + ")");
+  }
+  std::set<std::string> names;
+  for (const auto& m : maps_) {
+    if (!names.insert(m.name).second) {
+      throw ConfigError("map", m.name, "given twice; each map must have its own name");
+    }
+  }
+  starts_.resize(maps_.size());
+  for (std::size_t m = 0; m < maps_.size(); ++m) {
+    for (int t = 0; t < config_.trials; ++t) {
+      const Cell start = trial_start(maps_[m].map, maps_[m].name, config_.seed, t);
+      starts_[m].push_back({start, plan::makespan_lower_bound(maps_[m].map, *maps_[m].lidar, start,
+                                                              config_.sim.coverage_target)});
+    }
+  }
+  for (std::size_t m = 0; m < maps_.size(); ++m) {
+    for (const auto& p : config_.planners) {
+      for (int a : team_sizes(config_)) {
+        for (int t = 0; t < config_.trials; ++t) jobs_.push_back({m, p, a, t});
+      }
+    }
+  }
+}
+
+std::vector<std::size_t> EvalSweep::unfinished(const std::vector<TrialRow>& rows) const {
+  std::set<Key> done;
+  for (const auto& row : rows) done.insert(key_of(row));
+  std::vector<std::size_t> todo;
+  for (std::size_t j = 0; j < jobs_.size(); ++j) {
+    const Job& job = jobs_[j];
+    if (!done.count({maps_[job.map_index].name, job.planner, job.agents, job.trial})) {
+      todo.push_back(j);
+    }
+  }
+  return todo;
+}
+
+TrialRow EvalSweep::run(std::size_t j) const {
+  const Job& job = jobs_.at(j);
+  const PreparedMap& pm = maps_[job.map_index];
+  const StartInfo& si = starts_[job.map_index][static_cast<std::size_t>(job.trial)];
+  sim::SimConfig sim_config = config_.sim;
+  sim_config.record_trace = false;
+  TrialRow row;
+  const auto t0 = Clock::now();
+  try {
+    const auto result = run_trial(pm, job.planner, config_.planner, sim_config, si.start,
+                                  job.agents, trial_seed(pm.name, config_.seed, job.trial));
+    row = make_trial_row(pm.name, job.planner, job.agents, job.trial, config_.seed, si.start,
+                         result.episode, config_.planner.explored_rule);
+  } catch (const std::exception& e) {
+    row = make_trial_row(pm.name, job.planner, job.agents, job.trial, config_.seed, si.start,
+                         sim::EpisodeResult{}, config_.planner.explored_rule);
+    row.status = std::string("error:") + e.what();
+  }
+  row.lower_bound = si.lower_bound;
+  if (config_.wall_time) row.wall_s = std::chrono::duration<double>(Clock::now() - t0).count();
+  return row;
+}
+
+void EvalSweep::run_pool(const std::vector<std::size_t>& jobs, int threads,
+                         const std::function<void(const TrialRow&)>& on_row,
+                         std::atomic<bool>& stop) const {
+  std::atomic<std::size_t> next{0};
+  std::mutex mutex;
+  std::exception_ptr failure;  // an I/O error while recording a row: stop everything
+  auto worker = [&] {
+    try {
+      while (!stop.load()) {
+        const std::size_t i = next.fetch_add(1);
+        if (i >= jobs.size()) return;
+        on_row(run(jobs[i]));
+      }
+    } catch (...) {
+      std::lock_guard lock(mutex);
+      if (!failure) failure = std::current_exception();
+      stop.store(true);
+    }
+  };
+  {
+    std::vector<std::jthread> pool;
+    const int n = std::min<int>(threads, static_cast<int>(std::max<std::size_t>(1, jobs.size())));
+    for (int t = 0; t < n; ++t) pool.emplace_back(worker);
+  }
+  if (failure) std::rethrow_exception(failure);
+}
+
+std::vector<TrialRow> EvalSweep::in_job_order(const std::vector<TrialRow>& rows) const {
+  std::map<Key, const TrialRow*> by_key;
+  for (const auto& row : rows) by_key[key_of(row)] = &row;  // a later row replaces an earlier
+  std::vector<TrialRow> out;
+  for (const Job& job : jobs_) {
+    const auto it = by_key.find({maps_[job.map_index].name, job.planner, job.agents, job.trial});
+    if (it != by_key.end()) out.push_back(*it->second);
+  }
+  return out;
+}
+
 EvalOutcome run_eval(const EvalConfig& config, const std::filesystem::path& out_dir,
-                     const std::string& command_line) {
+                     const std::string& command_line, TrialDispatcher* dispatcher) {
   config.validate();
   const auto started = Clock::now();
   Manifest manifest;
@@ -168,132 +263,57 @@ EvalOutcome run_eval(const EvalConfig& config, const std::filesystem::path& out_
   }
 
   // Stage 1: maps, graphs, starts and lower bounds (shared by every planner and team size).
-  std::vector<PreparedMap> maps;
-  for (const auto& source : config.maps) {
-    const auto t0 = Clock::now();
-    maps.push_back(prepare(source, config.segmentation, config.sim.sensor_range_cells));
-    log_info("eval: map " + maps.back().name + " " + std::to_string(maps.back().map.width()) + "x" +
-             std::to_string(maps.back().map.height()) + " cells, " +
-             std::to_string(maps.back().graph.num_nodes()) + " segments (" +
-             format_duration(std::chrono::duration<double>(Clock::now() - t0).count()) + ")");
-  }
-  std::set<std::string> names;
-  for (const auto& m : maps) {
-    if (!names.insert(m.name).second) {
-      throw ConfigError("map", m.name, "given twice; each map must have its own name");
-    }
-  }
-  std::vector<std::vector<StartInfo>> starts(maps.size());
-  for (std::size_t m = 0; m < maps.size(); ++m) {
-    for (int t = 0; t < config.trials; ++t) {
-      const Cell start = trial_start(maps[m].map, maps[m].name, config.seed, t);
-      starts[m].push_back({start, plan::makespan_lower_bound(maps[m].map, *maps[m].lidar, start,
-                                                             config.sim.coverage_target)});
-    }
-  }
+  const EvalSweep sweep(config);
 
-  // Stage 2: the trials not finished yet, run in parallel.
-  std::vector<Job> jobs;
-  for (std::size_t m = 0; m < maps.size(); ++m) {
-    for (const auto& p : config.planners) {
-      for (int a : team_sizes(config)) {
-        for (int t = 0; t < config.trials; ++t) jobs.push_back({m, p, a, t});
-      }
-    }
-  }
-  std::map<Key, TrialRow> done;
-  for (const auto& row : finished) done[key_of(row)] = row;
-  std::vector<std::size_t> todo;
-  for (std::size_t j = 0; j < jobs.size(); ++j) {
-    const Job& job = jobs[j];
-    if (!done.count({maps[job.map_index].name, job.planner, job.agents, job.trial})) {
-      todo.push_back(j);
-    }
-  }
+  // Stage 2: the trials not finished yet, run in parallel (here or through the dispatcher).
+  const std::vector<std::size_t> todo = sweep.unfinished(finished);
   EvalOutcome outcome;
-  outcome.reused = static_cast<int>(jobs.size() - todo.size());
+  outcome.reused = static_cast<int>(sweep.num_jobs() - todo.size());
   if (outcome.reused > 0) {
     log_info("eval: resuming, " + std::to_string(outcome.reused) + " of " +
-             std::to_string(jobs.size()) + " trials already finished");
+             std::to_string(sweep.num_jobs()) + " trials already finished");
   }
 
   TrialsCsvWriter writer(csv_path);
   std::mutex mutex;
-  std::atomic<std::size_t> next{0};
   std::atomic<bool> stop{false};
   std::size_t completed = 0;
   std::string first_error;
+  std::vector<TrialRow> rows = finished;  // the reused rows, then each new one as it finishes
   auto last_report = Clock::now();
   const auto stage2_start = Clock::now();
-  sim::SimConfig sim_config = config.sim;
-  sim_config.record_trace = false;
-
-  std::exception_ptr worker_failure;  // an I/O error while recording a row: stop everything
-  auto worker_loop = [&] {
-    while (!stop.load()) {
-      const std::size_t i = next.fetch_add(1);
-      if (i >= todo.size()) return;
-      const Job& job = jobs[todo[i]];
-      const PreparedMap& pm = maps[job.map_index];
-      const StartInfo& si = starts[job.map_index][static_cast<std::size_t>(job.trial)];
-      TrialRow row;
-      const auto t0 = Clock::now();
-      try {
-        const auto result = run_trial(pm, job.planner, config.planner, sim_config, si.start,
-                                      job.agents, trial_seed(pm.name, config.seed, job.trial));
-        row = make_trial_row(pm.name, job.planner, job.agents, job.trial, config.seed, si.start,
-                             result.episode, config.planner.explored_rule);
-      } catch (const std::exception& e) {
-        row = make_trial_row(pm.name, job.planner, job.agents, job.trial, config.seed, si.start,
-                             sim::EpisodeResult{}, config.planner.explored_rule);
-        row.status = std::string("error:") + e.what();
-      }
-      row.lower_bound = si.lower_bound;
-      if (config.wall_time) row.wall_s = std::chrono::duration<double>(Clock::now() - t0).count();
-      std::lock_guard lock(mutex);
-      writer.append(row);
-      done[key_of(row)] = row;
-      ++completed;
-      if (row.status.rfind("error:", 0) == 0 && first_error.empty()) {
-        first_error = row.map + " " + row.planner + " agents " + std::to_string(row.agents) +
-                      " trial " + std::to_string(row.trial) + ": " + row.status.substr(6);
-        if (config.fail_fast) stop.store(true);
-      }
-      const auto now = Clock::now();
-      if (now - last_report > std::chrono::seconds(2) || completed == todo.size()) {
-        last_report = now;
-        const double elapsed = std::chrono::duration<double>(now - stage2_start).count();
-        const double rate = static_cast<double>(completed) / std::max(elapsed, 1e-9);
-        const double eta = static_cast<double>(todo.size() - completed) / std::max(rate, 1e-9);
-        char line[256];
-        std::snprintf(line, sizeof(line), "eval: %zu/%zu trials (%.0f%%), %.1f trials/s, eta %s",
-                      completed, todo.size(), 100.0 * static_cast<double>(completed) /
-                                                  static_cast<double>(todo.size()),
-                      rate, format_duration(eta).c_str());
-        log_info(line);
-      }
+  auto record = [&](const TrialRow& row) {
+    std::lock_guard lock(mutex);
+    writer.append(row);
+    rows.push_back(row);
+    ++completed;
+    if (row.status.rfind("error:", 0) == 0 && first_error.empty()) {
+      first_error = row.map + " " + row.planner + " agents " + std::to_string(row.agents) +
+                    " trial " + std::to_string(row.trial) + ": " + row.status.substr(6);
+      if (config.fail_fast) stop.store(true);
     }
-  };
-  auto worker = [&] {
-    try {
-      worker_loop();
-    } catch (...) {
-      std::lock_guard lock(mutex);
-      if (!worker_failure) worker_failure = std::current_exception();
-      stop.store(true);
+    const auto now = Clock::now();
+    if (now - last_report > std::chrono::seconds(2) || completed == todo.size()) {
+      last_report = now;
+      const double elapsed = std::chrono::duration<double>(now - stage2_start).count();
+      const double rate = static_cast<double>(completed) / std::max(elapsed, 1e-9);
+      const double eta = static_cast<double>(todo.size() - completed) / std::max(rate, 1e-9);
+      char line[256];
+      std::snprintf(line, sizeof(line), "eval: %zu/%zu trials (%.0f%%), %.1f trials/s, eta %s",
+                    completed, todo.size(), 100.0 * static_cast<double>(completed) /
+                                                static_cast<double>(todo.size()),
+                    rate, format_duration(eta).c_str());
+      log_info(line);
     }
   };
   const int threads = config.threads > 0
                           ? config.threads
                           : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
-  {
-    std::vector<std::jthread> pool;
-    for (int t = 0; t < std::min<int>(threads, static_cast<int>(std::max<std::size_t>(1, todo.size())));
-         ++t) {
-      pool.emplace_back(worker);
-    }
+  if (dispatcher != nullptr) {
+    dispatcher->dispatch(sweep, todo, threads, record, stop);
+  } else {
+    sweep.run_pool(todo, threads, record, stop);
   }
-  if (worker_failure) std::rethrow_exception(worker_failure);
   outcome.ran = static_cast<int>(completed);
   if (config.fail_fast && !first_error.empty()) {
     throw PlanningError("trial failed (--fail-fast): " + first_error);
@@ -302,15 +322,12 @@ EvalOutcome run_eval(const EvalConfig& config, const std::filesystem::path& out_
 
   // Stage 3: trials.csv in job order, so that it is the same whatever the thread count, then the
   // summaries.
+  outcome.rows = sweep.in_job_order(rows);
   std::string csv = trials_csv_header() + "\n";
-  for (const Job& job : jobs) {
-    const auto it = done.find({maps[job.map_index].name, job.planner, job.agents, job.trial});
-    if (it == done.end()) continue;
-    outcome.rows.push_back(it->second);
-    csv += to_csv_line(it->second) + "\n";
-  }
+  for (const TrialRow& row : outcome.rows) csv += to_csv_line(row) + "\n";
   write_file_atomic(csv_path, csv);
 
+  const auto& maps = sweep.maps();
   const auto agents = team_sizes(config);
   std::string md = "# Evaluation summary\n\n";
   std::string summary_csv;
@@ -340,6 +357,7 @@ EvalOutcome run_eval(const EvalConfig& config, const std::filesystem::path& out_
   outcome.wall_s = std::chrono::duration<double>(Clock::now() - started).count();
   manifest.config = identity;
   manifest.config["threads"] = threads;
+  if (dispatcher != nullptr) manifest.config["dispatch"] = dispatcher->describe();
   manifest.finished_utc = utc_now_iso8601();
   manifest.wall_s = outcome.wall_s;
   manifest.stages["trials"] = std::chrono::duration<double>(Clock::now() - stage2_start).count();
