@@ -3,6 +3,7 @@
 
 #include <png.h>
 
+#include <algorithm>
 #include <cctype>
 #include <csetjmp>
 #include <cstdio>
@@ -19,6 +20,9 @@ namespace magex::map {
 namespace {
 
 constexpr std::size_t kPngSignatureBytes = 8;
+/// Deflate expands at most 1032 times (258-byte matches in 2 bits), so a PNG cannot hold more
+/// image data than this many times its own size.
+constexpr std::uint64_t kMaxDeflateRatio = 1032;
 
 std::uint32_t read_be32(const std::string& data, std::size_t offset) {
   return (static_cast<std::uint32_t>(static_cast<unsigned char>(data[offset])) << 24) |
@@ -45,6 +49,12 @@ void check_image_size(const std::string& name, std::uint64_t width, std::uint64_
                          std::to_string(kMaxImageSide) + " pixels a side",
                      line);
   }
+  if (width * height > kMaxImagePixels) {
+    throw InputError(name,
+                     "image of " + size_text(width, height) + " exceeds the limit of " +
+                         std::to_string(kMaxImagePixels) + " pixels",
+                     line);
+  }
 }
 
 /// 8-bit luma of an RGB pixel: round(0.299 R + 0.587 G + 0.114 B), exactly, in integers.
@@ -63,6 +73,7 @@ struct PngReadState {
   std::size_t size = 0;
   std::size_t position = 0;
   bool truncated = false;
+  bool too_short_for_header = false;  // the declared image cannot fit in the file
   char message[256] = {};
   // Decoded image, 8 bits per sample, `channels` samples per pixel (1 gray, 2 gray+alpha, 3 RGB,
   // 4 RGBA); 16-bit samples keep their high byte.
@@ -134,6 +145,15 @@ bool run_png_decode(PngReadState* state) {
   }
   if (png_get_valid(state->png, state->info, PNG_INFO_tRNS) != 0)
     png_set_tRNS_to_alpha(state->png);
+  // Refuse before allocating for it an image the file is too short to hold, whatever it is
+  // compressed with (a few bytes of header could otherwise claim gigabytes).
+  const std::uint64_t image_bits = static_cast<std::uint64_t>(width) * height *
+                                   png_get_channels(state->png, state->info) *
+                                   static_cast<std::uint64_t>(bit_depth);
+  if ((image_bits + 7) / 8 > kMaxDeflateRatio * state->size) {
+    state->too_short_for_header = true;
+    return false;
+  }
   const int passes = png_set_interlace_handling(state->png);
   png_read_update_info(state->png, state->info);
 
@@ -187,6 +207,12 @@ void decode_png(const std::string& name, const std::string& data, PngReadState& 
   state.data = reinterpret_cast<const unsigned char*>(data.data());
   state.size = data.size();
   if (!run_png_decode(&state)) {
+    if (state.too_short_for_header) {
+      throw InputError(name, "truncated png: the header declares " +
+                                 size_text(read_be32(data, 16), read_be32(data, 20)) +
+                                 ", more image data than a file of " +
+                                 std::to_string(data.size()) + " bytes can hold");
+    }
     if (state.truncated) {
       throw InputError(name, "truncated png: the file ends after " + std::to_string(data.size()) +
                                  " bytes, before the image is complete");
@@ -257,7 +283,6 @@ class PgmParser {
     image.width = static_cast<int>(width);
     image.height = static_cast<int>(height);
     const std::size_t count = static_cast<std::size_t>(width * height);
-    image.pixels.resize(count);
     const auto scale = [maxval](std::uint64_t v) {
       return static_cast<std::uint8_t>((v * 255 + maxval / 2) / maxval);
     };
@@ -273,6 +298,7 @@ class PgmParser {
         throw InputError(name_, "truncated pgm data: found " + std::to_string(available) + " of " +
                                     std::to_string(count) + " samples");
       }
+      image.pixels.resize(count);
       const auto* bytes = reinterpret_cast<const unsigned char*>(data_.data()) + position_;
       for (std::size_t i = 0; i < count; ++i) {
         const std::uint64_t v =
@@ -284,6 +310,9 @@ class PgmParser {
         image.pixels[i] = scale(v);
       }
     } else {
+      // Each sample takes at least two bytes (a digit and a separator), so the file bounds the
+      // allocation, not the header.
+      image.pixels.reserve(std::min(count, (data_.size() - position_) / 2 + 1));
       for (std::size_t i = 0; i < count; ++i) {
         skip_space_and_comments();
         if (position_ >= data_.size()) {
@@ -298,7 +327,7 @@ class PgmParser {
                                std::to_string(maxval),
                            line);
         }
-        image.pixels[i] = scale(v);
+        image.pixels.push_back(scale(v));
       }
     }
     return image;

@@ -30,6 +30,9 @@ struct RgbImage {
 /// Largest image side accepted by the readers, in pixels; larger files are refused with an
 /// InputError rather than allocating without bound.
 inline constexpr int kMaxImageSide = 32768;
+/// Largest image accepted by the readers, in pixels (16384 x 16384); larger files are refused with
+/// an InputError.
+inline constexpr std::uint64_t kMaxImagePixels = std::uint64_t{1} << 28;
 
 /// Reads a PNG (gray, gray+alpha, RGB, RGBA, palette; 1 to 16 bits) as 8-bit gray. Throws
 /// InputError naming the file for a missing, truncated, corrupt, zero-sized or oversized image.
