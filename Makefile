@@ -40,3 +40,22 @@ asan: setup
 
 clean:
 	rm -rf build
+
+# libFuzzer smoke run (docs/fuzzing.md): builds the fuzz targets with clang in build-fuzz and runs
+# each for FUZZ_SECONDS; logs in build-fuzz/fuzz-<target>.log. Installs clang's runtime through
+# MAGEX_SETUP_EXTRA, so the other targets never need clang.
+FUZZ_SECONDS ?= 60
+FUZZ_TARGETS = png pgm ros_yaml graph_json model trials_csv
+.PHONY: fuzz
+fuzz:
+	@MAGEX_SETUP_EXTRA="clang libclang-rt-14-dev $(MAGEX_SETUP_EXTRA)" bash scripts/setup.sh
+	cmake -S . -B build-fuzz -DCMAKE_C_COMPILER=clang -DCMAKE_CXX_COMPILER=clang++ \
+	  -DCMAKE_BUILD_TYPE=RelWithDebInfo -DMAGEX_BUILD_FUZZ=ON -DMAGEX_BUILD_TESTS=OFF
+	cmake --build build-fuzz -j$(JOBS) --target $(addprefix magex_fuzz_,$(FUZZ_TARGETS))
+	@for t in $(FUZZ_TARGETS); do \
+	  echo "== fuzz $$t: $(FUZZ_SECONDS) s"; \
+	  if ! fuzz/run.sh $$t $(FUZZ_SECONDS) > build-fuzz/fuzz-$$t.log 2>&1; then \
+	    tail -n 40 build-fuzz/fuzz-$$t.log; echo "fuzz: $$t failed, see build-fuzz/fuzz-$$t.log"; \
+	    exit 1; fi; \
+	  grep -E 'DONE' build-fuzz/fuzz-$$t.log | tail -n 1; \
+	done
