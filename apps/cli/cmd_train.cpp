@@ -1,24 +1,17 @@
 // SPDX-License-Identifier: MIT
 // `magex train`: MAG-DQN training (Algorithm 2 of Luo et al. 2019, asynchronous decisions).
-#include <chrono>
 #include <cstdio>
 #include <filesystem>
-#include <fstream>
 #include <memory>
-#include <sstream>
 #include <string>
 #include <vector>
 
 #include "commands.hpp"
 #include "magex/core/error.hpp"
-#include "magex/core/files.hpp"
-#include "magex/core/log.hpp"
-#include "magex/exp/manifest.hpp"
-#include "magex/exp/trial.hpp"
-#include "magex/learn/model_file.hpp"
+#include "magex/dist/communicator.hpp"
+#include "magex/dist/train.hpp"
+#include "magex/exp/training_run.hpp"
 #include "magex/learn/register.hpp"
-#include "magex/learn/trainer.hpp"
-#include "magex/map/floorplan.hpp"
 
 namespace magex::cli {
 namespace {
@@ -42,46 +35,12 @@ struct TrainOptions {
   std::string eval_agents = "2,5";
   std::int64_t stop_after = 0;
   bool resume = false;
+  std::int64_t sync_every = 1;  ///< under mpirun: episodes between parameter broadcasts
   std::string out;
 };
 
-std::string fmt(double v) {
-  char buffer[64];
-  std::snprintf(buffer, sizeof(buffer), "%.6g", v);
-  return buffer;
-}
-
-constexpr const char* kTrainHeader =
-    "episode,map,agents,epsilon,return,mean_distance,coverage,loss,transitions,updates,status";
-constexpr const char* kEvalHeader =
-    "episode,map,agents,trial,magdqn_distance,hungarian_distance,magdqn_coverage";
-
-// Keeps the header and the rows whose first column (episode) is below `episode`: rows appended
-// after the checkpoint a resumed run restarts from.
-void truncate_log(const std::filesystem::path& path, const char* header, std::int64_t episode) {
-  std::string kept = std::string(header) + "\n";
-  if (std::filesystem::exists(path)) {
-    std::istringstream in(read_file(path));
-    std::string line;
-    std::getline(in, line);
-    while (std::getline(in, line)) {
-      if (line.empty())
-        continue;
-      if (std::stoll(line.substr(0, line.find(','))) < episode)
-        kept += line + "\n";
-    }
-  }
-  write_file_atomic(path, kept);
-}
-
-void save_models(const learn::Trainer& trainer, const std::filesystem::path& dir) {
-  learn::save_model(dir / "model.json", trainer.network(0));
-  for (int k = 1; k < trainer.num_networks(); ++k) {
-    learn::save_model(dir / ("model-agent" + std::to_string(k) + ".json"), trainer.network(k));
-  }
-}
-
 void run(TrainOptions& o) {
+  exp::TrainingRunConfig run;
   learn::TrainConfig& c = o.config;
   const auto [lo, hi] = parse_agent_range(o.agents);
   c.agents_min = lo;
@@ -100,151 +59,65 @@ void run(TrainOptions& o) {
   } else {
     throw ConfigError("loss", o.loss, "must be one of squared, huber");
   }
-  if (o.generated < 0)
-    throw ConfigError("generated", std::to_string(o.generated), "must be >= 0");
-  if (o.checkpoint_every < 1) {
-    throw ConfigError("checkpoint_every", std::to_string(o.checkpoint_every), "must be >= 1");
-  }
-  if (o.stop_after < 0)
-    throw ConfigError("stop_after", std::to_string(o.stop_after), "must be >= 0");
-  if (o.eval_every < 0)
-    throw ConfigError("eval_every", std::to_string(o.eval_every), "must be >= 0");
-  if (o.eval_trials < 1)
-    throw ConfigError("eval_trials", std::to_string(o.eval_trials), "must be >= 1");
-  std::vector<int> eval_agents;
+  run.eval_agents.clear();
   for (const std::string& s : split_list(o.eval_agents)) {
     const auto [a, b] = parse_agent_range(s);
     for (int k = a; k <= b; ++k)
-      eval_agents.push_back(k);
+      run.eval_agents.push_back(k);
   }
-  c.validate();
-  o.segmentation.validate();
-  std::optional<learn::ChebGcn> initial;
-  if (!c.planner.model_path.empty())
-    initial = learn::load_model(c.planner.model_path, c.network);
-
-  std::vector<exp::MapSource> sources;
+  run.train = c;
   if (!o.maps.empty() || o.generated == 0)
-    sources = map_sources(o.shared, o.maps);
-  for (int g = 0; g < o.generated; ++g) {
-    exp::MapSource s;
-    s.floorplan_seed = mix_seed(c.seed, {hash_string("floorplan"), static_cast<std::uint64_t>(g)});
-    s.floorplan = map::random_floorplan_config(s.floorplan_seed, 50, 120);
-    sources.push_back(s);
+    run.maps = map_sources(o.shared, o.maps);
+  for (const exp::MapSource& s : exp::generated_training_maps(c.seed, o.generated))
+    run.maps.push_back(s);
+  run.segmentation = o.segmentation;
+  run.checkpoint_every = o.checkpoint_every;
+  run.eval_every = o.eval_every;
+  run.eval_trials = o.eval_trials;
+  run.stop_after = o.stop_after;
+  run.resume = o.resume;
+  if (!c.planner.model_path.empty())
+    run.initial_model = c.planner.model_path;
+  run.manifest_config = {{"episodes", c.episodes},
+                         {"agents", o.agents},
+                         {"mode", o.mode},
+                         {"features", c.network.feature_set},
+                         {"layer_widths", c.network.layer_widths},
+                         {"chebyshev_order", c.network.chebyshev_order},
+                         {"reward", o.reward},
+                         {"coverage_weight", c.coverage_weight},
+                         {"terminal_bonus", c.terminal_bonus},
+                         {"discount_mode", o.discount},
+                         {"gamma", c.dqn.discount},
+                         {"lr", c.dqn.adam.learning_rate},
+                         {"batch", c.dqn.batch_size},
+                         {"target_sync_updates", c.dqn.target_sync_updates},
+                         {"loss", o.loss},
+                         {"double_dqn", c.dqn.double_dqn},
+                         {"mask", c.dqn.mask_invalid_actions},
+                         {"epsilon_start", c.epsilon_start},
+                         {"epsilon_end", c.epsilon_end},
+                         {"max_decisions", c.max_decisions},
+                         {"seed", c.seed},
+                         {"sensor_range_cells", c.sim.sensor_range_cells},
+                         {"explored_rule", plan::to_string(c.planner.explored_rule)}};
+  run.validate();
+  if (o.sync_every < 1)
+    throw ConfigError("sync_every", std::to_string(o.sync_every), "must be >= 1");
+  // Under mpirun (docs/dist.md): rank 0 is the learner and writes the files, the others act.
+  if (dist::is_distributed() && dist::rank() != 0) {
+    dist::run_training_actor(run);
+    return;
   }
+  dist::Gate gate;  // releases the actors should rank 0 fail before training starts
   const auto dir = prepare_out_dir(o.out, "train", /*allow_existing=*/o.resume);
-  const auto started = std::chrono::steady_clock::now();
-  std::vector<exp::PreparedMap> prepared;
-  prepared.reserve(sources.size());
-  std::vector<learn::TrainingMap> maps;
-  for (const exp::MapSource& s : sources) {
-    s.validate();
-    prepared.push_back(exp::prepare(s, o.segmentation, c.sim.sensor_range_cells));
-  }
-  for (const exp::PreparedMap& p : prepared) {
-    maps.push_back({p.name, &p.map, &p.graph});
-    log_info("map " + p.name + ": " + std::to_string(p.map.width()) + "x" +
-             std::to_string(p.map.height()) + " cells, " + std::to_string(p.graph.num_nodes()) +
-             " nodes");
-  }
-  learn::Trainer trainer(c, maps);
-  if (initial)
-    trainer.set_initial_network(*initial);
-
-  const auto checkpoint = dir / "checkpoint.bin";
-  const auto train_csv = dir / "train.csv";
-  const auto eval_csv = dir / "eval.csv";
-  if (o.resume && std::filesystem::exists(checkpoint)) {
-    trainer.load_checkpoint(checkpoint);
-    log_info("resuming at episode " + std::to_string(trainer.episode()));
-  }
-  truncate_log(train_csv, kTrainHeader, trainer.episode());
-  if (o.eval_every > 0)
-    truncate_log(eval_csv, kEvalHeader, trainer.episode());
-
-  exp::Manifest manifest;
-  manifest.command = "train";
-  manifest.command_line = command_line();
-  manifest.config = {{"episodes", c.episodes},
-                     {"agents", o.agents},
-                     {"mode", o.mode},
-                     {"features", c.network.feature_set},
-                     {"layer_widths", c.network.layer_widths},
-                     {"chebyshev_order", c.network.chebyshev_order},
-                     {"reward", o.reward},
-                     {"coverage_weight", c.coverage_weight},
-                     {"terminal_bonus", c.terminal_bonus},
-                     {"discount_mode", o.discount},
-                     {"gamma", c.dqn.discount},
-                     {"lr", c.dqn.adam.learning_rate},
-                     {"batch", c.dqn.batch_size},
-                     {"target_sync_updates", c.dqn.target_sync_updates},
-                     {"loss", o.loss},
-                     {"double_dqn", c.dqn.double_dqn},
-                     {"mask", c.dqn.mask_invalid_actions},
-                     {"epsilon_start", c.epsilon_start},
-                     {"epsilon_end", c.epsilon_end},
-                     {"max_decisions", c.max_decisions},
-                     {"seed", c.seed},
-                     {"sensor_range_cells", c.sim.sensor_range_cells},
-                     {"explored_rule", plan::to_string(c.planner.explored_rule)},
-                     {"segmentation", o.segmentation.to_json()}};
-  for (const exp::PreparedMap& p : prepared)
-    manifest.config["maps"].push_back(p.name);
-  manifest.started_utc = exp::utc_now_iso8601();
-  exp::write_manifest(dir, manifest);
-
-  std::int64_t ran = 0;
-  while (trainer.episode() < c.episodes && (o.stop_after == 0 || ran < o.stop_after)) {
-    ++ran;
-    const auto t0 = std::chrono::steady_clock::now();
-    const learn::EpisodeLog log = trainer.run_episode();
-    const double wall =
-        std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-    append_line_durable(
-        train_csv, std::to_string(log.episode) + "," + log.map + "," + std::to_string(log.agents) +
-                       "," + fmt(log.epsilon) + "," + fmt(log.episode_return) + "," +
-                       fmt(log.mean_distance) + "," + fmt(log.coverage) + "," + fmt(log.loss) +
-                       "," + std::to_string(log.transitions) + "," + std::to_string(log.updates) +
-                       "," + sim::to_string(log.status));
-    char line[512];
-    std::snprintf(line, sizeof(line),
-                  "episode %lld/%lld %s agents=%d eps=%.3f return=%.3f distance=%.1f "
-                  "coverage=%.3f loss=%.4g (%.3f s)",
-                  static_cast<long long>(log.episode + 1), static_cast<long long>(c.episodes),
-                  log.map.c_str(), log.agents, log.epsilon, log.episode_return, log.mean_distance,
-                  log.coverage, log.loss, wall);
-    log_info(line);
-    const std::int64_t done = trainer.episode();
-    if (o.eval_every > 0 && (done % o.eval_every == 0 || done == c.episodes)) {
-      double sum_m = 0.0;
-      double sum_h = 0.0;
-      for (const learn::EvalRow& r : trainer.evaluate(o.eval_trials, eval_agents)) {
-        append_line_durable(eval_csv, std::to_string(done) + "," + r.map + "," +
-                                          std::to_string(r.agents) + "," + std::to_string(r.trial) +
-                                          "," + fmt(r.magdqn_distance) + "," +
-                                          fmt(r.hungarian_distance) + "," + fmt(r.magdqn_coverage));
-        sum_m += r.magdqn_distance;
-        sum_h += r.hungarian_distance;
-      }
-      char line2[160];
-      std::snprintf(line2, sizeof(line2),
-                    "eval after %lld episodes: magdqn/hungarian distance = %.3f",
-                    static_cast<long long>(done), sum_h > 0.0 ? sum_m / sum_h : 0.0);
-      log_info(line2);
-    }
-    if (done % o.checkpoint_every == 0 || done == c.episodes || ran == o.stop_after) {
-      save_models(trainer, dir);
-      trainer.save_checkpoint(checkpoint);
-    }
-  }
-  manifest.finished_utc = exp::utc_now_iso8601();
-  manifest.wall_s =
-      std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
-  exp::write_manifest(dir, manifest);
+  const exp::TrainingRunResult result =
+      dist::is_distributed()
+          ? dist::run_training_learner(gate, run, dir, command_line(), o.sync_every)
+          : exp::run_training(run, dir, command_line());
   std::printf("trained to episode %lld of %lld; model in %s/model.json, log in %s\n",
-              static_cast<long long>(trainer.episode()), static_cast<long long>(c.episodes),
-              dir.string().c_str(), train_csv.string().c_str());
+              static_cast<long long>(result.episodes_done), static_cast<long long>(c.episodes),
+              dir.string().c_str(), (dir / "train.csv").string().c_str());
 }
 
 void add_train_command(CLI::App& parent) {
@@ -263,7 +136,8 @@ void add_train_command(CLI::App& parent) {
       ->capture_default_str();
   app->add_option("--mode", o->mode, "centralised (one shared network) or decentralised")
       ->capture_default_str();
-  app->add_option("--features", o->features, "node features: paper, paper+distance, extended")
+  app->add_option("--features", o->features,
+                  "node features: paper, paper+distance, extended, paper+territory")
       ->capture_default_str();
   app->add_option("--widths", o->widths, "Chebyshev layer widths")->capture_default_str();
   app->add_option("--chebyshev-order", o->config.network.chebyshev_order, "K")
@@ -316,6 +190,10 @@ void add_train_command(CLI::App& parent) {
          "stop (with a checkpoint) after N episodes of this invocation; 0 = run to the end")
       ->capture_default_str();
   app->add_flag("--resume", o->resume, "continue from DIR/checkpoint.bin");
+  app->add_option("--sync-every", o->sync_every,
+                  "under mpirun: episodes the learner takes between sending its parameters to "
+                  "the actors (docs/dist.md)")
+      ->capture_default_str();
   app->add_option("--out", o->out, "output folder (default runs/train-<utc>)")->type_name("DIR");
   app->callback([o] { run(*o); });
 }

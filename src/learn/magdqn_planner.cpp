@@ -9,6 +9,7 @@
 #include "magex/graph/laplacian.hpp"
 #include "magex/learn/action_selection.hpp"
 #include "magex/learn/model_file.hpp"
+#include "magex/map/distance_field.hpp"
 #include "magex/seg/region_graph_builder.hpp"
 
 namespace magex::learn {
@@ -32,6 +33,14 @@ FeatureSet feature_set_of(const ChebGcn& network, const std::string& where) {
 }
 
 }  // namespace
+
+double mean_edge_length(const seg::RegionGraph& graph) {
+  double sum = 0.0;
+  for (const seg::RegionEdge& e : graph.edges)
+    sum += e.distance;
+  const double mean = graph.edges.empty() ? 1.0 : sum / static_cast<double>(graph.edges.size());
+  return std::max(mean, 1.0);
+}
 
 std::shared_ptr<const ScaledLaplacian> region_graph_operator(const seg::RegionGraph& graph) {
   if (graph.num_nodes() == 0)
@@ -72,6 +81,7 @@ void MagDqnPlanner::reset(const plan::Problem& problem) {
     operator_graph_ = problem.graph;
   }
   all_explored_reported_ = false;
+  distance_unit_ = mean_edge_length(*problem.graph);
 }
 
 void MagDqnPlanner::report_all_explored(const sim::World& world) {
@@ -127,8 +137,29 @@ void MagDqnPlanner::build_state(const sim::World& world, int agent, std::span<co
   }
   others_.insert(others_.end(), pending.begin(), pending.end());
   const int own = g.label(world.agent(agent).position);
-  distance_.assign(static_cast<std::size_t>(n), std::numeric_limits<double>::infinity());
-  if (own >= 0) {
+  constexpr double kInf = std::numeric_limits<double>::infinity();
+  distance_.assign(static_cast<std::size_t>(n), kInf);
+  if (features_ == FeatureSet::kPaperTerritory) {
+    // Grid path distances, as Hungarian's costs: from the cell an agent stands in, or enters
+    // next when moving, to each node's centre (fields from the centres stay in the cache).
+    const auto from = [&](int j) {
+      const sim::AgentState& a = world.agent(j);
+      return a.is_moving() ? a.path[a.path_next] : a.position;
+    };
+    other_distance_.assign(static_cast<std::size_t>(n), kInf);
+    for (int v = 0; v < n; ++v) {
+      const map::DistanceField& field = world.distances().field(t.centre(v));
+      const auto k = static_cast<std::size_t>(v);
+      if (field.reachable(from(agent)))
+        distance_[k] = field.distance(from(agent));
+      for (int j = 0; j < world.num_agents(); ++j) {
+        if (j == agent)
+          continue;
+        if (field.reachable(from(j)))
+          other_distance_[k] = std::min(other_distance_[k], field.distance(from(j)));
+      }
+    }
+  } else if (own >= 0) {
     for (int v = 0; v < n; ++v)
       distance_[static_cast<std::size_t>(v)] = g.distance(own, v);
   }
@@ -139,6 +170,8 @@ void MagDqnPlanner::build_state(const sim::World& world, int agent, std::span<co
   view.path_distance = distance_;
   view.undetected_fraction = undetected_;
   view.segment_cells = segment_cells_;
+  view.other_distance = other_distance_;
+  view.distance_unit = distance_unit_;
   fill_node_features(features_, view, out);
 }
 

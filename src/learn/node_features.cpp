@@ -17,15 +17,19 @@ std::string feature_set_name(FeatureSet set) {
       return "paper+distance";
     case FeatureSet::kExtended:
       return "extended";
+    case FeatureSet::kPaperTerritory:
+      return "paper+territory";
   }
   return "paper";
 }
 
 FeatureSet parse_feature_set(const std::string& name) {
-  for (FeatureSet set : {FeatureSet::kPaper, FeatureSet::kPaperDistance, FeatureSet::kExtended}) {
+  for (FeatureSet set : {FeatureSet::kPaper, FeatureSet::kPaperDistance, FeatureSet::kExtended,
+                         FeatureSet::kPaperTerritory}) {
     if (feature_set_name(set) == name) return set;
   }
-  throw ConfigError("feature_set", name, "must be one of: paper, paper+distance, extended");
+  throw ConfigError("feature_set", name,
+                    "must be one of: paper, paper+distance, extended, paper+territory");
 }
 
 int feature_count(FeatureSet set) {
@@ -36,6 +40,8 @@ int feature_count(FeatureSet set) {
       return 5;
     case FeatureSet::kExtended:
       return 7;
+    case FeatureSet::kPaperTerritory:
+      return 6;
   }
   return 4;
 }
@@ -55,6 +61,22 @@ void fill_node_features(FeatureSet set, const NodeStateView& state, FeatureMatri
     out(state.own_node, 3) = 1.0f;
   }
   if (set == FeatureSet::kPaper) return;
+  if (set == FeatureSet::kPaperTerritory) {
+    MAGEX_CHECK_EQ(state.path_distance.size(), static_cast<std::size_t>(n));
+    MAGEX_CHECK_EQ(state.other_distance.size(), static_cast<std::size_t>(n));
+    MAGEX_CHECK(state.distance_unit > 0.0);
+    const double scale = 1.0 / (kTerritoryUnits * state.distance_unit);
+    const auto column = [&](double d) {
+      MAGEX_CHECK(d >= 0.0);
+      return static_cast<float>(std::isfinite(d) ? std::min(d * scale, kTerritoryCap)
+                                                 : kTerritoryCap);
+    };
+    for (int v = 0; v < n; ++v) {
+      out(v, 4) = column(state.path_distance[static_cast<std::size_t>(v)]);
+      out(v, 5) = column(state.other_distance[static_cast<std::size_t>(v)]);
+    }
+    return;
+  }
 
   MAGEX_CHECK_EQ(state.path_distance.size(), static_cast<std::size_t>(n));
   double max_distance = 0.0;

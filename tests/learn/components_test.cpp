@@ -158,5 +158,34 @@ TEST(NodeFeatures, DistanceAndExtendedColumns) {
   EXPECT_THROW(parse_feature_set("papr"), ConfigError);
 }
 
+TEST(NodeFeatures, TerritoryColumnsAreDistancesInTenEdgeUnitsCapped) {
+  constexpr double kInf = std::numeric_limits<double>::infinity();
+  const std::vector<std::uint8_t> explored{0, 1, 0};
+  const std::vector<double> mine{0.0, 25.0, 1000.0};
+  const std::vector<double> theirs{50.0, kInf, 5.0};
+  const std::vector<int> others{2};
+  NodeStateView state;
+  state.explored = explored;
+  state.other_agent_nodes = others;
+  state.own_node = 0;
+  state.path_distance = mine;
+  state.other_distance = theirs;
+  state.distance_unit = 5.0;  // 10 units = 50 cells
+  FeatureMatrix x;
+  fill_node_features(FeatureSet::kPaperTerritory, state, x);
+  ASSERT_EQ(x.cols(), 6);
+  EXPECT_EQ(feature_count(parse_feature_set("paper+territory")), 6);
+  // The one-hot is the paper's.
+  EXPECT_FLOAT_EQ(x(0, 3), 1.0f);
+  EXPECT_FLOAT_EQ(x(1, 1), 1.0f);
+  EXPECT_FLOAT_EQ(x(2, 2), 1.0f);
+  EXPECT_FLOAT_EQ(x(0, 4), 0.0f);
+  EXPECT_FLOAT_EQ(x(1, 4), 0.5f);
+  EXPECT_FLOAT_EQ(x(2, 4), static_cast<float>(kTerritoryCap));  // 20 units, capped
+  EXPECT_FLOAT_EQ(x(0, 5), 1.0f);
+  EXPECT_FLOAT_EQ(x(1, 5), static_cast<float>(kTerritoryCap));  // no other agent reaches it
+  EXPECT_FLOAT_EQ(x(2, 5), 0.1f);
+}
+
 }  // namespace
 }  // namespace magex::learn

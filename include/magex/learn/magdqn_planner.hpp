@@ -38,6 +38,10 @@ class DecisionHook {
   virtual void on_all_explored(const sim::World& /*world*/) {}
 };
 
+/// The mean region-graph edge length (cells, at least 1): the distance unit of the rewards and of
+/// the paper+territory features.
+double mean_edge_length(const seg::RegionGraph& graph);
+
 /// MAG-DQN (Luo, Tian, Wang, Li and Liu 2019, IEEE ICA, "Multi-agent exploration of known
 /// indoor maps with graph neural networks", Sections II-C and III-B): each idle agent picks the
 /// region-graph node with the largest Q(s_i, v) of a Chebyshev graph-convolutional Q-network,
@@ -53,7 +57,9 @@ class DecisionHook {
 /// (masking; the paper does not say, and an explored or already targeted node only adds
 /// distance); when none is left the agent waits and is asked again at the next event, as under
 /// Hungarian. Path distances (feature sets paper+distance and extended) are the region graph's
-/// centre-to-centre distances from the node the agent stands in. Deviation from the paper:
+/// centre-to-centre distances from the node the agent stands in; paper+territory uses the grid
+/// path distance from the agent's cell (the cell it enters next when moving) to each node's
+/// centre, as Hungarian's costs, and the same from the nearest other agent. Deviation from the paper:
 /// decisions are asynchronous (continuous time), not in lock-step rounds.
 ///
 /// The same weights serve every graph and team size. Not thread-safe: one per trial.
@@ -104,6 +110,8 @@ class MagDqnPlanner final : public plan::GraphPlanner {
   std::vector<std::uint8_t> explored_;
   std::vector<int> others_;
   std::vector<double> distance_;
+  std::vector<double> other_distance_;
+  double distance_unit_ = 1.0;
   std::vector<double> undetected_;
   std::vector<double> segment_cells_;
   std::vector<std::uint8_t> valid_;

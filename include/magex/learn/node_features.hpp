@@ -14,13 +14,16 @@ enum class FeatureSet {
   kPaper,          ///< "paper": one-hot {unexplored, explored, other agent, this agent} (4)
   kPaperDistance,  ///< "paper+distance": the one-hot plus the normalised path distance (5)
   kExtended,       ///< "extended": paper+distance plus undetected fraction and segment size (7)
+  /// "paper+territory": the one-hot, this agent's grid path distance and the nearest other
+  /// agent's, both in units of 10 mean region-graph edges, capped at 3 (6)
+  kPaperTerritory,
 };
 
-/// The name recorded in model files ("paper", "paper+distance", "extended").
+/// The name recorded in model files ("paper", "paper+distance", "extended", "paper+territory").
 std::string feature_set_name(FeatureSet set);
 /// Parses a name; throws ConfigError naming the key 'feature_set' and the known names.
 FeatureSet parse_feature_set(const std::string& name);
-/// Features per node: 4, 5 or 7.
+/// Features per node: 4, 5, 7 or 6.
 int feature_count(FeatureSet set);
 
 /// What one agent knows about each node, as plain arrays (no simulator types).
@@ -33,12 +36,24 @@ struct NodeStateView {
   std::span<const double> path_distance;
   std::span<const double> undetected_fraction;  ///< per node in [0, 1]; needed by extended
   std::span<const double> segment_cells;        ///< segment size per node (> 0); by extended
+  /// Path distance from the nearest other agent to each node (+inf = none or unreachable), in
+  /// the unit of path_distance; needed by paper+territory.
+  std::span<const double> other_distance;
+  /// The map's distance unit (mean region-graph edge length, > 0); needed by paper+territory.
+  double distance_unit = 0.0;
 };
+
+/// Distances in "paper+territory" are divided by this many distance units, then capped.
+inline constexpr double kTerritoryUnits = 10.0;
+/// The cap of a "paper+territory" distance column (also the value for +inf).
+inline constexpr double kTerritoryCap = 3.0;
 
 /// Fills `out` (resized to n x feature_count(set)). Columns 0-3 are the paper's one-hot with the
 /// priority this agent > another agent > explored > unexplored, so each row has exactly one 1.
 /// Column 4: distance / max finite distance (0 when that max is 0, 1 when unreachable). Column 5:
-/// undetected fraction. Column 6: segment size / largest segment size.
+/// undetected fraction. Column 6: segment size / largest segment size. paper+territory: column
+/// 4 = min(path_distance / (kTerritoryUnits distance_unit), kTerritoryCap), column 5 the same of
+/// other_distance.
 /// Preconditions (checked): array sizes n, node ids in range.
 void fill_node_features(FeatureSet set, const NodeStateView& state, FeatureMatrix& out);
 

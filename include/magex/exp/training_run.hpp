@@ -1,0 +1,71 @@
+// SPDX-License-Identifier: MIT
+#pragma once
+
+#include <cstdint>
+#include <filesystem>
+#include <functional>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+#include "magex/exp/map_source.hpp"
+#include "magex/exp/segmentation_settings.hpp"
+#include "magex/learn/trainer.hpp"
+
+namespace magex::exp {
+
+/// One MAG-DQN training run into a folder (what `magex train` and reproduce's training stage
+/// do): the maps, the trainer's config, checkpoints, logs and the greedy evaluation.
+struct TrainingRunConfig {
+  learn::TrainConfig train;
+  std::vector<MapSource> maps;         ///< files and generated plans, in training order
+  SegmentationSettings segmentation;
+  std::int64_t checkpoint_every = 50;  ///< episodes between checkpoints (>= 1)
+  std::int64_t eval_every = 0;         ///< episodes between greedy evaluations; 0 = none
+  int eval_trials = 3;                 ///< held-out starts per map and team size (>= 1)
+  std::vector<int> eval_agents = {2, 5};
+  std::int64_t stop_after = 0;  ///< stop (with a checkpoint) after N episodes; 0 = to the end
+  bool resume = false;          ///< continue from DIR/checkpoint.bin when it exists
+  std::optional<std::filesystem::path> initial_model;  ///< fine-tune this model
+  nlohmann::json manifest_config;  ///< the settings recorded in manifest.json, as the caller names them
+  void validate() const;
+};
+
+/// The training maps `count` generated office plans add: seeds from (root seed, "floorplan", g),
+/// 50-120 cells a side (map::random_floorplan_config).
+std::vector<MapSource> generated_training_maps(std::uint64_t seed, int count);
+
+/// What a run did.
+struct TrainingRunResult {
+  std::int64_t episodes_done = 0;  ///< the trainer's episode counter at the end
+  std::int64_t ran = 0;            ///< episodes run by this call
+  double wall_s = 0.0;
+};
+
+/// Columns of train.csv and eval.csv.
+inline constexpr const char* kTrainCsvHeader =
+    "episode,map,agents,epsilon,return,mean_distance,coverage,loss,transitions,updates,status";
+inline constexpr const char* kTrainEvalCsvHeader =
+    "episode,map,agents,trial,magdqn_distance,hungarian_distance,magdqn_coverage";
+
+/// One train.csv row (no wall times, so a seed gives a byte-identical file).
+std::string train_csv_row(const learn::EpisodeLog& log);
+
+/// Keeps the header and the rows of `path` whose episode (first column) is below `episode`, and
+/// drops a torn last line; writes the header alone when the file is absent. Atomic.
+void truncate_training_log(const std::filesystem::path& path, const char* header,
+                           std::int64_t episode);
+
+/// Writes model.json (network 0) and model-agent<k>.json (decentralised networks 1..).
+void save_models(const learn::Trainer& trainer, const std::filesystem::path& dir);
+
+/// Trains into `dir` (which must exist): prepares the maps, resumes from DIR/checkpoint.bin when
+/// config.resume, appends train.csv (and eval.csv) row by row, writes the models and the
+/// checkpoint every checkpoint_every episodes and at the end, and manifest.json. Progress on
+/// stderr. Throws what the readers and configs throw.
+TrainingRunResult run_training(const TrainingRunConfig& config, const std::filesystem::path& dir,
+                               const std::string& command_line = "");
+
+}  // namespace magex::exp

@@ -1,0 +1,211 @@
+// SPDX-License-Identifier: MIT
+#include "magex/exp/training_run.hpp"
+
+#include <chrono>
+#include <cstdio>
+#include <string_view>
+
+#include "magex/core/error.hpp"
+#include "magex/core/files.hpp"
+#include "magex/core/log.hpp"
+#include "magex/core/rng.hpp"
+#include "magex/exp/manifest.hpp"
+#include "magex/exp/trial.hpp"
+#include "magex/learn/model_file.hpp"
+#include "magex/map/floorplan.hpp"
+
+namespace magex::exp {
+namespace {
+
+namespace fs = std::filesystem;
+
+std::string fmt(double v) {
+  char buffer[64];
+  std::snprintf(buffer, sizeof(buffer), "%.6g", v);
+  return buffer;
+}
+
+int count_fields(std::string_view line) {
+  int fields = 1;
+  for (char c : line) fields += c == ',' ? 1 : 0;
+  return fields;
+}
+
+}  // namespace
+
+void TrainingRunConfig::validate() const {
+  train.validate();
+  segmentation.validate();
+  if (maps.empty()) throw ConfigError("maps", "(none)", "training needs at least one map");
+  for (const MapSource& m : maps) m.validate();
+  if (checkpoint_every < 1) {
+    throw ConfigError("checkpoint_every", std::to_string(checkpoint_every), "must be >= 1");
+  }
+  if (stop_after < 0) throw ConfigError("stop_after", std::to_string(stop_after), "must be >= 0");
+  if (eval_every < 0) throw ConfigError("eval_every", std::to_string(eval_every), "must be >= 0");
+  if (eval_trials < 1) {
+    throw ConfigError("eval_trials", std::to_string(eval_trials), "must be >= 1");
+  }
+  for (int a : eval_agents) {
+    if (a < 1) throw ConfigError("eval_agents", std::to_string(a), "must be >= 1");
+  }
+}
+
+std::vector<MapSource> generated_training_maps(std::uint64_t seed, int count) {
+  if (count < 0) throw ConfigError("generated", std::to_string(count), "must be >= 0");
+  std::vector<MapSource> out;
+  for (int g = 0; g < count; ++g) {
+    MapSource s;
+    s.floorplan_seed = mix_seed(seed, {hash_string("floorplan"), static_cast<std::uint64_t>(g)});
+    s.floorplan = map::random_floorplan_config(s.floorplan_seed, 50, 120);
+    out.push_back(s);
+  }
+  return out;
+}
+
+std::string train_csv_row(const learn::EpisodeLog& log) {
+  return std::to_string(log.episode) + "," + log.map + "," + std::to_string(log.agents) + "," +
+         fmt(log.epsilon) + "," + fmt(log.episode_return) + "," + fmt(log.mean_distance) + "," +
+         fmt(log.coverage) + "," + fmt(log.loss) + "," + std::to_string(log.transitions) + "," +
+         std::to_string(log.updates) + "," + sim::to_string(log.status);
+}
+
+void truncate_training_log(const fs::path& path, const char* header, std::int64_t episode) {
+  std::string kept = std::string(header) + "\n";
+  if (fs::exists(path)) {
+    const std::string text = read_file(path);
+    const int fields = count_fields(header);
+    std::size_t pos = text.find('\n');
+    if (pos == std::string::npos || text.compare(0, pos, header) != 0) {
+      throw InputError(path.string(), "unexpected header, expected " + std::string(header));
+    }
+    int line_no = 1;
+    // A line without its newline is the torn tail of a killed run: dropped.
+    for (std::size_t start = pos + 1; start < text.size();) {
+      const std::size_t end = text.find('\n', start);
+      if (end == std::string::npos) break;
+      ++line_no;
+      const std::string_view line(text.data() + start, end - start);
+      start = end + 1;
+      if (line.empty()) continue;
+      if (count_fields(line) != fields) {
+        throw InputError(path.string() + ":" + std::to_string(line_no),
+                         "expected " + std::to_string(fields) + " columns, found " +
+                             std::to_string(count_fields(line)));
+      }
+      std::int64_t row_episode = 0;
+      try {
+        row_episode = std::stoll(std::string(line.substr(0, line.find(','))));
+      } catch (const std::exception&) {
+        throw InputError(path.string() + ":" + std::to_string(line_no),
+                         "expected an episode number in the first column");
+      }
+      if (row_episode < episode) kept += std::string(line) + "\n";
+    }
+  }
+  write_file_atomic(path, kept);
+}
+
+void save_models(const learn::Trainer& trainer, const fs::path& dir) {
+  learn::save_model(dir / "model.json", trainer.network(0));
+  for (int k = 1; k < trainer.num_networks(); ++k) {
+    learn::save_model(dir / ("model-agent" + std::to_string(k) + ".json"), trainer.network(k));
+  }
+}
+
+TrainingRunResult run_training(const TrainingRunConfig& config, const fs::path& dir,
+                               const std::string& command_line) {
+  using Clock = std::chrono::steady_clock;
+  config.validate();
+  const learn::TrainConfig& c = config.train;
+  std::optional<learn::ChebGcn> initial;
+  if (config.initial_model) initial = learn::load_model(*config.initial_model, c.network);
+
+  const auto started = Clock::now();
+  std::vector<PreparedMap> prepared;
+  prepared.reserve(config.maps.size());
+  for (const MapSource& s : config.maps) {
+    prepared.push_back(prepare(s, config.segmentation, c.sim.sensor_range_cells));
+  }
+  std::vector<learn::TrainingMap> maps;
+  for (const PreparedMap& p : prepared) {
+    maps.push_back({p.name, &p.map, &p.graph});
+    log_info("map " + p.name + ": " + std::to_string(p.map.width()) + "x" +
+             std::to_string(p.map.height()) + " cells, " + std::to_string(p.graph.num_nodes()) +
+             " nodes");
+  }
+  learn::Trainer trainer(c, maps);
+  if (initial) trainer.set_initial_network(*initial);
+
+  const fs::path checkpoint = dir / "checkpoint.bin";
+  const fs::path train_csv = dir / "train.csv";
+  const fs::path eval_csv = dir / "eval.csv";
+  if (config.resume && fs::exists(checkpoint)) {
+    trainer.load_checkpoint(checkpoint);
+    log_info("resuming at episode " + std::to_string(trainer.episode()));
+  }
+  truncate_training_log(train_csv, kTrainCsvHeader, trainer.episode());
+  if (config.eval_every > 0) truncate_training_log(eval_csv, kTrainEvalCsvHeader, trainer.episode());
+
+  Manifest manifest;
+  manifest.command = "train";
+  manifest.command_line = command_line;
+  manifest.config = config.manifest_config;
+  manifest.config["segmentation"] = config.segmentation.to_json();
+  manifest.config["maps"] = nlohmann::json::array();
+  for (const PreparedMap& p : prepared) manifest.config["maps"].push_back(p.name);
+  manifest.started_utc = utc_now_iso8601();
+  write_manifest(dir, manifest);
+
+  TrainingRunResult result;
+  while (trainer.episode() < c.episodes &&
+         (config.stop_after == 0 || result.ran < config.stop_after)) {
+    ++result.ran;
+    const auto t0 = Clock::now();
+    const learn::EpisodeLog log = trainer.run_episode();
+    const double wall = std::chrono::duration<double>(Clock::now() - t0).count();
+    append_line_durable(train_csv, train_csv_row(log));
+    char line[512];
+    std::snprintf(line, sizeof(line),
+                  "episode %lld/%lld %s agents=%d eps=%.3f return=%.3f distance=%.1f "
+                  "coverage=%.3f loss=%.4g (%.3f s)",
+                  static_cast<long long>(log.episode + 1), static_cast<long long>(c.episodes),
+                  log.map.c_str(), log.agents, log.epsilon, log.episode_return, log.mean_distance,
+                  log.coverage, log.loss, wall);
+    log_info(line);
+    const std::int64_t done = trainer.episode();
+    if (config.eval_every > 0 && (done % config.eval_every == 0 || done == c.episodes)) {
+      double sum_m = 0.0;
+      double sum_h = 0.0;
+      for (const learn::EvalRow& r : trainer.evaluate(config.eval_trials, config.eval_agents)) {
+        append_line_durable(eval_csv, std::to_string(done) + "," + r.map + "," +
+                                          std::to_string(r.agents) + "," +
+                                          std::to_string(r.trial) + "," + fmt(r.magdqn_distance) +
+                                          "," + fmt(r.hungarian_distance) + "," +
+                                          fmt(r.magdqn_coverage));
+        sum_m += r.magdqn_distance;
+        sum_h += r.hungarian_distance;
+      }
+      char line2[160];
+      std::snprintf(line2, sizeof(line2),
+                    "eval after %lld episodes: magdqn/hungarian distance = %.3f",
+                    static_cast<long long>(done), sum_h > 0.0 ? sum_m / sum_h : 0.0);
+      log_info(line2);
+    }
+    if (done % config.checkpoint_every == 0 || done == c.episodes ||
+        result.ran == config.stop_after) {
+      save_models(trainer, dir);
+      trainer.save_checkpoint(checkpoint);
+    }
+  }
+  // A finished run that was resumed with nothing left to do still leaves its models in place.
+  if (result.ran == 0 && !fs::exists(dir / "model.json")) save_models(trainer, dir);
+  result.episodes_done = trainer.episode();
+  result.wall_s = std::chrono::duration<double>(Clock::now() - started).count();
+  manifest.finished_utc = utc_now_iso8601();
+  manifest.wall_s = result.wall_s;
+  write_manifest(dir, manifest);
+  return result;
+}
+
+}  // namespace magex::exp
