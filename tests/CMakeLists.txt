@@ -34,3 +34,8 @@ endfunction()
 foreach(module core map graph seg sim plan learn viz exp cli dist)
   magex_add_tests(${module})
 endforeach()
+
+# tests/cli/mpi_test.cpp starts magex under mpirun when magex was built with MPI.
+if(TARGET magex_cli_tests AND MAGEX_WITH_MPI)
+  target_compile_definitions(magex_cli_tests PRIVATE MAGEX_TEST_MPI=1)
+endif()

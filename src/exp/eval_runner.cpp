@@ -254,7 +254,13 @@ EvalOutcome run_eval(const EvalConfig& config, const std::filesystem::path& out_
                            describe_difference(old_identity, identity) +
                            "); give a new --out rather than mixing them");
     }
-    if (std::filesystem::exists(csv_path)) finished = read_trials_csv(csv_path);
+    if (std::filesystem::exists(csv_path)) {
+      finished = read_trials_csv(csv_path);
+      // Drops a line torn by a crash, so that the rows appended next start on a line of their own.
+      std::string kept = trials_csv_header() + "\n";
+      for (const TrialRow& row : finished) kept += to_csv_line(row) + "\n";
+      write_file_atomic(csv_path, kept);
+    }
   } else if (std::filesystem::exists(csv_path)) {
     throw InputError(out_dir.string(), "holds a trials.csv without eval_config.json; give a new "
                                        "--out rather than mixing results");

@@ -261,6 +261,8 @@ class Trainer::Session final : public DecisionHook {
   std::int64_t updates() const { return updates_; }
   double mean_loss() const { return updates_ == 0 ? 0.0 : loss_sum_ / updates_; }
   std::vector<TransitionRecord>& records() { return records_; }
+  /// Collect closed transitions into `out` instead of learning (an actor's episode).
+  void set_collect(std::vector<CollectedTransition>* out) { collect_ = out; }
 
  private:
   struct Open {
@@ -321,7 +323,7 @@ class Trainer::Session final : public DecisionHook {
     records_.push_back(rec);
     return_ += reward;
     ++transitions_;
-    if (learning_ == nullptr)
+    if (learning_ == nullptr && collect_ == nullptr)
       return;
     Transition t;
     t.graph = trainer_->operators_[map_];
@@ -333,18 +335,13 @@ class Trainer::Session final : public DecisionHook {
     if (!done)
       t.next_valid.assign(valid.begin(), valid.end());
     t.state = std::move(o.state);
-    const int k = learning_->network_for(agent);
-    ReplayBuffer& replay = *learning_->replays_[static_cast<std::size_t>(k)];
-    DqnLearner& learner = *learning_->learners_[static_cast<std::size_t>(k)];
-    replay.push(std::move(t));
-    const auto batch = static_cast<std::size_t>(config().dqn.batch_size);
-    if (replay.size() < batch)
+    CollectedTransition c{trainer_->network_for(agent), static_cast<std::uint32_t>(map_),
+                          std::move(t)};
+    if (collect_ != nullptr) {
+      collect_->push_back(std::move(c));
       return;
-    for (int u = 0; u < config().updates_per_transition; ++u) {
-      replay.sample(batch, *rng_, batch_);
-      loss_sum_ += learner.update(batch_);
-      ++updates_;
     }
+    updates_ += learning_->learn(std::move(c), *rng_, loss_sum_);
   }
 
   const Trainer* trainer_;
@@ -364,7 +361,7 @@ class Trainer::Session final : public DecisionHook {
   std::int64_t transitions_ = 0;
   std::int64_t updates_ = 0;
   std::vector<TransitionRecord> records_;
-  std::vector<const Transition*> batch_;
+  std::vector<CollectedTransition>* collect_ = nullptr;
   ChebGcn::Workspace workspace_;
   ChebGcn::Vector q_;
 };
@@ -418,7 +415,57 @@ const ChebGcn& Trainer::network(int index) const {
 }
 
 EpisodeLog Trainer::run_episode() {
-  Rng rng(mix_seed(config_.seed, {hash_string("episode"), static_cast<std::uint64_t>(episode_)}));
+  EpisodeLog log = play(episode_, this, nullptr, &records_);
+  ++episode_;
+  return log;
+}
+
+EpisodeLog Trainer::collect_episode(std::int64_t episode,
+                                    std::vector<CollectedTransition>& out) const {
+  return play(episode, nullptr, &out, nullptr);
+}
+
+std::int64_t Trainer::learn(CollectedTransition transition, Rng& rng, double& loss_sum) {
+  MAGEX_CHECK(transition.network >= 0 && transition.network < num_networks());
+  MAGEX_CHECK_LT(transition.map, operators_.size());
+  transition.transition.graph = operators_[transition.map];
+  const auto k = static_cast<std::size_t>(transition.network);
+  ReplayBuffer& replay = *replays_[k];
+  replay.push(std::move(transition.transition));
+  const auto batch = static_cast<std::size_t>(config_.dqn.batch_size);
+  if (replay.size() < batch)
+    return 0;
+  for (int u = 0; u < config_.updates_per_transition; ++u) {
+    replay.sample(batch, rng, batch_);
+    loss_sum += learners_[k]->update(batch_);
+  }
+  return config_.updates_per_transition;
+}
+
+std::vector<float> Trainer::parameters() const {
+  std::vector<float> out;
+  for (const auto& l : learners_) {
+    out.insert(out.end(), l->online().parameters().begin(), l->online().parameters().end());
+  }
+  return out;
+}
+
+void Trainer::set_parameters(std::span<const float> values) {
+  std::size_t offset = 0;
+  for (auto& l : learners_) {
+    const std::span<float> p = l->online().parameters();
+    MAGEX_CHECK_LE(offset + p.size(), values.size());
+    std::copy(values.begin() + static_cast<std::ptrdiff_t>(offset),
+              values.begin() + static_cast<std::ptrdiff_t>(offset + p.size()), p.begin());
+    offset += p.size();
+  }
+  MAGEX_CHECK_EQ(offset, values.size());
+}
+
+EpisodeLog Trainer::play(std::int64_t episode, Trainer* learning,
+                         std::vector<CollectedTransition>* collect,
+                         std::vector<TransitionRecord>* records) const {
+  Rng rng(mix_seed(config_.seed, {hash_string("episode"), static_cast<std::uint64_t>(episode)}));
   const std::size_t m = rng.uniform_index(maps_.size());
   const int agents = static_cast<int>(rng.uniform_int(config_.agents_min, config_.agents_max));
   const std::vector<Cell> starts = start_cells(maps_[m]);
@@ -432,9 +479,10 @@ EpisodeLog Trainer::run_episode() {
                           ", " + std::to_string(start.y) + ") is not a free cell of a segment");
     }
   }
-  const double epsilon = config_.epsilon().value(episode_);
+  const double epsilon = config_.epsilon().value(episode);
 
-  Session session(*this, this, m, agents, epsilon, rng);
+  Session session(*this, learning, m, agents, epsilon, rng);
+  session.set_collect(collect);
   MagDqnPlanner planner(config_.planner, network(0), &session);
   planner.set_operator(maps_[m].graph, operators_[m]);
   plan::Problem problem;
@@ -452,7 +500,7 @@ EpisodeLog Trainer::run_episode() {
   session.finish();
 
   EpisodeLog log;
-  log.episode = episode_;
+  log.episode = episode;
   log.map = maps_[m].name;
   log.agents = agents;
   log.epsilon = epsilon;
@@ -463,8 +511,8 @@ EpisodeLog Trainer::run_episode() {
   log.transitions = session.transitions();
   log.updates = session.updates();
   log.status = result.status;
-  records_ = std::move(session.records());
-  ++episode_;
+  if (records != nullptr)
+    *records = std::move(session.records());
   return log;
 }
 

@@ -5,10 +5,12 @@
 #include <filesystem>
 #include <memory>
 #include <optional>
+#include <span>
 #include <string>
 #include <vector>
 
 #include "magex/core/cell.hpp"
+#include "magex/core/rng.hpp"
 #include "magex/learn/cheb_gcn.hpp"
 #include "magex/learn/dqn_learner.hpp"
 #include "magex/learn/epsilon_schedule.hpp"
@@ -113,6 +115,14 @@ struct TransitionRecord {
   bool done = false;
 };
 
+/// A closed transition an actor collected (Trainer::collect_episode) for a learner: the network
+/// that learns from it and the map it was taken on (an index into the trainer's maps).
+struct CollectedTransition {
+  int network = 0;
+  std::uint32_t map = 0;
+  Transition transition;  ///< its graph is the collector's; Trainer::learn sets its own
+};
+
 /// One greedy comparison on a held-out start.
 struct EvalRow {
   std::string map;
@@ -152,6 +162,25 @@ class Trainer {
   const ChebGcn& network(int index = 0) const;
   /// The transitions closed during the last episode, in closing order.
   const std::vector<TransitionRecord>& last_transitions() const { return records_; }
+
+  // The actor/learner split of a distributed run (magex::dist, docs/dist.md): actors play with a
+  // recent copy of the parameters, the learner stores what they collected and updates.
+  /// Runs episode number `episode` as run_episode() would draw it (map, team size, start,
+  /// epsilon) with the current networks, but learns nothing: the closed transitions are
+  /// appended to `out` in closing order. The episode counter does not move.
+  EpisodeLog collect_episode(std::int64_t episode, std::vector<CollectedTransition>& out) const;
+  /// Stores a transition in its network's replay memory, then runs updates_per_transition
+  /// updates once the memory holds a batch, sampling with `rng`, exactly as run_episode() does
+  /// for each transition it closes. Adds each update's batch loss to `loss_sum`; returns the
+  /// number of updates.
+  std::int64_t learn(CollectedTransition transition, Rng& rng, double& loss_sum);
+  /// Every network's online parameters, network 0 first, concatenated.
+  std::vector<float> parameters() const;
+  /// Sets every online network from parameters() of a trainer with the same config (the target
+  /// networks are left alone: an actor only acts).
+  void set_parameters(std::span<const float> values);
+  /// Sets the episode counter (a learner counts the episodes it has learned from).
+  void set_episode(std::int64_t episode) { episode_ = episode; }
   /// Greedy MAG-DQN (network 0, or network i for agent i when decentralised, as trained) against
   /// Hungarian on `trials` held-out starts per map and team size.
   std::vector<EvalRow> evaluate(int trials, const std::vector<int>& team_sizes) const;
@@ -168,6 +197,10 @@ class Trainer {
   class Session;
   friend class Session;
   int network_for(int agent) const;
+  /// Episode `episode`: learning into `learning` (null: not), or collecting into `collect`.
+  EpisodeLog play(std::int64_t episode, Trainer* learning,
+                  std::vector<CollectedTransition>* collect,
+                  std::vector<TransitionRecord>* records) const;
 
   TrainConfig config_;
   std::vector<TrainingMap> maps_;
@@ -178,6 +211,7 @@ class Trainer {
   std::vector<std::unique_ptr<ReplayBuffer>> replays_;
   std::int64_t episode_ = 0;
   std::vector<TransitionRecord> records_;
+  std::vector<const Transition*> batch_;  ///< learn()'s sampled batch
 };
 
 }  // namespace magex::learn

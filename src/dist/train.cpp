@@ -1,0 +1,402 @@
+// SPDX-License-Identifier: MIT
+#include "magex/dist/train.hpp"
+
+#include <algorithm>
+#include <chrono>
+#include <cstdio>
+#include <optional>
+#include <exception>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include "magex/core/check.hpp"
+#include "magex/core/files.hpp"
+#include "magex/core/log.hpp"
+#include "magex/exp/manifest.hpp"
+#include "magex/exp/trial.hpp"
+#include "magex/learn/model_file.hpp"
+
+namespace magex::dist {
+namespace {
+
+constexpr auto kPollInterval = std::chrono::microseconds(200);
+
+void put_matrix(Packer& p, const learn::FeatureMatrix& m) {
+  p.put<std::int32_t>(static_cast<std::int32_t>(m.rows()));
+  p.put<std::int32_t>(static_cast<std::int32_t>(m.cols()));
+  p.put_raw(m.data(), static_cast<std::size_t>(m.size()) * sizeof(float));
+}
+
+learn::FeatureMatrix get_matrix(Unpacker& u) {
+  const auto rows = u.get<std::int32_t>();
+  const auto cols = u.get<std::int32_t>();
+  learn::FeatureMatrix m(rows, cols);
+  u.get_raw(m.data(), static_cast<std::size_t>(m.size()) * sizeof(float));
+  return m;
+}
+
+std::string pack_episode(const learn::EpisodeLog& log,
+                         const std::vector<learn::CollectedTransition>& transitions) {
+  Packer p;
+  p.put<std::int64_t>(log.episode);
+  p.put_string(log.map);
+  p.put<std::int32_t>(log.agents);
+  p.put<double>(log.epsilon);
+  p.put<double>(log.episode_return);
+  p.put<double>(log.mean_distance);
+  p.put<double>(log.coverage);
+  p.put<std::int64_t>(log.transitions);
+  p.put<std::int32_t>(static_cast<std::int32_t>(log.status));
+  p.put<std::uint64_t>(transitions.size());
+  for (const learn::CollectedTransition& c : transitions) {
+    const learn::Transition& t = c.transition;
+    p.put<std::int32_t>(c.network);
+    p.put<std::uint32_t>(c.map);
+    put_matrix(p, t.state);
+    put_matrix(p, t.next_state);
+    p.put<std::int32_t>(t.action);
+    p.put<float>(t.reward);
+    p.put<float>(t.discount);
+    p.put<std::uint8_t>(t.done ? 1 : 0);
+    p.put_vector(t.next_valid);
+  }
+  return std::move(p.bytes());
+}
+
+learn::EpisodeLog unpack_episode(const std::string& bytes,
+                                 std::vector<learn::CollectedTransition>& transitions) {
+  Unpacker u(bytes);
+  learn::EpisodeLog log;
+  log.episode = u.get<std::int64_t>();
+  log.map = u.get_string();
+  log.agents = u.get<std::int32_t>();
+  log.epsilon = u.get<double>();
+  log.episode_return = u.get<double>();
+  log.mean_distance = u.get<double>();
+  log.coverage = u.get<double>();
+  log.transitions = u.get<std::int64_t>();
+  log.status = static_cast<sim::EpisodeStatus>(u.get<std::int32_t>());
+  transitions.resize(u.get<std::uint64_t>());
+  for (learn::CollectedTransition& c : transitions) {
+    learn::Transition& t = c.transition;
+    c.network = u.get<std::int32_t>();
+    c.map = u.get<std::uint32_t>();
+    t.state = get_matrix(u);
+    t.next_state = get_matrix(u);
+    t.action = u.get<std::int32_t>();
+    t.reward = u.get<float>();
+    t.discount = u.get<float>();
+    t.done = u.get<std::uint8_t>() != 0;
+    t.next_valid = u.get_vector<std::uint8_t>();
+  }
+  MAGEX_CHECK(u.at_end());
+  return log;
+}
+
+std::string fmt(double v) {
+  char buffer[64];
+  std::snprintf(buffer, sizeof(buffer), "%.6g", v);
+  return buffer;
+}
+
+// The maps of a run, prepared, and the trainer on them (what exp::run_training builds).
+struct PreparedRun {
+  std::vector<exp::PreparedMap> prepared;
+  std::unique_ptr<learn::Trainer> trainer;
+};
+
+PreparedRun prepare_run(const exp::TrainingRunConfig& config, bool quiet) {
+  config.validate();
+  const learn::TrainConfig& c = config.train;
+  std::optional<learn::ChebGcn> initial;
+  if (config.initial_model) initial = learn::load_model(*config.initial_model, c.network);
+  PreparedRun run;
+  run.prepared.reserve(config.maps.size());
+  for (const exp::MapSource& s : config.maps) {
+    run.prepared.push_back(exp::prepare(s, config.segmentation, c.sim.sensor_range_cells));
+  }
+  std::vector<learn::TrainingMap> maps;
+  for (const exp::PreparedMap& p : run.prepared) {
+    maps.push_back({p.name, &p.map, &p.graph});
+    if (!quiet) {
+      log_info("map " + p.name + ": " + std::to_string(p.map.width()) + "x" +
+               std::to_string(p.map.height()) + " cells, " + std::to_string(p.graph.num_nodes()) +
+               " nodes");
+    }
+  }
+  run.trainer = std::make_unique<learn::Trainer>(c, maps);
+  if (initial) run.trainer->set_initial_network(*initial);
+  return run;
+}
+
+std::string pack_parameters(const std::vector<float>& parameters) {
+  Packer p;
+  p.put_vector(parameters);
+  return std::move(p.bytes());
+}
+
+}  // namespace
+
+// Per actor: the weights send in flight (a newer one is skipped while it is), and whether the
+// actor has finished (nothing more is sent to it but the acknowledgement).
+struct Learner::Sends {
+  std::vector<SendRequest> weights;
+  std::vector<SendRequest> acks;
+  std::vector<bool> finished;
+  int finished_count = 0;
+};
+
+Learner::Learner(Gate& gate, learn::Trainer& trainer, std::int64_t end_episode,
+                 std::int64_t sync_every)
+    : trainer_(trainer),
+      sync_every_(std::max<std::int64_t>(1, sync_every)),
+      rng_(mix_seed(trainer.config().seed, {hash_string("learner")})),
+      sends_(std::make_unique<Sends>()) {
+  MAGEX_CHECK(is_distributed() && rank() == 0);
+  Packer p;
+  p.put<std::int64_t>(trainer.episode());
+  p.put<std::int64_t>(end_episode);
+  p.put_vector(trainer.parameters());
+  gate.open(p.bytes());
+  set_interdependent(true);
+  sends_->weights.resize(static_cast<std::size_t>(size()));
+  sends_->acks.resize(static_cast<std::size_t>(size()));
+  sends_->finished.assign(static_cast<std::size_t>(size()), false);
+  log_info("train: learner on rank 0, " + std::to_string(size() - 1) +
+           " actor rank(s), parameters sent every " + std::to_string(sync_every_) + " episode(s)");
+}
+
+Learner::~Learner() {
+  if (std::uncaught_exceptions() > 0) return;  // main() ends every rank (abort_all)
+  // Every actor sends kFinished after its last episode and waits for the acknowledgement, after
+  // which nothing more is sent to it, so no message is left unreceived.
+  while (sends_->finished_count < size() - 1) {
+    if (auto m = try_receive()) {
+      // An episode the caller did not take (it stopped early) is dropped.
+      if (m->tag == tag::kFinished) {
+        const auto r = static_cast<std::size_t>(m->source);
+        sends_->finished[r] = true;
+        ++sends_->finished_count;
+        sends_->acks[r] = send_async(m->source, tag::kFinished, "");
+      }
+      continue;
+    }
+    std::this_thread::sleep_for(kPollInterval);
+  }
+  sends_.reset();  // waits for the sends in flight
+  set_interdependent(false);
+}
+
+learn::EpisodeLog Learner::next() {
+  while (true) {
+    auto m = try_receive();
+    if (!m) {
+      std::this_thread::sleep_for(kPollInterval);
+      continue;
+    }
+    if (m->tag == tag::kFinished) {
+      const auto r = static_cast<std::size_t>(m->source);
+      sends_->finished[r] = true;
+      ++sends_->finished_count;
+      sends_->acks[r] = send_async(m->source, tag::kFinished, "");
+      continue;
+    }
+    MAGEX_CHECK_EQ(m->tag, tag::kEpisode);
+    std::vector<learn::CollectedTransition> transitions;
+    learn::EpisodeLog log = unpack_episode(m->bytes, transitions);
+    double loss_sum = 0.0;
+    std::int64_t updates = 0;
+    for (learn::CollectedTransition& t : transitions) {
+      updates += trainer_.learn(std::move(t), rng_, loss_sum);
+    }
+    log.loss = updates == 0 ? 0.0 : loss_sum / static_cast<double>(updates);
+    log.updates = updates;
+    trainer_.set_episode(trainer_.episode() + 1);
+    ++received_;
+    if (received_ % sync_every_ == 0) send_weights();
+    return log;
+  }
+}
+
+void Learner::send_weights() {
+  const std::string bytes = pack_parameters(trainer_.parameters());
+  for (int r = 1; r < size(); ++r) {
+    const auto i = static_cast<std::size_t>(r);
+    if (sends_->finished[i] || !sends_->weights[i].done()) continue;  // busy: it gets a newer one
+    sends_->weights[i] = send_async(r, tag::kWeights, bytes);
+  }
+}
+
+namespace {
+
+// An actor's episodes once the learner has sent `payload` (its range and parameters).
+void act(learn::Trainer& trainer, const std::string& payload) {
+  set_interdependent(true);
+  Unpacker u(payload);
+  const auto start = u.get<std::int64_t>();
+  const auto end = u.get<std::int64_t>();
+  trainer.set_parameters(u.get_vector<float>());
+  const int actors = size() - 1;
+  auto take_weights = [&] {
+    // Only the newest parameters matter; older ones still queued are skipped.
+    std::optional<Message> latest;
+    while (auto m = try_receive(0, tag::kWeights)) latest = std::move(m);
+    if (latest) {
+      Unpacker w(latest->bytes);
+      trainer.set_parameters(w.get_vector<float>());
+    }
+  };
+  SendRequest pending;
+  std::vector<learn::CollectedTransition> transitions;
+  for (std::int64_t e = start + (rank() - 1); e < end; e += actors) {
+    take_weights();
+    transitions.clear();
+    const learn::EpisodeLog log = trainer.collect_episode(e, transitions);
+    std::string bytes = pack_episode(log, transitions);
+    // One episode in flight at most: the learner's pace holds the actors back (back-pressure).
+    while (!pending.done()) {
+      take_weights();
+      std::this_thread::sleep_for(kPollInterval);
+    }
+    pending = send_async(0, tag::kEpisode, std::move(bytes));
+  }
+  while (!pending.done()) {
+    take_weights();
+    std::this_thread::sleep_for(kPollInterval);
+  }
+  send(0, tag::kFinished, "");
+  // Weights sent before the acknowledgement arrive before it (MPI's non-overtaking order).
+  while (true) {
+    if (auto m = try_receive(0)) {
+      if (m->tag == tag::kFinished) break;
+      continue;
+    }
+    std::this_thread::sleep_for(kPollInterval);
+  }
+  set_interdependent(false);
+}
+
+}  // namespace
+
+void run_actor(learn::Trainer& trainer) {
+  const auto payload = wait_for_gate();
+  if (!payload || payload->empty()) return;  // rank 0 stopped first (it reports why), or no work
+  act(trainer, *payload);
+}
+
+exp::TrainingRunResult run_training_learner(Gate& gate, const exp::TrainingRunConfig& config,
+                                            const std::filesystem::path& dir,
+                                            const std::string& command_line,
+                                            std::int64_t sync_every) {
+  namespace fs = std::filesystem;
+  using Clock = std::chrono::steady_clock;
+  const auto started = Clock::now();
+  PreparedRun run = prepare_run(config, /*quiet=*/false);
+  learn::Trainer& trainer = *run.trainer;
+  const learn::TrainConfig& c = config.train;
+
+  const fs::path checkpoint = dir / "checkpoint.bin";
+  const fs::path train_csv = dir / "train.csv";
+  const fs::path eval_csv = dir / "eval.csv";
+  if (config.resume && fs::exists(checkpoint)) {
+    trainer.load_checkpoint(checkpoint);
+    log_info("resuming at episode " + std::to_string(trainer.episode()));
+  }
+  exp::truncate_training_log(train_csv, exp::kTrainCsvHeader, trainer.episode());
+  if (config.eval_every > 0) {
+    exp::truncate_training_log(eval_csv, exp::kTrainEvalCsvHeader, trainer.episode());
+  }
+
+  exp::Manifest manifest;
+  manifest.command = "train";
+  manifest.command_line = command_line;
+  manifest.config = config.manifest_config;
+  manifest.config["segmentation"] = config.segmentation.to_json();
+  manifest.config["maps"] = nlohmann::json::array();
+  for (const exp::PreparedMap& p : run.prepared) manifest.config["maps"].push_back(p.name);
+  manifest.config["dispatch"] = {{"mpi_ranks", size()},
+                                 {"learner", 0},
+                                 {"actors", size() - 1},
+                                 {"sync_every_episodes", sync_every},
+                                 {"log_order", "arrival"}};
+  manifest.started_utc = exp::utc_now_iso8601();
+  exp::write_manifest(dir, manifest);
+
+  exp::TrainingRunResult result;
+  std::int64_t end = c.episodes;
+  if (config.stop_after > 0) end = std::min(end, trainer.episode() + config.stop_after);
+  if (trainer.episode() < end) {
+    Learner learner(gate, trainer, end, sync_every);
+    auto last = Clock::now();
+    while (trainer.episode() < end) {
+      ++result.ran;
+      const learn::EpisodeLog log = learner.next();
+      const auto now = Clock::now();
+      const double wall = std::chrono::duration<double>(now - last).count();
+      last = now;
+      append_line_durable(train_csv, exp::train_csv_row(log));
+      char line[512];
+      std::snprintf(line, sizeof(line),
+                    "episode %lld/%lld (#%lld) %s agents=%d eps=%.3f return=%.3f distance=%.1f "
+                    "coverage=%.3f loss=%.4g (%.3f s)",
+                    static_cast<long long>(trainer.episode()), static_cast<long long>(c.episodes),
+                    static_cast<long long>(log.episode), log.map.c_str(), log.agents, log.epsilon,
+                    log.episode_return, log.mean_distance, log.coverage, log.loss, wall);
+      log_info(line);
+      const std::int64_t done = trainer.episode();
+      if (config.eval_every > 0 && (done % config.eval_every == 0 || done == c.episodes)) {
+        double sum_m = 0.0;
+        double sum_h = 0.0;
+        for (const learn::EvalRow& r : trainer.evaluate(config.eval_trials, config.eval_agents)) {
+          append_line_durable(eval_csv, std::to_string(done) + "," + r.map + "," +
+                                            std::to_string(r.agents) + "," +
+                                            std::to_string(r.trial) + "," +
+                                            fmt(r.magdqn_distance) + "," +
+                                            fmt(r.hungarian_distance) + "," +
+                                            fmt(r.magdqn_coverage));
+          sum_m += r.magdqn_distance;
+          sum_h += r.hungarian_distance;
+        }
+        char line2[160];
+        std::snprintf(line2, sizeof(line2),
+                      "eval after %lld episodes: magdqn/hungarian distance = %.3f",
+                      static_cast<long long>(done), sum_h > 0.0 ? sum_m / sum_h : 0.0);
+        log_info(line2);
+      }
+      if (done % config.checkpoint_every == 0 || done == end) {
+        exp::save_models(trainer, dir);
+        trainer.save_checkpoint(checkpoint);
+      }
+    }
+  } else {
+    gate.open("");  // nothing to do: the actors are released with an empty range
+    if (!fs::exists(dir / "model.json")) exp::save_models(trainer, dir);
+  }
+  result.episodes_done = trainer.episode();
+  result.wall_s = std::chrono::duration<double>(Clock::now() - started).count();
+  manifest.finished_utc = exp::utc_now_iso8601();
+  manifest.wall_s = result.wall_s;
+  manifest.stages["episodes_per_s"] =
+      result.wall_s > 0 ? static_cast<double>(result.ran) / result.wall_s : 0.0;
+  exp::write_manifest(dir, manifest);
+  return result;
+}
+
+void run_training_actor(const exp::TrainingRunConfig& config) {
+  // Waits for the learner first, so that an error on rank 0 (the folder, a map, the checkpoint)
+  // is reported once, by rank 0.
+  const auto payload = wait_for_gate();
+  if (!payload || payload->empty()) return;
+  set_interdependent(true);  // from here on the learner counts on this rank
+  PreparedRun run;
+  {
+    const LogLevel level = log_level();
+    if (level < LogLevel::kWarning) set_log_level(LogLevel::kWarning);
+    run = prepare_run(config, /*quiet=*/true);
+    set_log_level(level);
+  }
+  act(*run.trainer, *payload);
+}
+
+}  // namespace magex::dist
