@@ -1,6 +1,7 @@
 // SPDX-License-Identifier: MIT
 // `magex mpi-scaling`: the scaling figure of docs/dist.md from the CSV that
 // results/mpi-scaling/run.sh measures (speed-up over one process against the number of ranks).
+#include <algorithm>
 #include <cstdio>
 #include <map>
 #include <memory>
@@ -21,7 +22,8 @@ struct Options {
   std::string out = "docs/figures/mpi_scaling.png";
 };
 
-// scaling.csv: kind,ranks,wall_s,work,rate_per_s,speedup,... ; one series per kind.
+// scaling.csv: kind,ranks,wall_s,work,rate_per_s,speedup,...[,cpu_bound_speedup,...]; one
+// series per kind and speed-up column.
 void run(const Options& o) {
   std::istringstream in(read_file(o.csv));
   std::string line;
@@ -30,39 +32,61 @@ void run(const Options& o) {
     throw InputError(o.csv, "expected the header 'kind,ranks,wall_s,work,rate_per_s,speedup,...'",
                      1);
   }
-  std::map<std::string, viz::Series> by_kind;
+  std::vector<std::string> header;
+  {
+    std::stringstream fields(line);
+    for (std::string cell; std::getline(fields, cell, ',');)
+      header.push_back(cell);
+  }
+  const struct {
+    std::string column;
+    std::string label;
+  } measures[] = {{"speedup", "wall time"}, {"cpu_bound_speedup", "largest rank CPU time"}};
+  std::map<std::string, viz::Series> by_name;
   std::vector<std::string> order;
   double max_ranks = 1.0;
   int number = 1;
   while (std::getline(in, line)) {
     ++number;
-    if (line.empty()) continue;
+    if (line.empty())
+      continue;
     std::vector<std::string> f;
     std::stringstream fields(line);
-    for (std::string cell; std::getline(fields, cell, ',');) f.push_back(cell);
-    if (f.size() < 6) throw InputError(o.csv, "expected at least 6 fields", number);
-    double ranks = 0.0;
-    double speedup = 0.0;
-    try {
-      ranks = std::stod(f[1]);
-      speedup = std::stod(f[5]);
-    } catch (const std::exception&) {
-      throw InputError(o.csv, "ranks and speedup must be numbers", number);
+    for (std::string cell; std::getline(fields, cell, ',');)
+      f.push_back(cell);
+    if (f.size() < 6)
+      throw InputError(o.csv, "expected at least 6 fields", number);
+    for (const auto& m : measures) {
+      std::size_t column = 0;
+      while (column < header.size() && header[column] != m.column)
+        ++column;
+      if (column >= header.size() || column >= f.size() || f[column].empty())
+        continue;
+      double ranks = 0.0;
+      double speedup = 0.0;
+      try {
+        ranks = std::stod(f[1]);
+        speedup = std::stod(f[column]);
+      } catch (const std::exception&) {
+        throw InputError(o.csv, "ranks and " + m.column + " must be numbers", number);
+      }
+      const std::string name = f[0] + ", " + m.label;
+      if (!by_name.count(name)) {
+        order.push_back(name);
+        by_name[name].name = name;
+      }
+      by_name[name].xs.push_back(ranks);
+      by_name[name].ys.push_back(speedup);
+      max_ranks = std::max(max_ranks, ranks);
     }
-    if (!by_kind.count(f[0])) {
-      order.push_back(f[0]);
-      by_kind[f[0]].name = f[0];
-    }
-    by_kind[f[0]].xs.push_back(ranks);
-    by_kind[f[0]].ys.push_back(speedup);
-    max_ranks = std::max(max_ranks, ranks);
   }
   viz::LinePlot plot;
   plot.title = "magex over MPI ranks on one 2-core machine (speed-up over one process)";
   plot.x_label = "MPI ranks";
   plot.y_label = "speed-up";
   plot.y_includes_zero = true;
-  for (const auto& kind : order) plot.series.push_back(by_kind[kind]);
+  for (const auto& name : order)
+    plot.series.push_back(by_name[name]);
   viz::Series linear{"linear", {}, {}, std::nullopt};
   for (int r = 1; r <= static_cast<int>(max_ranks); ++r) {
     linear.xs.push_back(r);
@@ -77,7 +101,8 @@ void run(const Options& o) {
 void add_command(CLI::App& parent) {
   auto o = std::make_shared<Options>();
   CLI::App* app = parent.add_subcommand(
-      "mpi-scaling", "plot the MPI scaling measurements (results/mpi-scaling/run.sh, docs/dist.md)");
+      "mpi-scaling",
+      "plot the MPI scaling measurements (results/mpi-scaling/run.sh, docs/dist.md)");
   app->add_option("--csv", o->csv, "measurements")->capture_default_str();
   app->add_option("--out", o->out, "PNG to write")->capture_default_str();
   app->callback([o] { run(*o); });

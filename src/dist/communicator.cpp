@@ -3,6 +3,8 @@
 // is rank 0 of 1 and asking for more ranks is an error that says so.
 #include "magex/dist/communicator.hpp"
 
+#include <sys/resource.h>
+
 #include <algorithm>
 #include <atomic>
 #include <chrono>
@@ -51,7 +53,8 @@ bool launched_by_mpi() {
 }
 
 Session::Session(int& argc, char**& argv) {
-  if (!launched_by_mpi()) return;
+  if (!launched_by_mpi())
+    return;
 #ifdef MAGEX_HAVE_MPI
   int provided = 0;
   MPI_Init_thread(&argc, &argv, MPI_THREAD_FUNNELED, &provided);
@@ -66,7 +69,8 @@ Session::Session(int& argc, char**& argv) {
   (void)argc;
   (void)argv;
   int n = env_int("OMPI_COMM_WORLD_SIZE");
-  if (n < 0) n = env_int("PMI_SIZE");
+  if (n < 0)
+    n = env_int("PMI_SIZE");
   if (n > 1) {
     throw Error("started by an MPI launcher with " + std::to_string(n) +
                 " ranks, but this magex was built without MPI (MAGEX_WITH_MPI=OFF or no "
@@ -77,13 +81,20 @@ Session::Session(int& argc, char**& argv) {
 
 Session::~Session() {
 #ifdef MAGEX_HAVE_MPI
-  if (g_initialised) MPI_Finalize();
+  if (g_initialised)
+    MPI_Finalize();
 #endif
 }
 
-int rank() { return g_rank; }
-int size() { return g_size; }
-int local_size() { return g_local_size; }
+int rank() {
+  return g_rank;
+}
+int size() {
+  return g_size;
+}
+int local_size() {
+  return g_local_size;
+}
 
 std::string processor_name() {
 #ifdef MAGEX_HAVE_MPI
@@ -98,17 +109,30 @@ std::string processor_name() {
 }
 
 int threads_per_rank(int requested) {
-  if (requested > 0) return requested;
+  if (requested > 0)
+    return requested;
   const int cores = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
   return std::max(1, cores / std::max(1, local_size()));
 }
 
-void set_interdependent(bool value) { g_interdependent.store(value); }
-bool is_interdependent() { return g_interdependent.load(); }
+double process_cpu_s() {
+  rusage usage{};
+  getrusage(RUSAGE_SELF, &usage);
+  return static_cast<double>(usage.ru_utime.tv_sec + usage.ru_stime.tv_sec) +
+         1e-6 * static_cast<double>(usage.ru_utime.tv_usec + usage.ru_stime.tv_usec);
+}
+
+void set_interdependent(bool value) {
+  g_interdependent.store(value);
+}
+bool is_interdependent() {
+  return g_interdependent.load();
+}
 
 void abort_all(int code) {
 #ifdef MAGEX_HAVE_MPI
-  if (g_initialised) MPI_Abort(MPI_COMM_WORLD, code);
+  if (g_initialised)
+    MPI_Abort(MPI_COMM_WORLD, code);
 #endif
   std::_Exit(code);
 }
@@ -124,13 +148,14 @@ SendRequest send_async(int destination, int message_tag, std::string bytes) {
   MAGEX_CHECK(g_initialised);
   SendRequest r;
   r.state_ = new SendRequest::State{std::move(bytes), MPI_REQUEST_NULL};
-  MPI_Isend(r.state_->bytes.data(), static_cast<int>(r.state_->bytes.size()), MPI_BYTE,
-            destination, message_tag, MPI_COMM_WORLD, &r.state_->request);
+  MPI_Isend(r.state_->bytes.data(), static_cast<int>(r.state_->bytes.size()), MPI_BYTE, destination,
+            message_tag, MPI_COMM_WORLD, &r.state_->request);
   return r;
 }
 
 bool SendRequest::done() {
-  if (state_ == nullptr) return true;
+  if (state_ == nullptr)
+    return true;
   int flag = 0;
   MPI_Test(&state_->request, &flag, MPI_STATUS_IGNORE);
   if (flag) {
@@ -146,7 +171,8 @@ std::optional<Message> try_receive(int source, int message_tag) {
   MPI_Status status;
   MPI_Iprobe(source < 0 ? MPI_ANY_SOURCE : source, message_tag < 0 ? MPI_ANY_TAG : message_tag,
              MPI_COMM_WORLD, &flag, &status);
-  if (!flag) return std::nullopt;
+  if (!flag)
+    return std::nullopt;
   int count = 0;
   MPI_Get_count(&status, MPI_BYTE, &count);
   Message m;
@@ -165,7 +191,9 @@ struct SendRequest::State {};
 SendRequest send_async(int, int, std::string) {
   throw Error("this magex was built without MPI; no other rank to send to");
 }
-bool SendRequest::done() { return true; }
+bool SendRequest::done() {
+  return true;
+}
 std::optional<Message> try_receive(int, int) {
   throw Error("this magex was built without MPI; no other rank to receive from");
 }
@@ -185,10 +213,13 @@ SendRequest& SendRequest::operator=(SendRequest&& other) noexcept {
   return *this;
 }
 
-SendRequest::~SendRequest() { wait(); }
+SendRequest::~SendRequest() {
+  wait();
+}
 
 void SendRequest::wait() {
-  while (!done()) std::this_thread::sleep_for(kPollInterval);
+  while (!done())
+    std::this_thread::sleep_for(kPollInterval);
 }
 
 void send(int destination, int message_tag, std::string bytes) {
@@ -197,35 +228,41 @@ void send(int destination, int message_tag, std::string bytes) {
 
 Message receive(int source, int message_tag) {
   while (true) {
-    if (auto m = try_receive(source, message_tag)) return std::move(*m);
+    if (auto m = try_receive(source, message_tag))
+      return std::move(*m);
     std::this_thread::sleep_for(kPollInterval);
   }
 }
 
 Gate::~Gate() {
-  if (opened_ || size() <= 1) return;
+  if (opened_ || size() <= 1)
+    return;
   // Rank 0 gave up before handing out the work: release the others.
   std::vector<SendRequest> sends;
-  for (int r = 1; r < size(); ++r) sends.push_back(send_async(r, tag::kGate, std::string(1, '\0')));
+  for (int r = 1; r < size(); ++r)
+    sends.push_back(send_async(r, tag::kGate, std::string(1, '\0')));
 }
 
 void Gate::open(const std::string& payload) {
   MAGEX_CHECK(!opened_);
   opened_ = true;
   std::vector<SendRequest> sends;
-  for (int r = 1; r < size(); ++r) sends.push_back(send_async(r, tag::kGate, "\1" + payload));
+  for (int r = 1; r < size(); ++r)
+    sends.push_back(send_async(r, tag::kGate, "\1" + payload));
 }
 
 std::optional<std::string> wait_for_gate() {
   const Message m = receive(0, tag::kGate);
   MAGEX_CHECK(!m.bytes.empty());
-  if (m.bytes[0] == '\0') return std::nullopt;
+  if (m.bytes[0] == '\0')
+    return std::nullopt;
   return m.bytes.substr(1);
 }
 
 void Unpacker::get_raw(void* data, std::size_t bytes) {
   MAGEX_CHECK_LE(bytes, bytes_.size() - pos_);
-  if (bytes > 0) std::memcpy(data, bytes_.data() + pos_, bytes);
+  if (bytes > 0)
+    std::memcpy(data, bytes_.data() + pos_, bytes);
   pos_ += bytes;
 }
 

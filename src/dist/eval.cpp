@@ -31,7 +31,8 @@ std::optional<double> get_optional(Unpacker& u) {
 // Rank r's share of the to-do list: positions r, r + N, r + 2N, ...
 std::vector<std::size_t> share(const std::vector<std::size_t>& todo, int r, int n) {
   std::vector<std::size_t> out;
-  for (std::size_t i = static_cast<std::size_t>(r); i < todo.size(); i += static_cast<std::size_t>(n)) {
+  for (std::size_t i = static_cast<std::size_t>(r); i < todo.size();
+       i += static_cast<std::size_t>(n)) {
     out.push_back(todo[i]);
   }
   return out;
@@ -71,35 +72,45 @@ class MpiTrialDispatcher final : public exp::TrialDispatcher {
       if (auto m = try_receive()) {
         if (m->tag == tag::kRow) {
           try {
-            if (!record_failure) record(unpack_row(m->bytes));
+            if (!record_failure)
+              record(unpack_row(m->bytes));
           } catch (...) {
             record_failure = std::current_exception();
             stop.store(true);
           }
         } else if (m->tag == tag::kDone) {
           ++finished;
+          Unpacker u(m->bytes);
+          cpu_s_[static_cast<std::size_t>(m->source)] = u.get<double>();
         }
         continue;
       }
       if (stop.load() && !stop_sent) {
-        for (int r = 1; r < n; ++r) stops.push_back(send_async(r, tag::kStop, ""));
+        for (int r = 1; r < n; ++r)
+          stops.push_back(send_async(r, tag::kStop, ""));
         stop_sent = true;
       }
       std::this_thread::sleep_for(kPollInterval);
     }
     local.join();
     stops.clear();
+    cpu_s_[0] = process_cpu_s();
     set_interdependent(false);
-    if (local_failure) std::rethrow_exception(local_failure);
-    if (record_failure) std::rethrow_exception(record_failure);
+    if (local_failure)
+      std::rethrow_exception(local_failure);
+    if (record_failure)
+      std::rethrow_exception(record_failure);
   }
 
   nlohmann::json describe() const override {
-    return {{"mpi_ranks", size()}, {"split", "round-robin over the unfinished jobs"}};
+    return {{"mpi_ranks", size()},
+            {"split", "round-robin over the unfinished jobs"},
+            {"rank_cpu_s", cpu_s_}};
   }
 
  private:
   Gate gate_;
+  std::vector<double> cpu_s_ = std::vector<double>(static_cast<std::size_t>(size()), 0.0);
 };
 
 }  // namespace
@@ -146,20 +157,23 @@ exp::TrialRow unpack_row(const std::string& bytes) {
 }
 
 std::unique_ptr<exp::TrialDispatcher> make_eval_dispatcher() {
-  if (!is_distributed() || rank() != 0) return nullptr;
+  if (!is_distributed() || rank() != 0)
+    return nullptr;
   return std::make_unique<MpiTrialDispatcher>();
 }
 
 void serve_eval(const exp::EvalConfig& config) {
   const auto payload = wait_for_gate();
-  if (!payload) return;  // rank 0 stopped before handing out trials; it reports why
+  if (!payload)
+    return;  // rank 0 stopped before handing out trials; it reports why
   set_interdependent(true);
   Unpacker u(*payload);
   const auto jobs = u.get_vector<std::uint64_t>();
   const std::vector<std::size_t> todo(jobs.begin(), jobs.end());
   // The same sweep as rank 0's, prepared quietly (rank 0 has logged it).
   const LogLevel level = log_level();
-  if (level < LogLevel::kWarning) set_log_level(LogLevel::kWarning);
+  if (level < LogLevel::kWarning)
+    set_log_level(LogLevel::kWarning);
   const exp::EvalSweep sweep(config);
   set_log_level(level);
 
@@ -171,13 +185,14 @@ void serve_eval(const exp::EvalConfig& config) {
   std::exception_ptr failure;
   std::thread pool([&] {
     try {
-      sweep.run_pool(mine, threads_per_rank(config.threads),
-                     [&](const exp::TrialRow& row) {
-                       std::string bytes = pack_row(row);
-                       std::lock_guard lock(mutex);
-                       queue.push_back(std::move(bytes));
-                     },
-                     stop);
+      sweep.run_pool(
+          mine, threads_per_rank(config.threads),
+          [&](const exp::TrialRow& row) {
+            std::string bytes = pack_row(row);
+            std::lock_guard lock(mutex);
+            queue.push_back(std::move(bytes));
+          },
+          stop);
     } catch (...) {
       failure = std::current_exception();
     }
@@ -191,16 +206,22 @@ void serve_eval(const exp::EvalConfig& config) {
       std::lock_guard lock(mutex);
       ready.swap(queue);
     }
-    for (auto& bytes : ready) pending.push_back(send_async(0, tag::kRow, std::move(bytes)));
+    for (auto& bytes : ready)
+      pending.push_back(send_async(0, tag::kRow, std::move(bytes)));
     std::erase_if(pending, [](SendRequest& r) { return r.done(); });
-    if (try_receive(0, tag::kStop)) stop.store(true);
-    if (finished && ready.empty()) break;
+    if (try_receive(0, tag::kStop))
+      stop.store(true);
+    if (finished && ready.empty())
+      break;
     std::this_thread::sleep_for(kPollInterval);
   }
   pool.join();
   pending.clear();
-  if (failure) std::rethrow_exception(failure);
-  send(0, tag::kDone, "");
+  if (failure)
+    std::rethrow_exception(failure);
+  Packer done;
+  done.put<double>(process_cpu_s());
+  send(0, tag::kDone, std::move(done.bytes()));
   set_interdependent(false);
 }
 

@@ -4,8 +4,8 @@
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
-#include <optional>
 #include <exception>
+#include <optional>
 #include <string>
 #include <thread>
 #include <vector>
@@ -110,7 +110,8 @@ PreparedRun prepare_run(const exp::TrainingRunConfig& config, bool quiet) {
   config.validate();
   const learn::TrainConfig& c = config.train;
   std::optional<learn::ChebGcn> initial;
-  if (config.initial_model) initial = learn::load_model(*config.initial_model, c.network);
+  if (config.initial_model)
+    initial = learn::load_model(*config.initial_model, c.network);
   PreparedRun run;
   run.prepared.reserve(config.maps.size());
   for (const exp::MapSource& s : config.maps) {
@@ -126,7 +127,8 @@ PreparedRun prepare_run(const exp::TrainingRunConfig& config, bool quiet) {
     }
   }
   run.trainer = std::make_unique<learn::Trainer>(c, maps);
-  if (initial) run.trainer->set_initial_network(*initial);
+  if (initial)
+    run.trainer->set_initial_network(*initial);
   return run;
 }
 
@@ -147,6 +149,17 @@ struct Learner::Sends {
   int finished_count = 0;
 };
 
+void Learner::on_finished(const Message& m) {
+  const auto r = static_cast<std::size_t>(m.source);
+  if (sends_->finished[r])
+    return;
+  sends_->finished[r] = true;
+  ++sends_->finished_count;
+  Unpacker u(m.bytes);
+  cpu_s_[r] = u.get<double>();
+  sends_->acks[r] = send_async(m.source, tag::kFinished, "");
+}
+
 Learner::Learner(Gate& gate, learn::Trainer& trainer, std::int64_t end_episode,
                  std::int64_t sync_every)
     : trainer_(trainer),
@@ -163,29 +176,35 @@ Learner::Learner(Gate& gate, learn::Trainer& trainer, std::int64_t end_episode,
   sends_->weights.resize(static_cast<std::size_t>(size()));
   sends_->acks.resize(static_cast<std::size_t>(size()));
   sends_->finished.assign(static_cast<std::size_t>(size()), false);
+  cpu_s_.assign(static_cast<std::size_t>(size()), 0.0);
   log_info("train: learner on rank 0, " + std::to_string(size() - 1) +
            " actor rank(s), parameters sent every " + std::to_string(sync_every_) + " episode(s)");
 }
 
 Learner::~Learner() {
-  if (std::uncaught_exceptions() > 0) return;  // main() ends every rank (abort_all)
+  if (std::uncaught_exceptions() == 0)
+    finish();
+  // else main() ends every rank (abort_all)
+}
+
+const std::vector<double>& Learner::finish() {
+  if (!sends_)
+    return cpu_s_;
   // Every actor sends kFinished after its last episode and waits for the acknowledgement, after
   // which nothing more is sent to it, so no message is left unreceived.
   while (sends_->finished_count < size() - 1) {
     if (auto m = try_receive()) {
       // An episode the caller did not take (it stopped early) is dropped.
-      if (m->tag == tag::kFinished) {
-        const auto r = static_cast<std::size_t>(m->source);
-        sends_->finished[r] = true;
-        ++sends_->finished_count;
-        sends_->acks[r] = send_async(m->source, tag::kFinished, "");
-      }
+      if (m->tag == tag::kFinished)
+        on_finished(*m);
       continue;
     }
     std::this_thread::sleep_for(kPollInterval);
   }
   sends_.reset();  // waits for the sends in flight
+  cpu_s_[0] = process_cpu_s();
   set_interdependent(false);
+  return cpu_s_;
 }
 
 learn::EpisodeLog Learner::next() {
@@ -196,10 +215,7 @@ learn::EpisodeLog Learner::next() {
       continue;
     }
     if (m->tag == tag::kFinished) {
-      const auto r = static_cast<std::size_t>(m->source);
-      sends_->finished[r] = true;
-      ++sends_->finished_count;
-      sends_->acks[r] = send_async(m->source, tag::kFinished, "");
+      on_finished(*m);
       continue;
     }
     MAGEX_CHECK_EQ(m->tag, tag::kEpisode);
@@ -214,7 +230,8 @@ learn::EpisodeLog Learner::next() {
     log.updates = updates;
     trainer_.set_episode(trainer_.episode() + 1);
     ++received_;
-    if (received_ % sync_every_ == 0) send_weights();
+    if (received_ % sync_every_ == 0)
+      send_weights();
     return log;
   }
 }
@@ -223,7 +240,8 @@ void Learner::send_weights() {
   const std::string bytes = pack_parameters(trainer_.parameters());
   for (int r = 1; r < size(); ++r) {
     const auto i = static_cast<std::size_t>(r);
-    if (sends_->finished[i] || !sends_->weights[i].done()) continue;  // busy: it gets a newer one
+    if (sends_->finished[i] || !sends_->weights[i].done())
+      continue;  // busy: it gets a newer one
     sends_->weights[i] = send_async(r, tag::kWeights, bytes);
   }
 }
@@ -241,7 +259,8 @@ void act(learn::Trainer& trainer, const std::string& payload) {
   auto take_weights = [&] {
     // Only the newest parameters matter; older ones still queued are skipped.
     std::optional<Message> latest;
-    while (auto m = try_receive(0, tag::kWeights)) latest = std::move(m);
+    while (auto m = try_receive(0, tag::kWeights))
+      latest = std::move(m);
     if (latest) {
       Unpacker w(latest->bytes);
       trainer.set_parameters(w.get_vector<float>());
@@ -265,11 +284,14 @@ void act(learn::Trainer& trainer, const std::string& payload) {
     take_weights();
     std::this_thread::sleep_for(kPollInterval);
   }
-  send(0, tag::kFinished, "");
+  Packer done;
+  done.put<double>(process_cpu_s());
+  send(0, tag::kFinished, std::move(done.bytes()));
   // Weights sent before the acknowledgement arrive before it (MPI's non-overtaking order).
   while (true) {
     if (auto m = try_receive(0)) {
-      if (m->tag == tag::kFinished) break;
+      if (m->tag == tag::kFinished)
+        break;
       continue;
     }
     std::this_thread::sleep_for(kPollInterval);
@@ -281,7 +303,8 @@ void act(learn::Trainer& trainer, const std::string& payload) {
 
 void run_actor(learn::Trainer& trainer) {
   const auto payload = wait_for_gate();
-  if (!payload || payload->empty()) return;  // rank 0 stopped first (it reports why), or no work
+  if (!payload || payload->empty())
+    return;  // rank 0 stopped first (it reports why), or no work
   act(trainer, *payload);
 }
 
@@ -314,7 +337,8 @@ exp::TrainingRunResult run_training_learner(Gate& gate, const exp::TrainingRunCo
   manifest.config = config.manifest_config;
   manifest.config["segmentation"] = config.segmentation.to_json();
   manifest.config["maps"] = nlohmann::json::array();
-  for (const exp::PreparedMap& p : run.prepared) manifest.config["maps"].push_back(p.name);
+  for (const exp::PreparedMap& p : run.prepared)
+    manifest.config["maps"].push_back(p.name);
   manifest.config["dispatch"] = {{"mpi_ranks", size()},
                                  {"learner", 0},
                                  {"actors", size() - 1},
@@ -325,7 +349,8 @@ exp::TrainingRunResult run_training_learner(Gate& gate, const exp::TrainingRunCo
 
   exp::TrainingRunResult result;
   std::int64_t end = c.episodes;
-  if (config.stop_after > 0) end = std::min(end, trainer.episode() + config.stop_after);
+  if (config.stop_after > 0)
+    end = std::min(end, trainer.episode() + config.stop_after);
   if (trainer.episode() < end) {
     Learner learner(gate, trainer, end, sync_every);
     auto last = Clock::now();
@@ -349,12 +374,10 @@ exp::TrainingRunResult run_training_learner(Gate& gate, const exp::TrainingRunCo
         double sum_m = 0.0;
         double sum_h = 0.0;
         for (const learn::EvalRow& r : trainer.evaluate(config.eval_trials, config.eval_agents)) {
-          append_line_durable(eval_csv, std::to_string(done) + "," + r.map + "," +
-                                            std::to_string(r.agents) + "," +
-                                            std::to_string(r.trial) + "," +
-                                            fmt(r.magdqn_distance) + "," +
-                                            fmt(r.hungarian_distance) + "," +
-                                            fmt(r.magdqn_coverage));
+          append_line_durable(
+              eval_csv, std::to_string(done) + "," + r.map + "," + std::to_string(r.agents) + "," +
+                            std::to_string(r.trial) + "," + fmt(r.magdqn_distance) + "," +
+                            fmt(r.hungarian_distance) + "," + fmt(r.magdqn_coverage));
           sum_m += r.magdqn_distance;
           sum_h += r.hungarian_distance;
         }
@@ -369,9 +392,12 @@ exp::TrainingRunResult run_training_learner(Gate& gate, const exp::TrainingRunCo
         trainer.save_checkpoint(checkpoint);
       }
     }
+    // Each rank's CPU time: what the run would take on idle cores is about the largest.
+    manifest.config["dispatch"]["rank_cpu_s"] = learner.finish();
   } else {
     gate.open("");  // nothing to do: the actors are released with an empty range
-    if (!fs::exists(dir / "model.json")) exp::save_models(trainer, dir);
+    if (!fs::exists(dir / "model.json"))
+      exp::save_models(trainer, dir);
   }
   result.episodes_done = trainer.episode();
   result.wall_s = std::chrono::duration<double>(Clock::now() - started).count();
@@ -387,12 +413,14 @@ void run_training_actor(const exp::TrainingRunConfig& config) {
   // Waits for the learner first, so that an error on rank 0 (the folder, a map, the checkpoint)
   // is reported once, by rank 0.
   const auto payload = wait_for_gate();
-  if (!payload || payload->empty()) return;
+  if (!payload || payload->empty())
+    return;
   set_interdependent(true);  // from here on the learner counts on this rank
   PreparedRun run;
   {
     const LogLevel level = log_level();
-    if (level < LogLevel::kWarning) set_log_level(LogLevel::kWarning);
+    if (level < LogLevel::kWarning)
+      set_log_level(LogLevel::kWarning);
     run = prepare_run(config, /*quiet=*/true);
     set_log_level(level);
   }

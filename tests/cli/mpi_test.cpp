@@ -25,12 +25,13 @@ namespace {
 using ::testing::HasSubstr;
 
 // Skips the test unless ranks can be started here.
-#define MAGEX_REQUIRE_MPIRUN()                                                            \
-  do {                                                                                    \
-    if (!MAGEX_TEST_MPI) GTEST_SKIP() << "magex was built without MPI (MAGEX_WITH_MPI=OFF)"; \
-    if (testing::run_command("command -v mpirun") != 0) {                                 \
-      GTEST_SKIP() << "mpirun not found (apt-get install openmpi-bin)";                   \
-    }                                                                                     \
+#define MAGEX_REQUIRE_MPIRUN()                                            \
+  do {                                                                    \
+    if (!MAGEX_TEST_MPI)                                                  \
+      GTEST_SKIP() << "magex was built without MPI (MAGEX_WITH_MPI=OFF)"; \
+    if (testing::run_command("command -v mpirun") != 0) {                 \
+      GTEST_SKIP() << "mpirun not found (apt-get install openmpi-bin)";   \
+    }                                                                     \
   } while (false)
 
 // `magex ARGS` on `ranks` local ranks; root is allowed (CI containers), the two cores of a small
@@ -59,7 +60,8 @@ TEST(MpiEval, SweepOverTwoAndThreeRanksIsByteIdenticalToOneProcess) {
     for (const char* file : {"trials.csv", "summary.md", "summary.csv", "eval_config.json"}) {
       EXPECT_EQ(read_file(dir / file), read_file(base / "single" / file)) << ranks << " " << file;
     }
-    EXPECT_THAT(read_file(dir / "manifest.json"), HasSubstr("\"mpi_ranks\": " + std::to_string(ranks)));
+    EXPECT_THAT(read_file(dir / "manifest.json"),
+                HasSubstr("\"mpi_ranks\": " + std::to_string(ranks)));
   }
 }
 
@@ -77,7 +79,8 @@ TEST(MpiEval, ResumedRunDistributesOnlyTheMissingTrials) {
   std::filesystem::create_directories(cut);
   std::filesystem::copy_file(whole / "eval_config.json", cut / "eval_config.json");
   std::string partial = exp::trials_csv_header() + "\n";
-  for (std::size_t i : {7u, 2u, 30u, 0u, 11u}) partial += exp::to_csv_line(rows[i]) + "\n";
+  for (std::size_t i : {7u, 2u, 30u, 0u, 11u})
+    partial += exp::to_csv_line(rows[i]) + "\n";
   partial += exp::to_csv_line(rows[5]).substr(0, 12);
   write_file_atomic(cut / "trials.csv", partial);
 
@@ -96,7 +99,8 @@ TEST(MpiEval, ErrorOnRankZeroEndsEveryRank) {
   const auto o = mpirun(3, kSweep + " --seed 1 --out " + dir.string(), 60);
   EXPECT_NE(o.code, 0);
   EXPECT_NE(o.code, 124) << "timed out: a rank was left waiting\n" << o.output;
-  EXPECT_THAT(o.output, HasSubstr("holds results of a different configuration ('seed' was 0, now 1)"));
+  EXPECT_THAT(o.output,
+              HasSubstr("holds results of a different configuration ('seed' was 0, now 1)"));
   EXPECT_EQ(read_file(dir / "trials.csv"), before);
 }
 
@@ -107,7 +111,8 @@ std::multiset<long long> episodes_of(const std::string& csv) {
   std::string line;
   std::getline(in, line);
   while (std::getline(in, line)) {
-    if (!line.empty()) out.insert(std::stoll(line.substr(0, line.find(','))));
+    if (!line.empty())
+      out.insert(std::stoll(line.substr(0, line.find(','))));
   }
   return out;
 }
@@ -128,15 +133,18 @@ TEST(MpiTrain, ActorsAndLearnerWriteLogCheckpointAndModel) {
                          "episode,map,agents,epsilon,return,mean_distance,coverage,loss"));
     // Every episode exactly once (in arrival order).
     std::multiset<long long> expected;
-    for (long long e = 0; e < 12; ++e) expected.insert(e);
+    for (long long e = 0; e < 12; ++e)
+      expected.insert(e);
     EXPECT_EQ(episodes_of(csv), expected) << csv;
     EXPECT_TRUE(std::filesystem::exists(dir / "checkpoint.bin"));
     EXPECT_THAT(read_file(dir / "model.json"), HasSubstr("magex-chebgcn"));
-    EXPECT_THAT(read_file(dir / "manifest.json"), HasSubstr("\"mpi_ranks\": " + std::to_string(ranks)));
+    EXPECT_THAT(read_file(dir / "manifest.json"),
+                HasSubstr("\"mpi_ranks\": " + std::to_string(ranks)));
     // The model the learner wrote is one magex can use.
-    const auto e = testing::run_cli("eval --map-size 60x50 --map-seed 3 --agents 2 --trials 1 "
-                                    "--planners magdqn --model " + (dir / "model.json").string() +
-                                    " -q --out " + (dir / "eval").string());
+    const auto e = testing::run_cli(
+        "eval --map-size 60x50 --map-seed 3 --agents 2 --trials 1 "
+        "--planners magdqn --model " +
+        (dir / "model.json").string() + " -q --out " + (dir / "eval").string());
     EXPECT_EQ(e.code, 0) << e.output;
   }
 }

@@ -5,9 +5,9 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
+#include <atomic>
 #include <cmath>
 #include <cstring>
-#include <atomic>
 #include <limits>
 #include <mutex>
 #include <string>
@@ -25,7 +25,8 @@ namespace magex {
 namespace {
 
 TEST(DistCommunicator, PlainProcessIsRankZeroOfOne) {
-  if (dist::launched_by_mpi()) GTEST_SKIP() << "the test itself runs under an MPI launcher";
+  if (dist::launched_by_mpi())
+    GTEST_SKIP() << "the test itself runs under an MPI launcher";
   EXPECT_EQ(dist::rank(), 0);
   EXPECT_EQ(dist::size(), 1);
   EXPECT_FALSE(dist::is_distributed());
@@ -35,7 +36,9 @@ TEST(DistCommunicator, PlainProcessIsRankZeroOfOne) {
   EXPECT_EQ(dist::make_eval_dispatcher(), nullptr);
 }
 
-bool same_bits(double a, double b) { return std::memcmp(&a, &b, sizeof(double)) == 0; }
+bool same_bits(double a, double b) {
+  return std::memcmp(&a, &b, sizeof(double)) == 0;
+}
 
 TEST(DistEval, PackedRowRoundTripsExactly) {
   exp::TrialRow row;
@@ -96,19 +99,24 @@ TEST(DistEval, SweepRunsAnySubsetOfJobsToTheSameRows) {
   ASSERT_EQ(all.size(), 8u);
   // Jobs run one by one, in any order, give the rows a pool gives.
   std::vector<exp::TrialRow> one_by_one;
-  for (std::size_t j : {5u, 0u, 7u, 2u, 1u, 6u, 3u, 4u}) one_by_one.push_back(sweep.run(j));
+  for (std::size_t j : {5u, 0u, 7u, 2u, 1u, 6u, 3u, 4u})
+    one_by_one.push_back(sweep.run(j));
   std::vector<exp::TrialRow> pooled;
   std::mutex mutex;
   std::atomic<bool> stop{false};
-  sweep.run_pool(all, 2, [&](const exp::TrialRow& r) {
-    std::lock_guard lock(mutex);
-    pooled.push_back(r);
-  }, stop);
+  sweep.run_pool(
+      all, 2,
+      [&](const exp::TrialRow& r) {
+        std::lock_guard lock(mutex);
+        pooled.push_back(r);
+      },
+      stop);
   const auto a = sweep.in_job_order(one_by_one);
   const auto b = sweep.in_job_order(pooled);
   ASSERT_EQ(a.size(), 8u);
   ASSERT_EQ(b.size(), 8u);
-  for (std::size_t i = 0; i < a.size(); ++i) EXPECT_EQ(exp::to_csv_line(a[i]), exp::to_csv_line(b[i]));
+  for (std::size_t i = 0; i < a.size(); ++i)
+    EXPECT_EQ(exp::to_csv_line(a[i]), exp::to_csv_line(b[i]));
   // A resumed sweep has only the jobs whose rows are missing left.
   const std::vector<exp::TrialRow> some = {a[1], a[6]};
   EXPECT_EQ(sweep.unfinished(some), (std::vector<std::size_t>{0, 2, 3, 4, 5, 7}));
@@ -151,7 +159,8 @@ TEST(DistTrainer, CollectedEpisodeLearnsNothingAndKeepsTheCounter) {
   EXPECT_TRUE(out.back().transition.done);
   // The episode is drawn from (seed, episode) alone, as run_episode draws it.
   learn::Trainer other(t.config, t.maps());
-  for (int e = 0; e < 3; ++e) other.run_episode();
+  for (int e = 0; e < 3; ++e)
+    other.run_episode();
   std::vector<learn::CollectedTransition> ignored;
   const learn::EpisodeLog same = trainer.collect_episode(3, ignored);
   EXPECT_EQ(same.map, log.map);
@@ -164,7 +173,8 @@ TEST(DistTrainer, LearnerUpdatesOnceABatchIsStoredAndParametersTravel) {
   learn::Trainer actor(t.config, t.maps());
   learn::Trainer learner(t.config, t.maps());
   std::vector<learn::CollectedTransition> out;
-  for (int e = 0; e < 3; ++e) actor.collect_episode(e, out);
+  for (int e = 0; e < 3; ++e)
+    actor.collect_episode(e, out);
   ASSERT_GT(out.size(), 8u);
   Rng rng(1);
   double loss = 0.0;

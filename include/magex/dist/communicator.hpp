@@ -33,7 +33,9 @@ int rank();
 /// The number of ranks (1 without MPI).
 int size();
 /// More than one rank.
-inline bool is_distributed() { return size() > 1; }
+inline bool is_distributed() {
+  return size() > 1;
+}
 /// The ranks on this host (MPI_COMM_TYPE_SHARED), 1 without MPI.
 int local_size();
 /// This host's name as MPI reports it.
@@ -42,6 +44,9 @@ std::string processor_name();
 /// Worker threads for one rank: `requested` when > 0, else this host's cores shared among the
 /// ranks on it (at least 1), so that N ranks on one machine do not oversubscribe its cores.
 int threads_per_rank(int requested);
+
+/// User and system CPU seconds of this process so far (getrusage), for the scaling records.
+double process_cpu_s();
 
 /// A message that arrived: who sent it, its tag and its bytes.
 struct Message {

@@ -5,6 +5,7 @@
 #include <filesystem>
 #include <memory>
 #include <string>
+#include <vector>
 
 #include "magex/core/rng.hpp"
 #include "magex/dist/communicator.hpp"
@@ -29,8 +30,7 @@ namespace magex::dist {
 /// a checkpoint), so that such an error releases the actors.
 class Learner {
  public:
-  Learner(Gate& gate, learn::Trainer& trainer, std::int64_t end_episode,
-          std::int64_t sync_every);
+  Learner(Gate& gate, learn::Trainer& trainer, std::int64_t end_episode, std::int64_t sync_every);
   /// Drains the actors (waits for every actor to finish its episodes).
   ~Learner();
   Learner(const Learner&) = delete;
@@ -39,15 +39,21 @@ class Learner {
   /// trainer's episode counter and returns the episode's log (loss and updates are the
   /// learner's). Precondition: fewer than end_episode - start calls so far.
   learn::EpisodeLog next();
+  /// Waits for every actor to finish its episodes (dropping episodes not taken) and returns
+  /// each rank's CPU seconds (user + system, learner first). Called by the destructor if not
+  /// before.
+  const std::vector<double>& finish();
 
  private:
   void send_weights();
+  void on_finished(const Message& m);
   struct Sends;
   learn::Trainer& trainer_;
   std::int64_t sync_every_;
   std::int64_t received_ = 0;
   Rng rng_;
   std::unique_ptr<Sends> sends_;
+  std::vector<double> cpu_s_;  ///< per rank, filled as the actors finish
 };
 
 /// An actor (rank > 0): waits for the learner's start, plays its episodes and returns when done,
