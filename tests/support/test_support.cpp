@@ -1,12 +1,17 @@
 // SPDX-License-Identifier: MIT
 #include "test_support.hpp"
 
+#include <fcntl.h>
+#include <signal.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
 #include <array>
+#include <cerrno>
 #include <atomic>
 #include <cstdio>
+#include <fstream>
+#include <sstream>
 
 namespace magex::testing {
 
@@ -48,6 +53,71 @@ CliOutcome run_cli(const std::string& args) {
   CliOutcome o;
   o.code = run_command(cli_path() + " " + args, &o.output);
   return o;
+}
+
+CliStreams run_cli_streams(const std::string& args) {
+  const auto dir = make_temp_dir("stderr");
+  const auto err_path = dir / "stderr.txt";
+  CliStreams o;
+  const std::string full = cli_path() + " " + args + " 2>" + err_path.string();
+  FILE* pipe = ::popen(full.c_str(), "r");
+  if (pipe == nullptr) {
+    o.code = -1;
+    return o;
+  }
+  std::array<char, 4096> buffer{};
+  while (std::fgets(buffer.data(), static_cast<int>(buffer.size()), pipe) != nullptr) {
+    o.out += buffer.data();
+  }
+  const int status = ::pclose(pipe);
+  o.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  // The shell reports a signal-ended child as 128 + signal.
+  if (o.code > 128) o.code = -1;
+  std::ifstream in(err_path, std::ios::binary);
+  std::ostringstream text;
+  text << in.rdbuf();
+  o.err = text.str();
+  std::error_code ec;
+  std::filesystem::remove_all(dir, ec);
+  return o;
+}
+
+int spawn_cli(const std::string& args) {
+  const std::string command = "exec " + cli_path() + " " + args;
+  const pid_t pid = ::fork();
+  if (pid == 0) {
+    const int null_fd = ::open("/dev/null", O_RDWR);
+    if (null_fd >= 0) {
+      ::dup2(null_fd, 1);
+      ::dup2(null_fd, 2);
+    }
+    ::execl("/bin/sh", "sh", "-c", command.c_str(), static_cast<char*>(nullptr));
+    ::_exit(127);
+  }
+  return static_cast<int>(pid);
+}
+
+int wait_cli(int pid) {
+  int status = 0;
+  while (::waitpid(pid, &status, 0) < 0) {
+    if (errno != EINTR) return -1000;
+  }
+  if (WIFEXITED(status)) return WEXITSTATUS(status);
+  if (WIFSIGNALED(status)) return -WTERMSIG(status);
+  return -1000;
+}
+
+bool kill_cli(int pid) {
+  ::kill(pid, SIGKILL);
+  return wait_cli(pid) == -SIGKILL;
+}
+
+bool is_running(int pid) {
+  siginfo_t info{};
+  if (::waitid(P_PID, static_cast<id_t>(pid), &info, WEXITED | WNOHANG | WNOWAIT) != 0) {
+    return false;
+  }
+  return info.si_pid == 0;
 }
 
 }  // namespace magex::testing

@@ -29,6 +29,31 @@ struct CliOutcome {
 /// Runs `magex ARGS` (arguments as one shell string).
 CliOutcome run_cli(const std::string& args);
 
+/// What a run of the magex program gave, with stdout and stderr apart. `code` is the exit code,
+/// or -1 when the program did not exit normally (killed by a signal, e.g. a crash).
+struct CliStreams {
+  int code = 0;
+  std::string out;
+  std::string err;
+};
+/// Runs `magex ARGS` (arguments as one shell string) and captures stdout and stderr separately.
+CliStreams run_cli_streams(const std::string& args);
+
+/// Starts `magex ARGS` (arguments as one shell string) in the background with stdout and stderr
+/// sent to /dev/null; returns its process id (the magex process itself, so a signal reaches it).
+int spawn_cli(const std::string& args);
+
+/// Waits for a process started by spawn_cli. Returns its exit code, or -(signal number) when a
+/// signal ended it.
+int wait_cli(int pid);
+
+/// Sends SIGKILL to a process started by spawn_cli and reaps it. Returns true when the signal
+/// ended it, false when it had already exited by itself.
+bool kill_cli(int pid);
+
+/// Whether a process started by spawn_cli is still running (not reaped, not a zombie).
+bool is_running(int pid);
+
 }  // namespace magex::testing
 
 /// Skips the current test with a message when the shared maps are absent.
