@@ -31,6 +31,11 @@ void run(EvalOptions& o) {
   o.config.maps = map_sources(o.shared, o.maps);
   o.config.wall_time = !o.no_wall_time;
   o.config.validate();
+  // A planner that cannot be made (no --model, a missing or unreadable model file) is an error of
+  // the command, not a failed row for every trial.
+  for (const auto& name : o.config.planners) {
+    (void)exp::planner_registry().create(name, o.config.planner);
+  }
   // Under mpirun (docs/dist.md): rank 0 runs the sweep and writes the files, the other ranks
   // run their share of the trials for it.
   if (dist::is_distributed()) o.config.threads = dist::threads_per_rank(o.config.threads);

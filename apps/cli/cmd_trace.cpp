@@ -70,7 +70,7 @@ void add_trace_command(CLI::App& parent) {
       ->capture_default_str();
   app->add_option("--agents", o->agents, "team size")->check(CLI::Range(1, 64))->capture_default_str();
   app->add_option("--trial", o->trial, "which trial's start (as in eval)")
-      ->check(CLI::NonNegativeNumber)
+      ->check(CLI::Range(0, 1000000))
       ->capture_default_str();
   app->add_option("--seed", o->seed, "root seed of the starts (as in eval)")->capture_default_str();
   app->add_option("--out", o->out, "output folder (default runs/trace-<utc>)")->type_name("DIR");

@@ -264,12 +264,15 @@ EvalOutcome run_eval(const EvalConfig& config, const std::filesystem::path& out_
   } else if (std::filesystem::exists(csv_path)) {
     throw InputError(out_dir.string(), "holds a trials.csv without eval_config.json; give a new "
                                        "--out rather than mixing results");
-  } else {
-    write_file_atomic(config_path, identity.dump(2) + "\n");
   }
 
   // Stage 1: maps, graphs, starts and lower bounds (shared by every planner and team size).
   const EvalSweep sweep(config);
+  // Recorded once the maps have loaded, so that a map error leaves no folder a corrected rerun
+  // would be refused from.
+  if (!std::filesystem::exists(config_path)) {
+    write_file_atomic(config_path, identity.dump(2) + "\n");
+  }
 
   // Stage 2: the trials not finished yet, run in parallel (here or through the dispatcher).
   const std::vector<std::size_t> todo = sweep.unfinished(finished);

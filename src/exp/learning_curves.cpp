@@ -77,6 +77,9 @@ void LearningCurvesConfig::validate() const {
     throw ConfigError("agents", std::to_string(agents_min) + "-" + std::to_string(agents_max),
                       "must be a range MIN-MAX with 1 <= MIN <= MAX");
   }
+  if (train.episodes < 1) {
+    throw ConfigError("episodes", std::to_string(train.episodes), "must be >= 1");
+  }
   if (last < 1 || last > train.episodes) {
     throw ConfigError("last", std::to_string(last),
                       "must be in [1, episodes = " + std::to_string(train.episodes) + "]");
