@@ -2,9 +2,14 @@
 #include "magex/learn/model_file.hpp"
 
 #include <cmath>
+#include <cstdint>
+#include <limits>
 #include <nlohmann/json.hpp>
 #include <sstream>
 #include <string>
+#include <type_traits>
+#include <utility>
+#include <vector>
 
 #include "magex/core/error.hpp"
 #include "magex/core/files.hpp"
@@ -22,14 +27,50 @@ std::string widths_text(const std::vector<int>& widths) {
   return out.str();
 }
 
+/// An integer JSON value as T. nlohmann's get<int> converts a float such as 1e30 with a plain
+/// cast (undefined behaviour) and wraps out-of-range integers, so both are refused here.
+template <typename T>
+T integer_value(const nlohmann::json& value, const std::string& path, const std::string& what) {
+  static_assert(std::is_integral_v<T>);
+  if (!value.is_number_integer()) {
+    throw InputError(path, what + " has the wrong type: " + value.dump() + ", expected an integer");
+  }
+  const bool in_range =
+      value.is_number_unsigned()
+          ? value.get<std::uint64_t>() <= static_cast<std::uint64_t>(std::numeric_limits<T>::max())
+          : std::in_range<T>(value.get<std::int64_t>());
+  if (!in_range) {
+    throw InputError(path, what + " is " + value.dump() + ", expected an integer in " +
+                               std::to_string(std::numeric_limits<T>::min()) + ".." +
+                               std::to_string(std::numeric_limits<T>::max()));
+  }
+  return value.is_number_unsigned() ? static_cast<T>(value.get<std::uint64_t>())
+                                    : static_cast<T>(value.get<std::int64_t>());
+}
+
 template <typename T>
 T field(const nlohmann::json& doc, const std::string& path, const char* key) {
   const auto it = doc.find(key);
   if (it == doc.end()) throw InputError(path, std::string("missing field '") + key + "'");
-  try {
-    return it->get<T>();
-  } catch (const nlohmann::json::exception&) {
-    throw InputError(path, std::string("field '") + key + "' has the wrong type: " + it->dump());
+  const std::string what = std::string("field '") + key + "'";
+  if constexpr (std::is_integral_v<T>) {
+    return integer_value<T>(*it, path, what);
+  } else if constexpr (std::is_same_v<T, std::vector<int>>) {
+    if (!it->is_array()) {
+      throw InputError(path, what + " has the wrong type: " + it->dump() + ", expected a list");
+    }
+    std::vector<int> out;
+    for (std::size_t i = 0; i < it->size(); ++i) {
+      const std::string element = std::string("field '") + key + "[" + std::to_string(i) + "]'";
+      out.push_back(integer_value<int>((*it)[i], path, element));
+    }
+    return out;
+  } else {
+    try {
+      return it->get<T>();
+    } catch (const nlohmann::json::exception&) {
+      throw InputError(path, what + " has the wrong type: " + it->dump());
+    }
   }
 }
 
@@ -58,7 +99,7 @@ ChebGcn load_model(const std::filesystem::path& path,
   nlohmann::json doc;
   try {
     doc = nlohmann::json::parse(text);
-  } catch (const nlohmann::json::parse_error& e) {
+  } catch (const nlohmann::json::exception& e) {  // parse_error, or out_of_range for 1e999
     throw InputError(where, std::string("truncated or malformed model file (") + e.what() + ")");
   }
   if (!doc.is_object()) throw InputError(where, "expected a JSON object, found " + std::string(doc.type_name()));

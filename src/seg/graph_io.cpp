@@ -119,7 +119,7 @@ RegionGraph read_graph_json(const std::filesystem::path& path) {
   nlohmann::json j;
   try {
     j = nlohmann::json::parse(text);
-  } catch (const nlohmann::json::parse_error& e) {
+  } catch (const nlohmann::json::exception& e) {  // parse_error, or out_of_range for 1e999
     throw InputError(p, std::string("malformed JSON: ") + e.what());
   }
   if (!j.is_object()) throw InputError(p, "expected a JSON object at the top level");
