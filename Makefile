@@ -32,11 +32,18 @@ bench: setup
 	cmake --build build/bench -j$(JOBS)
 	@for b in build/bench/bench/magex_*_bench; do echo "== $$b"; $$b --benchmark_min_time=0.2; done
 
+# The debug-asan suite (CMakePresets.json's preset of that name): Debug, address and
+# undefined-behaviour sanitizers; any UBSan report fails (-fno-sanitize-recover=undefined,
+# halt_on_error), LeakSanitizer runs with tests/lsan.supp. CI runs it after `make test`. It skips
+# the tests labelled slow, as `make test` does.
+ASAN_ENV = ASAN_OPTIONS=detect_leaks=1:strict_string_checks=1 \
+  UBSAN_OPTIONS=halt_on_error=1:print_stacktrace=1 \
+  LSAN_OPTIONS=suppressions=$(CURDIR)/tests/lsan.supp
+
 asan: setup
 	cmake -S . -B build/asan -DCMAKE_BUILD_TYPE=Debug -DMAGEX_SANITIZE=ON -DMAGEX_BUILD_TESTS=ON
 	cmake --build build/asan -j$(JOBS)
-	cd build/asan && LSAN_OPTIONS=suppressions=$(CURDIR)/tests/lsan.supp \
-	  ctest --output-on-failure -j$(JOBS) -LE slow --timeout 1200
+	cd build/asan && $(ASAN_ENV) ctest --output-on-failure -j$(JOBS) -LE slow --timeout 1200
 
 clean:
 	rm -rf build
