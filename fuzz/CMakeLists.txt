@@ -19,6 +19,7 @@ magex_add_fuzzer(ros_yaml magex::map)
 magex_add_fuzzer(graph_json magex::seg)
 magex_add_fuzzer(model magex::learn)
 magex_add_fuzzer(trials_csv magex::exp)
+magex_add_fuzzer(train_csv magex::exp)
 
 # The seed-corpus writer: an ordinary program (magex's writers, libpng via the tests' helper).
 add_executable(magex_fuzz_make_corpus ${CMAKE_CURRENT_SOURCE_DIR}/make_corpus.cpp)

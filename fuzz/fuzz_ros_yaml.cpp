@@ -15,10 +15,10 @@ extern "C" int LLVMFuzzerInitialize(int* /*argc*/, char*** /*argv*/) {
   magex::map::GrayImage image;
   image.width = 5;
   image.height = 4;
-  image.pixels = {0,   0,   0,   0,   0,    //
-                  0,   254, 255, 205, 0,    //
-                  0,   128, 255, 255, 0,    //
-                  0,   0,   0,   0,   0};
+  image.pixels = {0, 0,   0,   0,   0,  //
+                  0, 254, 255, 205, 0,  //
+                  0, 128, 255, 255, 0,  //
+                  0, 0,   0,   0,   0};
   magex::map::write_pgm(magex::fuzz::scratch_dir() / "map.pgm", image);
   magex::map::write_png_gray(magex::fuzz::scratch_dir() / "map.png", image);
   return 0;

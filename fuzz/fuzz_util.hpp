@@ -47,6 +47,8 @@ inline std::filesystem::path write_input(const std::string& name, const std::uin
 }
 
 /// Silences log output for the whole run.
-inline void quiet() { set_log_level(LogLevel::kQuiet); }
+inline void quiet() {
+  set_log_level(LogLevel::kQuiet);
+}
 
 }  // namespace magex::fuzz

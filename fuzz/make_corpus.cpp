@@ -10,6 +10,7 @@
 #include <string>
 #include <vector>
 
+#include "magex/exp/training_run.hpp"
 #include "magex/exp/trials_csv.hpp"
 #include "magex/learn/cheb_gcn.hpp"
 #include "magex/learn/model_file.hpp"
@@ -68,9 +69,8 @@ void png_corpus(const fs::path& dir) {
                             spec(2, 1, PNG_COLOR_TYPE_GRAY, 16, {0x12, 0x34, 0xFF, 0xFF}));
   map::test::write_png_spec(dir / "ga8.png",
                             spec(2, 1, PNG_COLOR_TYPE_GRAY_ALPHA, 8, {200, 255, 10, 0}));
-  map::test::write_png_spec(
-      dir / "rgba16.png",
-      spec(1, 1, PNG_COLOR_TYPE_RGB_ALPHA, 16, {0xFF, 0, 0, 0, 0, 0, 0xFF, 0xFF}));
+  map::test::write_png_spec(dir / "rgba16.png", spec(1, 1, PNG_COLOR_TYPE_RGB_ALPHA, 16,
+                                                     {0xFF, 0, 0, 0, 0, 0, 0xFF, 0xFF}));
   PngSpec pal = spec(4, 1, PNG_COLOR_TYPE_PALETTE, 8, {0, 1, 2, 1});
   pal.palette = {{255, 0, 0}, {0, 255, 0}, {250, 250, 250}};
   pal.trans_alpha = {255, 128};
@@ -83,7 +83,8 @@ void png_corpus(const fs::path& dir) {
   grey_trns.trans_color.gray = 7;
   map::test::write_png_spec(dir / "gray_trns.png", grey_trns);
   std::vector<std::uint8_t> rows(9 * 9);
-  for (std::size_t i = 0; i < rows.size(); ++i) rows[i] = static_cast<std::uint8_t>(i * 3);
+  for (std::size_t i = 0; i < rows.size(); ++i)
+    rows[i] = static_cast<std::uint8_t>(i * 3);
   PngSpec inter = spec(9, 9, PNG_COLOR_TYPE_GRAY, 8, rows);
   inter.interlaced = true;
   map::test::write_png_spec(dir / "interlaced.png", inter);
@@ -91,13 +92,15 @@ void png_corpus(const fs::path& dir) {
 
 void pgm_corpus(const fs::path& dir) {
   map::write_pgm(dir / "p5.pgm", small_gray());
-  map::GridMap grid = map::generate_floorplan([] {
-    map::FloorplanConfig c;
-    c.width_cells = 40;
-    c.height_cells = 40;
-    c.max_room_side_cells = 14;
-    return c;
-  }(), 1);
+  map::GridMap grid = map::generate_floorplan(
+      [] {
+        map::FloorplanConfig c;
+        c.width_cells = 40;
+        c.height_cells = 40;
+        c.max_room_side_cells = 14;
+        return c;
+      }(),
+      1);
   map::write_map(dir / "floorplan.pgm", grid);
   write_text(dir / "p2.pgm", "P2\n# a comment\n3 2\n255\n0 128 255\n250 1 0\n");
   write_text(dir / "p5_16bit.pgm", std::string("P5 2 1 65535\n\x12\x34\xff\xff", 17));
@@ -180,6 +183,29 @@ void trials_corpus(const fs::path& dir) {
   exp::TrialsCsvWriter empty(header_only);
 }
 
+void train_csv_corpus(const fs::path& dir) {
+  std::string train = std::string(exp::kTrainCsvHeader) + "\n";
+  learn::EpisodeLog log;
+  for (int e = 0; e < 5; ++e) {
+    log.episode = e;
+    log.map = e % 2 == 0 ? "generated-1" : "lab_b_scan";
+    log.agents = 2 + e;
+    log.epsilon = 1.0 - 0.1 * e;
+    log.episode_return = -12.5 + e;
+    log.mean_distance = 80.25 + e;
+    log.coverage = 0.99;
+    log.loss = 0.0625;
+    log.transitions = 10 * e;
+    log.updates = 3 * e;
+    train += exp::train_csv_row(log) + "\n";
+  }
+  write_text(dir / "train.csv", train);
+  write_text(dir / "train_torn.csv", train + "5,generated-1,3,0.5");
+  write_text(dir / "eval.csv",
+             std::string(exp::kTrainEvalCsvHeader) +
+                 "\n0,generated-1,4,0,101.5,99.25,1\n2,lab_b_scan,2,1,88,90,0.99\n");
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -189,8 +215,13 @@ int main(int argc, char** argv) {
   }
   const fs::path out = argv[1];
   const std::pair<const char*, void (*)(const fs::path&)> corpora[] = {
-      {"png", png_corpus},     {"pgm", pgm_corpus},     {"ros_yaml", yaml_corpus},
-      {"graph_json", graph_corpus}, {"model", model_corpus}, {"trials_csv", trials_corpus}};
+      {"png", png_corpus},
+      {"pgm", pgm_corpus},
+      {"ros_yaml", yaml_corpus},
+      {"graph_json", graph_corpus},
+      {"model", model_corpus},
+      {"trials_csv", trials_corpus},
+      {"train_csv", train_csv_corpus}};
   for (const auto& [name, make] : corpora) {
     fs::create_directories(out / name);
     make(out / name);

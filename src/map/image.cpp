@@ -210,8 +210,8 @@ void decode_png(const std::string& name, const std::string& data, PngReadState& 
     if (state.too_short_for_header) {
       throw InputError(name, "truncated png: the header declares " +
                                  size_text(read_be32(data, 16), read_be32(data, 20)) +
-                                 ", more image data than a file of " +
-                                 std::to_string(data.size()) + " bytes can hold");
+                                 ", more image data than a file of " + std::to_string(data.size()) +
+                                 " bytes can hold");
     }
     if (state.truncated) {
       throw InputError(name, "truncated png: the file ends after " + std::to_string(data.size()) +

@@ -70,8 +70,7 @@ TEST(FuzzRegression, ModelIntegerFieldsRefuseFloatsAndOutOfRangeValues) {
   std::ofstream(path) << R"({"format": "magex-chebgcn", "format_version": 1e30})";
   EXPECT_THAT(load_error(path),
               HasSubstr("field 'format_version' has the wrong type: 1e+30, expected an integer"));
-  std::ofstream(path) << head
-                      << R"("feature_set": "custom", "input_features": 4294967297,
+  std::ofstream(path) << head << R"("feature_set": "custom", "input_features": 4294967297,
                             "chebyshev_order": 1, "layer_widths": [1]})";
   EXPECT_THAT(load_error(path), HasSubstr("field 'input_features' is 4294967297, expected an "
                                           "integer in -2147483648..2147483647"));
