@@ -52,7 +52,7 @@ clean:
 # each for FUZZ_SECONDS; logs in build-fuzz/fuzz-<target>.log. Installs clang's runtime through
 # MAGEX_SETUP_EXTRA, so the other targets never need clang.
 FUZZ_SECONDS ?= 60
-FUZZ_TARGETS = png pgm ros_yaml graph_json model trials_csv
+FUZZ_TARGETS = png pgm ros_yaml graph_json model trials_csv train_csv
 .PHONY: fuzz
 fuzz:
 	@MAGEX_SETUP_EXTRA="clang libclang-rt-14-dev $(MAGEX_SETUP_EXTRA)" bash scripts/setup.sh
