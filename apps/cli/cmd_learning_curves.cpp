@@ -21,6 +21,7 @@ struct CurvesOptions {
   std::string modes = "centralised,decentralised";
   std::string features = "paper";
   std::string reward = "distance";
+  double distance_prior = 0.0;
   std::int64_t last = 100;
   std::string out;
 };
@@ -32,6 +33,7 @@ void run(CurvesOptions& o) {
   const learn::FeatureSet features = learn::parse_feature_set(o.features);
   c.network.feature_set = learn::feature_set_name(features);
   c.network.input_features = learn::feature_count(features);
+  c.network.input_prior = learn::distance_prior(features, o.distance_prior);
   c.reward = learn::parse_reward(o.reward);
   curves.modes.clear();
   for (const std::string& m : split_list(o.modes))
@@ -67,6 +69,10 @@ void add_learning_curves_command(CLI::App& parent) {
       ->capture_default_str();
   app->add_option("--features", o->features,
                   "node features: paper, paper+distance, extended, paper+territory")
+      ->capture_default_str();
+  app->add_option("--distance-prior", o->distance_prior,
+                  "add -W x (path distance in mean edge lengths) to every Q-value, a fixed prior "
+                  "the network corrects; needs --features paper+territory; 0 = none")
       ->capture_default_str();
   app->add_option("--reward", o->reward, "reward: team, agent or distance")->capture_default_str();
   app->add_option("--max-decisions", o->config.max_decisions, "decision cap per episode")

@@ -1,10 +1,12 @@
 // SPDX-License-Identifier: MIT
 // `magex reproduce`: the paper's results in one command, into DIR/REPORT.md.
+#include <algorithm>
 #include <cstdio>
 
 #include "commands.hpp"
 #include "magex/core/error.hpp"
 #include "magex/exp/reproduce.hpp"
+#include "magex/learn/node_features.hpp"
 
 namespace magex::cli {
 namespace {
@@ -16,6 +18,14 @@ struct ReproduceOptions {
   bool quick = false;
   bool no_crop = false;
   std::string out;
+  // -1: the full or quick default.
+  std::int64_t train_episodes = -1;
+  int train_generated = -1;
+  std::int64_t figure5_episodes = -1;
+  int figure5_agents = -1;
+  std::string model;
+  std::string features = "paper+distance";
+  double distance_prior = 0.0;
 };
 
 const char* const kPaperMaps[] = {"lab_f_scan.png", "lab_b_scan.png", "lab_intel.png"};
@@ -27,6 +37,26 @@ void run(ReproduceOptions& o) {
   eval.agents_min = 1;
   eval.agents_max = o.quick ? 4 : 10;
   eval.planners = {"frontier", "graph-frontier", "hungarian", "mtsp"};
+  learn::TrainConfig& train = o.config.train;
+  const auto pick = [&](auto given, auto full, auto quick) {
+    return given >= 0 ? given : (o.quick ? quick : full);
+  };
+  train.episodes = pick(o.train_episodes, std::int64_t{3000}, std::int64_t{40});
+  o.config.train_generated = pick(o.train_generated, 8, 0);
+  o.config.train_eval_every = o.quick ? 0 : std::max<std::int64_t>(1, train.episodes / 6);
+  o.config.figure5_episodes = pick(o.figure5_episodes, std::int64_t{800}, std::int64_t{30});
+  o.config.figure5_last = std::min<std::int64_t>(o.quick ? 10 : 100, o.config.figure5_episodes);
+  o.config.figure5_agents_max = pick(o.figure5_agents, 10, 2);
+  const learn::FeatureSet features = learn::parse_feature_set(o.features);
+  train.network.feature_set = learn::feature_set_name(features);
+  train.network.input_features = learn::feature_count(features);
+  train.network.input_prior = learn::distance_prior(features, o.distance_prior);
+  o.config.table_model = o.model;
+  if (o.model.empty() && o.quick && std::filesystem::exists("models/magdqn.json"))
+    o.config.table_model = "models/magdqn.json";
+  train.sim = eval.sim;
+  train.planner.explored_rule = eval.planner.explored_rule;
+  train.planner.explored_fraction = eval.planner.explored_fraction;
   exp::MapSource shared = o.shared;
   shared.prepare.crop = !o.no_crop;
   std::vector<std::filesystem::path> paths = o.maps;
@@ -60,7 +90,8 @@ void add_reproduce_command(CLI::App& parent) {
   o->shared.prepare.downsample = 6;
   CLI::App* app = parent.add_subcommand(
       "reproduce",
-      "reproduce the paper: segmentation and Figure 3(d), Table I, Figure 4, into DIR/REPORT.md");
+      "reproduce the paper: segmentation and Figure 3(d), MAG-DQN training, Figure 5, Table I, "
+      "Figure 4, into DIR/REPORT.md");
   add_map_options(*app, o->shared, &o->maps);
   add_sim_options(*app, o->config.eval.sim);
   add_segmentation_options(*app, o->config.eval.segmentation);
@@ -68,6 +99,25 @@ void add_reproduce_command(CLI::App& parent) {
   app->add_flag("--quick", o->quick,
                 "a reduced run (3 trials, 1-4 agents) that takes minutes; on the embedded map "
                 "when the shared maps are absent");
+  app->add_option("--train-episodes", o->train_episodes,
+                  "MAG-DQN training episodes per mode (default 3000, quick 40); 0 skips training, "
+                  "Figure 5 and the magdqn row");
+  app->add_option("--train-generated", o->train_generated,
+                  "generated floor plans added to the training maps (default 8, quick 0)");
+  app->add_option("--figure5-episodes", o->figure5_episodes,
+                  "Figure 5 episodes per team size and mode (default 800, quick 30)");
+  app->add_option("--figure5-agents", o->figure5_agents,
+                  "Figure 5 team sizes 1..N (default 10, quick 2)");
+  app->add_option("--model", o->model,
+                  "model of Table I's magdqn row (default: the centralised model the run trains; "
+                  "--quick: models/magdqn.json when run from the repository)")
+      ->type_name("FILE");
+  app->add_option("--features", o->features,
+                  "MAG-DQN node features: paper, paper+distance, extended, paper+territory")
+      ->capture_default_str();
+  app->add_option("--distance-prior", o->distance_prior,
+                  "weight of the fixed distance prior in Q (needs paper+territory; 0 = none)")
+      ->capture_default_str();
   app->add_flag("--no-crop", o->no_crop, "keep the full images instead of their content boxes");
   app->add_option("--seed", o->config.eval.seed, "root seed of the starts")->capture_default_str();
   app->add_option("--threads", o->config.eval.threads, "worker threads; 0 = all cores")

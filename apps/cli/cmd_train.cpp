@@ -26,6 +26,7 @@ struct TrainOptions {
   std::string mode = "centralised";
   std::string features = "paper";
   std::string reward = "distance";
+  double distance_prior = 0.0;
   std::string discount = "decision";
   std::string loss = "squared";
   std::vector<int> widths{32, 32};
@@ -51,6 +52,7 @@ void run(TrainOptions& o) {
   const learn::FeatureSet features = learn::parse_feature_set(o.features);
   c.network.feature_set = learn::feature_set_name(features);
   c.network.input_features = learn::feature_count(features);
+  c.network.input_prior = learn::distance_prior(features, o.distance_prior);
   c.network.layer_widths = o.widths;
   if (o.loss == "squared") {
     c.dqn.loss = learn::TdLoss::kSquared;
@@ -78,29 +80,9 @@ void run(TrainOptions& o) {
   run.resume = o.resume;
   if (!c.planner.model_path.empty())
     run.initial_model = c.planner.model_path;
-  run.manifest_config = {{"episodes", c.episodes},
-                         {"agents", o.agents},
-                         {"mode", o.mode},
-                         {"features", c.network.feature_set},
-                         {"layer_widths", c.network.layer_widths},
-                         {"chebyshev_order", c.network.chebyshev_order},
-                         {"reward", o.reward},
-                         {"coverage_weight", c.coverage_weight},
-                         {"terminal_bonus", c.terminal_bonus},
-                         {"discount_mode", o.discount},
-                         {"gamma", c.dqn.discount},
-                         {"lr", c.dqn.adam.learning_rate},
-                         {"batch", c.dqn.batch_size},
-                         {"target_sync_updates", c.dqn.target_sync_updates},
-                         {"loss", o.loss},
-                         {"double_dqn", c.dqn.double_dqn},
-                         {"mask", c.dqn.mask_invalid_actions},
-                         {"epsilon_start", c.epsilon_start},
-                         {"epsilon_end", c.epsilon_end},
-                         {"max_decisions", c.max_decisions},
-                         {"seed", c.seed},
-                         {"sensor_range_cells", c.sim.sensor_range_cells},
-                         {"explored_rule", plan::to_string(c.planner.explored_rule)}};
+  run.manifest_config = exp::training_identity(c);
+  run.manifest_config["agents"] = o.agents;
+  run.manifest_config["distance_prior"] = o.distance_prior;
   run.validate();
   if (o.sync_every < 1)
     throw ConfigError("sync_every", std::to_string(o.sync_every), "must be >= 1");
@@ -141,6 +123,10 @@ void add_train_command(CLI::App& parent) {
       ->capture_default_str();
   app->add_option("--widths", o->widths, "Chebyshev layer widths")->capture_default_str();
   app->add_option("--chebyshev-order", o->config.network.chebyshev_order, "K")
+      ->capture_default_str();
+  app->add_option("--distance-prior", o->distance_prior,
+                  "add -W x (path distance in mean edge lengths) to every Q-value, a fixed prior "
+                  "the network corrects; needs --features paper+territory; 0 = none")
       ->capture_default_str();
   app->add_option("--reward", o->reward, "reward: team, agent or distance (docs/learn.md)")
       ->capture_default_str();

@@ -63,6 +63,35 @@ std::vector<MapSource> generated_training_maps(std::uint64_t seed, int count) {
   return out;
 }
 
+nlohmann::json training_identity(const learn::TrainConfig& c) {
+  return {{"episodes", c.episodes},
+          {"agents", std::to_string(c.agents_min) + "-" + std::to_string(c.agents_max)},
+          {"mode", learn::to_string(c.mode)},
+          {"features", c.network.feature_set},
+          {"input_prior", c.network.input_prior},
+          {"layer_widths", c.network.layer_widths},
+          {"chebyshev_order", c.network.chebyshev_order},
+          {"reward", learn::to_string(c.reward)},
+          {"coverage_weight", c.coverage_weight},
+          {"terminal_bonus", c.terminal_bonus},
+          {"discount_mode", learn::to_string(c.discount_mode)},
+          {"gamma", c.dqn.discount},
+          {"lr", c.dqn.adam.learning_rate},
+          {"batch", c.dqn.batch_size},
+          {"replay", c.dqn.replay_capacity},
+          {"target_sync_updates", c.dqn.target_sync_updates},
+          {"loss", c.dqn.loss == learn::TdLoss::kHuber ? "huber" : "squared"},
+          {"double_dqn", c.dqn.double_dqn},
+          {"mask", c.dqn.mask_invalid_actions},
+          {"epsilon_start", c.epsilon_start},
+          {"epsilon_end", c.epsilon_end},
+          {"max_decisions", c.max_decisions},
+          {"updates_per_transition", c.updates_per_transition},
+          {"seed", c.seed},
+          {"sensor_range_cells", c.sim.sensor_range_cells},
+          {"explored_rule", plan::to_string(c.planner.explored_rule)}};
+}
+
 std::string train_csv_row(const learn::EpisodeLog& log) {
   return std::to_string(log.episode) + "," + log.map + "," + std::to_string(log.agents) + "," +
          fmt(log.epsilon) + "," + fmt(log.episode_return) + "," + fmt(log.mean_distance) + "," +

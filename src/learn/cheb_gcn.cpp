@@ -31,6 +31,14 @@ void ChebGcnConfig::validate() const {
                             std::to_string(feature_count(set)) + " features");
     }
   }
+  if (!input_prior.empty() && input_prior.size() != static_cast<std::size_t>(input_features)) {
+    throw ConfigError("input_prior", std::to_string(input_prior.size()) + " weights",
+                      "must be empty or one weight per input feature (" +
+                          std::to_string(input_features) + ")");
+  }
+  for (float w : input_prior) {
+    if (!std::isfinite(w)) throw ConfigError("input_prior", std::to_string(w), "must be finite");
+  }
   if (chebyshev_order < 1) {
     throw ConfigError("chebyshev_order", std::to_string(chebyshev_order), "must be >= 1");
   }
@@ -172,6 +180,7 @@ BasicChebGcn<Scalar>::BasicChebGcn(const ChebGcnConfig& config, std::uint64_t se
   }
   head_ = offset;
   glorot(head_, static_cast<std::size_t>(in), in, 1.0);
+  prior_.assign(config_.input_prior.begin(), config_.input_prior.end());
   MAGEX_CHECK_EQ(head_ + in + 1, parameters_.size());
 }
 
@@ -246,6 +255,7 @@ void BasicChebGcn<Scalar>::q_values(const Laplacian& graph, const Matrix& featur
   q.resize(graph.nodes());
   q.noalias() = ws.head_in * w;
   q.array() += parameters_[head_ + layers_.back().out];
+  if (!prior_.empty()) q.noalias() += features * prior_vector();
 }
 
 template <typename Scalar>
@@ -285,6 +295,9 @@ void BasicChebGcn<Scalar>::q_values_batch(const Laplacian& graph,
     ws.q.array() += c;
     // ws.q holds node-major n x B; callers want one row per state.
     q = Eigen::Map<const Matrix>(ws.q.data(), n, batch).transpose();
+    if (!prior_.empty()) {
+      for (int b = 0; b < batch; ++b) q.row(b).noalias() += (*states[b] * prior_vector()).transpose();
+    }
     return;
   }
   // Masked: the last layer and the head only at the valid nodes.
@@ -306,6 +319,12 @@ void BasicChebGcn<Scalar>::q_values_batch(const Laplacian& graph,
   for (std::size_t i = 0; i < ws.support.size(); ++i) {
     const int row = ws.support[i];
     q(row % batch, row / batch) = ws.q(static_cast<Eigen::Index>(i)) + c;
+  }
+  if (!prior_.empty()) {
+    for (std::size_t i = 0; i < ws.support.size(); ++i) {
+      const int row = ws.support[i];
+      q(row % batch, row / batch) += states[row % batch]->row(row / batch).dot(prior_vector());
+    }
   }
 }
 
@@ -397,6 +416,9 @@ void BasicChebGcn<Scalar>::forward_chosen(const Laplacian& graph,
   q.resize(batch);
   q.noalias() = ws.head_in * w;
   q.array() += parameters_[head_ + layer.out];
+  if (!prior_.empty()) {
+    for (int b = 0; b < batch; ++b) q(b) += states[b]->row(actions[b]).dot(prior_vector());
+  }
 }
 
 template <typename Scalar>

@@ -85,6 +85,7 @@ void save_model(const std::filesystem::path& path, const ChebGcn& network) {
   doc["input_features"] = config.input_features;
   doc["chebyshev_order"] = config.chebyshev_order;
   doc["layer_widths"] = config.layer_widths;
+  if (!config.input_prior.empty()) doc["input_prior"] = config.input_prior;
   doc["parameter_count"] = network.parameter_count();
   nlohmann::json params = nlohmann::json::array();
   for (float p : network.parameters()) params.push_back(p);
@@ -117,6 +118,8 @@ ChebGcn load_model(const std::filesystem::path& path,
   config.input_features = field<int>(doc, where, "input_features");
   config.chebyshev_order = field<int>(doc, where, "chebyshev_order");
   config.layer_widths = field<std::vector<int>>(doc, where, "layer_widths");
+  if (doc.contains("input_prior"))
+    config.input_prior = field<std::vector<float>>(doc, where, "input_prior");
   try {
     config.validate();
   } catch (const ConfigError& e) {
@@ -140,6 +143,14 @@ ChebGcn load_model(const std::filesystem::path& path,
     if (config.layer_widths != expected->layer_widths) {
       throw InputError(where, "built with layer widths " + widths_text(config.layer_widths) +
                                   ", the options ask for " + widths_text(expected->layer_widths));
+    }
+    if (config.input_prior != expected->input_prior) {
+      const auto prior_text = [](const std::vector<float>& w) {
+        return w.empty() ? std::string("none") : nlohmann::json(w).dump();
+      };
+      throw InputError(where, "built with input prior " + prior_text(config.input_prior) +
+                                  ", the options ask for " + prior_text(expected->input_prior) +
+                                  " (--distance-prior)");
     }
   }
   const auto declared = field<std::size_t>(doc, where, "parameter_count");

@@ -46,6 +46,20 @@ int feature_count(FeatureSet set) {
   return 4;
 }
 
+std::vector<float> distance_prior(FeatureSet set, double weight) {
+  if (!(weight >= 0.0) || !std::isfinite(weight)) {
+    throw ConfigError("distance_prior", std::to_string(weight), "must be a finite weight >= 0");
+  }
+  if (weight == 0.0) return {};
+  if (set != FeatureSet::kPaperTerritory) {
+    throw ConfigError("distance_prior", std::to_string(weight),
+                      "needs the feature set paper+territory, not " + feature_set_name(set));
+  }
+  std::vector<float> prior(static_cast<std::size_t>(feature_count(set)), 0.0f);
+  prior[4] = static_cast<float>(-weight * kTerritoryUnits);
+  return prior;
+}
+
 void fill_node_features(FeatureSet set, const NodeStateView& state, FeatureMatrix& out) {
   const auto n = static_cast<int>(state.explored.size());
   out.setZero(n, feature_count(set));

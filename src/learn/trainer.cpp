@@ -374,12 +374,7 @@ Trainer::Trainer(const TrainConfig& config, std::vector<TrainingMap> maps)
   for (const TrainingMap& m : maps_) {
     MAGEX_CHECK(m.map != nullptr && m.graph != nullptr);
     operators_.push_back(region_graph_operator(*m.graph));
-    double edge_sum = 0.0;
-    for (const seg::RegionEdge& e : m.graph->edges)
-      edge_sum += e.distance;
-    const double edge_mean =
-        m.graph->edges.empty() ? 1.0 : edge_sum / static_cast<double>(m.graph->edges.size());
-    distance_scale_.push_back(std::max(edge_mean, 1.0));
+    distance_scale_.push_back(mean_edge_length(*m.graph));
     double cells = 0.0;
     for (const seg::RegionNode& node : m.graph->nodes)
       cells += node.cells;

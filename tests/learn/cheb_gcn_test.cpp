@@ -314,3 +314,68 @@ TEST(ChebGcn, MaskedForwardEvaluatesOnlyValidNodesWithTheSameValues) {
 
 }  // namespace
 }  // namespace magex::learn
+
+namespace magex::learn {
+namespace {
+
+// The fixed input prior adds X[v] . prior to every output path (single, batch, masked batch,
+// chosen actions) and nothing else: the same weights without it give the difference exactly.
+TEST(ChebGcn, InputPriorAddsTheFeatureDotPriorOnEveryPath) {
+  ChebGcnConfig with = testing::custom_config(4, 3, {8, 6});
+  with.input_prior = {0.0f, 0.5f, 0.0f, -10.0f};
+  const ChebGcnConfig without = testing::custom_config(4, 3, {8, 6});
+  const ChebGcn a(with, 5);
+  ChebGcn b(without, 5);
+  ASSERT_EQ(a.parameter_count(), b.parameter_count());  // the prior is not a parameter
+  std::copy(a.parameters().begin(), a.parameters().end(), b.parameters().begin());
+  const ScaledLaplacian graph = testing::random_laplacian(12, 0.2, 3);
+  std::vector<FeatureMatrix> states{testing::random_features(12, 4, 1),
+                                    testing::random_features(12, 4, 2)};
+  const std::vector<const FeatureMatrix*> ptrs{&states[0], &states[1]};
+  const auto prior = [&](int s, int v) {
+    return 0.5f * states[s](v, 1) - 10.0f * states[s](v, 3);
+  };
+  ChebGcn::Workspace ws;
+  ChebGcn::Matrix qa, qb;
+  a.q_values_batch(graph, ptrs, ws, qa);
+  b.q_values_batch(graph, ptrs, ws, qb);
+  std::vector<std::uint8_t> valid(12, 0);
+  for (int v = 0; v < 12; v += 3) valid[v] = 1;
+  const std::vector<std::span<const std::uint8_t>> masks{valid, valid};
+  ChebGcn::Matrix qa_masked;
+  a.q_values_batch(graph, ptrs, ws, qa_masked, masks);
+  ChebGcn::Vector single;
+  a.q_values(graph, states[1], ws, single);
+  for (int s = 0; s < 2; ++s) {
+    for (int v = 0; v < 12; ++v) {
+      EXPECT_NEAR(qa(s, v), qb(s, v) + prior(s, v), 1e-4f) << s << " " << v;
+      if (valid[v] != 0) {
+        EXPECT_NEAR(qa_masked(s, v), qa(s, v), 1e-4f) << s << " " << v;
+      }
+    }
+  }
+  for (int v = 0; v < 12; ++v) EXPECT_NEAR(single(v), qa(1, v), 1e-4f) << v;
+  const std::vector<int> actions{4, 9};
+  ChebGcn::Vector chosen_a, chosen_b;
+  ChebGcn::Workspace wa, wb;
+  a.forward_chosen(graph, ptrs, actions, wa, chosen_a);
+  b.forward_chosen(graph, ptrs, actions, wb, chosen_b);
+  for (int s = 0; s < 2; ++s) {
+    EXPECT_NEAR(chosen_a(s), chosen_b(s) + prior(s, actions[s]), 1e-4f) << s;
+  }
+  // The prior adds nothing to the gradient: it is fixed.
+  std::vector<float> ga(a.parameter_count(), 0.0f), gb(b.parameter_count(), 0.0f);
+  const std::vector<float> dq{1.0f, -0.5f};
+  a.backward_chosen(graph, dq, wa, ga);
+  b.backward_chosen(graph, dq, wb, gb);
+  EXPECT_EQ(ga, gb);
+}
+
+TEST(ChebGcnConfig, RejectsAPriorOfTheWrongSize) {
+  ChebGcnConfig c = testing::custom_config(4, 3, {8});
+  c.input_prior = {1.0f, 2.0f};
+  EXPECT_THROW(c.validate(), ConfigError);
+}
+
+}  // namespace
+}  // namespace magex::learn

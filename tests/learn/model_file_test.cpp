@@ -9,6 +9,7 @@
 #include "learn_test_util.hpp"
 #include "magex/core/error.hpp"
 #include "magex/core/files.hpp"
+#include "magex/learn/node_features.hpp"
 #include "test_support.hpp"
 
 namespace magex::learn {
@@ -107,6 +108,36 @@ TEST(ModelFile, TamperedContentsAreRejected) {
               HasSubstr("format 'other', expected 'magex-chebgcn'"));
   write_file_atomic(dir / "array.json", "[1, 2]");
   EXPECT_THAT(load_error(dir / "array.json"), HasSubstr("expected a JSON object"));
+}
+
+}  // namespace
+}  // namespace magex::learn
+
+namespace magex::learn {
+namespace {
+
+TEST(ModelFile, InputPriorRoundTripsAndAMismatchIsOneClearError) {
+  const auto dir = magex::testing::make_temp_dir("learn_model_prior");
+  ChebGcnConfig config;
+  config.feature_set = "paper+territory";
+  config.input_features = 6;
+  config.input_prior = distance_prior(FeatureSet::kPaperTerritory, 1.0);
+  ASSERT_EQ(config.input_prior.size(), 6u);
+  EXPECT_FLOAT_EQ(config.input_prior[4], -10.0f);
+  save_model(dir / "model.json", ChebGcn(config, 7));
+  EXPECT_EQ(load_model(dir / "model.json", config).config(), config);
+  ChebGcnConfig none = config;
+  none.input_prior.clear();
+  try {
+    load_model(dir / "model.json", none);
+    FAIL() << "no error";
+  } catch (const InputError& e) {
+    EXPECT_THAT(e.what(), ::testing::HasSubstr("built with input prior [0.0,0.0,0.0,0.0,-10.0,0.0]"));
+    EXPECT_THAT(e.what(), ::testing::HasSubstr("the options ask for none"));
+  }
+  EXPECT_THROW(distance_prior(FeatureSet::kPaper, 1.0), ConfigError);
+  EXPECT_THROW(distance_prior(FeatureSet::kPaperTerritory, -1.0), ConfigError);
+  EXPECT_TRUE(distance_prior(FeatureSet::kPaper, 0.0).empty());
 }
 
 }  // namespace

@@ -44,6 +44,10 @@ struct TrainingRunResult {
   double wall_s = 0.0;
 };
 
+/// A training config as JSON (the manifest's record and reproduce's identity): every setting that
+/// changes what is learned, under the names of `magex train`'s options.
+nlohmann::json training_identity(const learn::TrainConfig& config);
+
 /// Columns of train.csv and eval.csv.
 inline constexpr const char* kTrainCsvHeader =
     "episode,map,agents,epsilon,return,mean_distance,coverage,loss,transitions,updates,status";

@@ -22,8 +22,13 @@ struct ChebGcnConfig {
   int input_features = 4;              ///< F_0, features per node
   int chebyshev_order = 3;             ///< K: filters are polynomials of degree K - 1 in L~
   std::vector<int> layer_widths{32, 32};  ///< output width of each Chebyshev layer, in order
+  /// A fixed (not learned) prior added to every output: Q(s, v) += X[v] . input_prior. Empty
+  /// (the default) means none; otherwise one finite weight per input feature. With
+  /// "paper+territory" and -kTerritoryUnits on column 4 it is minus the path distance in mean
+  /// edge lengths, the distance reward of reaching v, so the network learns the rest.
+  std::vector<float> input_prior;
   /// Throws ConfigError for a count below 1 or unlike the named feature set's, an unknown set, an
-  /// order below 1, or an empty or non-positive width.
+  /// order below 1, an empty or non-positive width, or a prior of the wrong size.
   void validate() const;
   /// Number of parameters: sum over layers of K F_in F_out + F_out, plus F_last + 1 for the head.
   std::size_t parameter_count() const;
@@ -130,6 +135,10 @@ class BasicChebGcn {
   std::vector<LayerView> layers_;
   std::size_t head_ = 0;  ///< offset of the head weights; the offset c follows them
   std::vector<Scalar> parameters_;
+  std::vector<Scalar> prior_;  ///< config_.input_prior in Scalar
+  Eigen::Map<const Vector> prior_vector() const {
+    return Eigen::Map<const Vector>(prior_.data(), static_cast<Eigen::Index>(prior_.size()));
+  }
 };
 
 /// The float network used for learning and decisions.

@@ -4,6 +4,7 @@
 #include <cstdint>
 #include <span>
 #include <string>
+#include <vector>
 
 #include "magex/learn/cheb_gcn.hpp"
 
@@ -15,7 +16,7 @@ enum class FeatureSet {
   kPaperDistance,  ///< "paper+distance": the one-hot plus the normalised path distance (5)
   kExtended,       ///< "extended": paper+distance plus undetected fraction and segment size (7)
   /// "paper+territory": the one-hot, this agent's grid path distance and the nearest other
-  /// agent's, both in units of 10 mean region-graph edges, capped at 3 (6)
+  /// agent's, both in units of 10 mean region-graph edges, capped at 5 (6)
   kPaperTerritory,
 };
 
@@ -46,7 +47,13 @@ struct NodeStateView {
 /// Distances in "paper+territory" are divided by this many distance units, then capped.
 inline constexpr double kTerritoryUnits = 10.0;
 /// The cap of a "paper+territory" distance column (also the value for +inf).
-inline constexpr double kTerritoryCap = 3.0;
+inline constexpr double kTerritoryCap = 5.0;
+
+/// The ChebGcnConfig::input_prior that adds -weight x (path distance in mean edge lengths) to
+/// every Q(s, v): weight 1 is the distance reward of walking to v. Empty for weight 0. Throws
+/// ConfigError (key 'distance_prior') for a negative weight or a set without that column
+/// (only paper+territory has it).
+std::vector<float> distance_prior(FeatureSet set, double weight);
 
 /// Fills `out` (resized to n x feature_count(set)). Columns 0-3 are the paper's one-hot with the
 /// priority this agent > another agent > explored > unexplored, so each row has exactly one 1.
