@@ -23,7 +23,6 @@ struct ReproduceOptions {
   int train_generated = -1;
   std::int64_t figure5_episodes = -1;
   int figure5_agents = -1;
-  std::string model;
   std::string features = "paper+distance";
   double distance_prior = 0.0;
 };
@@ -43,7 +42,7 @@ void run(ReproduceOptions& o) {
   };
   train.episodes = pick(o.train_episodes, std::int64_t{3000}, std::int64_t{40});
   o.config.train_generated = pick(o.train_generated, 8, 0);
-  o.config.train_eval_every = o.quick ? 0 : std::max<std::int64_t>(1, train.episodes / 6);
+  o.config.train_eval_every = o.quick ? 0 : std::max<std::int64_t>(1, train.episodes / 3);
   o.config.figure5_episodes = pick(o.figure5_episodes, std::int64_t{800}, std::int64_t{30});
   o.config.figure5_last = std::min<std::int64_t>(o.quick ? 10 : 100, o.config.figure5_episodes);
   o.config.figure5_agents_max = pick(o.figure5_agents, 10, 2);
@@ -51,8 +50,10 @@ void run(ReproduceOptions& o) {
   train.network.feature_set = learn::feature_set_name(features);
   train.network.input_features = learn::feature_count(features);
   train.network.input_prior = learn::distance_prior(features, o.distance_prior);
-  o.config.table_model = o.model;
-  if (o.model.empty() && o.quick && std::filesystem::exists("models/magdqn.json"))
+  // --model (a planner option) names the model of Table I's magdqn row; without it the run's
+  // own centralised model, or with --quick the committed one when run from the repository.
+  o.config.table_model = o.config.eval.planner.model_path;
+  if (o.config.table_model.empty() && o.quick && std::filesystem::exists("models/magdqn.json"))
     o.config.table_model = "models/magdqn.json";
   train.sim = eval.sim;
   train.planner.explored_rule = eval.planner.explored_rule;
@@ -108,10 +109,6 @@ void add_reproduce_command(CLI::App& parent) {
                   "Figure 5 episodes per team size and mode (default 800, quick 30)");
   app->add_option("--figure5-agents", o->figure5_agents,
                   "Figure 5 team sizes 1..N (default 10, quick 2)");
-  app->add_option("--model", o->model,
-                  "model of Table I's magdqn row (default: the centralised model the run trains; "
-                  "--quick: models/magdqn.json when run from the repository)")
-      ->type_name("FILE");
   app->add_option("--features", o->features,
                   "MAG-DQN node features: paper, paper+distance, extended, paper+territory")
       ->capture_default_str();

@@ -1,7 +1,12 @@
 // SPDX-License-Identifier: MIT
 #include "magex/exp/learning_curves.hpp"
 
+#include <algorithm>
+#include <atomic>
 #include <chrono>
+#include <exception>
+#include <mutex>
+#include <thread>
 #include <cmath>
 #include <cstdio>
 #include <map>
@@ -80,6 +85,7 @@ void LearningCurvesConfig::validate() const {
   if (train.episodes < 1) {
     throw ConfigError("episodes", std::to_string(train.episodes), "must be >= 1");
   }
+  if (threads < 0) throw ConfigError("threads", std::to_string(threads), "must be >= 0");
   if (last < 1 || last > train.episodes) {
     throw ConfigError("last", std::to_string(last),
                       "must be in [1, episodes = " + std::to_string(train.episodes) + "]");
@@ -114,49 +120,86 @@ std::vector<CurvePoint> run_learning_curves(const LearningCurvesConfig& config,
   } else {
     write_file_atomic(csv, std::string(kFigure5CsvHeader) + "\n");
   }
-  const int runs = static_cast<int>(config.modes.size()) *
-                   (config.agents_max - config.agents_min + 1);
-  int index = 0;
+  std::vector<std::pair<learn::TrainMode, int>> pending;
   for (learn::TrainMode mode : config.modes) {
     for (int n = config.agents_min; n <= config.agents_max; ++n) {
-      ++index;
-      if (done.count({learn::to_string(mode), n})) continue;
-      const auto t0 = std::chrono::steady_clock::now();
-      learn::TrainConfig tc = config.train;
-      tc.mode = mode;
-      tc.agents_min = tc.agents_max = n;
-      learn::Trainer trainer(tc, maps);
-      double sum = 0.0;
-      double sum_sq = 0.0;
-      double coverage = 0.0;
-      while (trainer.episode() < tc.episodes) {
-        const learn::EpisodeLog log = trainer.run_episode();
-        if (log.episode >= tc.episodes - config.last) {
-          sum += log.mean_distance;
-          sum_sq += log.mean_distance * log.mean_distance;
-          coverage += log.coverage;
-        }
-      }
-      const auto k = static_cast<double>(config.last);
-      CurvePoint p;
-      p.mode = learn::to_string(mode);
-      p.agents = n;
-      p.mean_distance = sum / k;
-      p.std_distance = std::sqrt(std::max(sum_sq / k - p.mean_distance * p.mean_distance, 0.0));
-      p.coverage = coverage / k;
-      append_line_durable(csv, p.mode + "," + std::to_string(n) + "," +
-                                   std::to_string(tc.episodes) + "," +
-                                   std::to_string(config.last) + "," + fmt(p.mean_distance) +
-                                   "," + fmt(p.std_distance) + "," + fmt(p.coverage));
-      done[{p.mode, n}] = p;
-      const double wall =
-          std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-      log_info("figure 5 [" + std::to_string(index) + "/" + std::to_string(runs) + "] " + p.mode +
-               " with " + std::to_string(n) + " agents: mean distance " + fmt(p.mean_distance) +
-               " over the last " + std::to_string(config.last) + " episodes (" + fmt(wall) +
-               " s)");
+      if (!done.count({learn::to_string(mode), n})) pending.emplace_back(mode, n);
     }
   }
+  std::mutex mutex;  // guards done, the CSV and the first error
+  std::exception_ptr error;
+  std::atomic<std::size_t> next{0};
+  std::atomic<int> finished{0};
+  const auto worker = [&] {
+    for (std::size_t i = next++; i < pending.size(); i = next++) {
+      {
+        const std::lock_guard<std::mutex> lock(mutex);
+        if (error) return;
+      }
+      try {
+        const auto [mode, n] = pending[i];
+        const auto t0 = std::chrono::steady_clock::now();
+        learn::TrainConfig tc = config.train;
+        tc.mode = mode;
+        tc.agents_min = tc.agents_max = n;
+        learn::Trainer trainer(tc, maps);
+        double sum = 0.0;
+        double sum_sq = 0.0;
+        double coverage = 0.0;
+        while (trainer.episode() < tc.episodes) {
+          const learn::EpisodeLog log = trainer.run_episode();
+          if (log.episode >= tc.episodes - config.last) {
+            sum += log.mean_distance;
+            sum_sq += log.mean_distance * log.mean_distance;
+            coverage += log.coverage;
+          }
+        }
+        const auto k = static_cast<double>(config.last);
+        CurvePoint p;
+        p.mode = learn::to_string(mode);
+        p.agents = n;
+        p.mean_distance = sum / k;
+        p.std_distance =
+            std::sqrt(std::max(sum_sq / k - p.mean_distance * p.mean_distance, 0.0));
+        p.coverage = coverage / k;
+        const double wall =
+            std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+        const std::lock_guard<std::mutex> lock(mutex);
+        append_line_durable(csv, p.mode + "," + std::to_string(n) + "," +
+                                     std::to_string(tc.episodes) + "," +
+                                     std::to_string(config.last) + "," + fmt(p.mean_distance) +
+                                     "," + fmt(p.std_distance) + "," + fmt(p.coverage));
+        done[{p.mode, n}] = p;
+        log_info("figure 5 [" + std::to_string(++finished) + "/" +
+                 std::to_string(pending.size()) + "] " + p.mode + " with " + std::to_string(n) +
+                 " agents: mean distance " + fmt(p.mean_distance) + " over the last " +
+                 std::to_string(config.last) + " episodes (" + fmt(wall) + " s)");
+      } catch (...) {
+        const std::lock_guard<std::mutex> lock(mutex);
+        if (!error) error = std::current_exception();
+      }
+    }
+  };
+  const int threads =
+      config.threads > 0 ? config.threads
+                         : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+  std::vector<std::thread> pool;
+  for (int t = 1; t < std::min<int>(threads, static_cast<int>(pending.size())); ++t)
+    pool.emplace_back(worker);
+  worker();
+  for (std::thread& t : pool) t.join();
+  if (error) std::rethrow_exception(error);
+  // In a fixed order, whatever order the trainings finished in.
+  std::string text = std::string(kFigure5CsvHeader) + "\n";
+  for (learn::TrainMode mode : config.modes) {
+    for (int n = config.agents_min; n <= config.agents_max; ++n) {
+      const CurvePoint& p = done.at({learn::to_string(mode), n});
+      text += p.mode + "," + std::to_string(n) + "," + std::to_string(config.train.episodes) +
+              "," + std::to_string(config.last) + "," + fmt(p.mean_distance) + "," +
+              fmt(p.std_distance) + "," + fmt(p.coverage) + "\n";
+    }
+  }
+  write_file_atomic(csv, text);
   viz::LinePlot plot;
   plot.title = "MAG-DQN on " + prepared.name + ": mean distance of the last " +
                std::to_string(config.last) + " of " + std::to_string(config.train.episodes) +

@@ -4,7 +4,9 @@
 #include <chrono>
 #include <cstdio>
 #include <cstdlib>
+#include <exception>
 #include <map>
+#include <thread>
 #include <optional>
 #include <sstream>
 #include <utility>
@@ -76,6 +78,7 @@ StageRecord train_models(const ReproduceConfig& config, const fs::path& dir,
                          const std::string& command_line) {
   StageRecord record{"training", 0.0, true};
   const auto t0 = Clock::now();
+  std::vector<TrainingRunConfig> runs;
   for (learn::TrainMode mode : {learn::TrainMode::kCentralised, learn::TrainMode::kDecentralised}) {
     TrainingRunConfig run;
     run.train = config.train;
@@ -94,13 +97,41 @@ StageRecord train_models(const ReproduceConfig& config, const fs::path& dir,
       run.eval_agents.push_back(a);
     run.resume = true;
     run.manifest_config = training_identity(run.train);
-    const fs::path out = dir / "train" / learn::to_string(mode);
-    ensure_directory(out);
-    log_info("reproduce: training " + learn::to_string(mode) + " MAG-DQN, " +
-             std::to_string(run.train.episodes) + " episodes on " +
-             std::to_string(run.maps.size()) + " maps, into " + out.string());
-    const TrainingRunResult result = run_training(run, out, command_line);
-    if (result.ran > 0) record.reused = false;
+    runs.push_back(run);
+  }
+  // The two trainings are independent (each depends only on the seed): one thread each when
+  // there are cores for it.
+  std::vector<TrainingRunResult> results(runs.size());
+  std::vector<std::exception_ptr> errors(runs.size());
+  const auto train = [&](std::size_t i) {
+    try {
+      const std::string mode = learn::to_string(runs[i].train.mode);
+      const fs::path out = dir / "train" / mode;
+      ensure_directory(out);
+      log_info("reproduce: training " + mode + " MAG-DQN, " +
+               std::to_string(runs[i].train.episodes) + " episodes on " +
+               std::to_string(runs[i].maps.size()) + " maps, into " + out.string());
+      results[i] = run_training(runs[i], out, command_line);
+    } catch (...) {
+      errors[i] = std::current_exception();
+    }
+  };
+  const int threads = config.eval.threads > 0
+                          ? config.eval.threads
+                          : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+  if (threads >= 2) {
+    std::thread other(train, 1);
+    train(0);
+    other.join();
+  } else {
+    train(0);
+    train(1);
+  }
+  for (const auto& e : errors) {
+    if (e) std::rethrow_exception(e);
+  }
+  for (const auto& r : results) {
+    if (r.ran > 0) record.reused = false;
   }
   record.wall_s = seconds_since(t0);
   return record;
@@ -122,6 +153,7 @@ StageRecord figure5(const ReproduceConfig& config, const fs::path& dir,
   curves.agents_min = 1;
   curves.agents_max = config.figure5_agents_max;
   curves.last = config.figure5_last;
+  curves.threads = config.eval.threads;
   const fs::path out = dir / "figure5";
   ensure_directory(out);
   record.reused = fs::exists(out / "figure5.png");

@@ -23,6 +23,7 @@ struct LearningCurvesConfig {
   int agents_min = 1;
   int agents_max = 10;
   std::int64_t last = 100;  ///< episodes at the end that are averaged, in [1, episodes]
+  int threads = 1;          ///< trainings run at once; 0 = all cores (results do not depend on it)
   void validate() const;
 };
 
@@ -40,8 +41,10 @@ inline constexpr const char* kFigure5CsvHeader =
     "mode,agents,episodes,last,mean_distance,std_distance,coverage";
 
 /// Trains every (mode, team size) into `dir`/figure5.csv, one durable row per finished training
-/// (rows already there are kept, so a rerun resumes), then plots `dir`/figure5.png. Returns the
-/// points in mode, then team-size order. Progress on stderr.
+/// (rows already there are kept, so a rerun resumes), up to `threads` trainings at once, then
+/// rewrites the file in mode, then team-size order and plots `dir`/figure5.png. Returns the
+/// points in that order. Each training depends only on the seed, so neither the thread count
+/// nor an interruption changes a number. Progress on stderr.
 std::vector<CurvePoint> run_learning_curves(const LearningCurvesConfig& config,
                                             const std::filesystem::path& dir);
 
