@@ -33,7 +33,24 @@ TEST(Reproduce, QuickRunWritesTheReportFiguresAndTrials) {
   EXPECT_THAT(report, HasSubstr("| Hungarian (paper) | 1.000 | 1.000 | 1.000 | 1.000 |"));
   EXPECT_THAT(report, HasSubstr("| hungarian (ours) | 1.000 |"));
   const auto rows = exp::read_trials_csv(dir / "eval" / "trials.csv");
-  EXPECT_EQ(rows.size(), 4u * 4u * 3u);  // planners x team sizes 1-4 x trials
+  EXPECT_EQ(rows.size(), 5u * 4u * 3u);  // planners (magdqn too) x team sizes 1-4 x trials
+  // Trained here (the committed model is out of reach from /): both modes, Figure 5 from
+  // scratch, and the centralised model in Table I and Figure 4.
+  EXPECT_THAT(report, HasSubstr("| magdqn (ours) |"));
+  EXPECT_THAT(report, HasSubstr("## Figure 5: centralised against decentralised learning"));
+  EXPECT_THAT(report, HasSubstr("| centralised | [model.json](train/centralised/model.json)"));
+  for (const char* f : {"train/centralised/model.json", "train/centralised/train.csv",
+                        "train/centralised/checkpoint.bin", "train/decentralised/model.json",
+                        "train/decentralised/model-agent3.json", "figure5/figure5.csv",
+                        "figure5/figure5.png"}) {
+    EXPECT_TRUE(std::filesystem::exists(dir / f)) << f;
+  }
+  const std::string curves = read_file(dir / "figure5" / "figure5.csv");
+  EXPECT_THAT(curves, HasSubstr("centralised,1,30,10,"));
+  EXPECT_THAT(curves, HasSubstr("decentralised,2,30,10,"));
+  std::size_t magdqn_rows = 0;
+  for (const auto& row : rows) magdqn_rows += row.planner == "magdqn" ? 1 : 0;
+  EXPECT_EQ(magdqn_rows, 4u * 3u);
   for (const auto& row : rows) EXPECT_EQ(row.status, "ok");
   for (const char* f : {"maps", "figures", "manifest.json"}) {
     EXPECT_TRUE(std::filesystem::exists(dir / f)) << f;
@@ -51,6 +68,13 @@ TEST(Reproduce, QuickRunWritesTheReportFiguresAndTrials) {
   EXPECT_THAT(again.output, HasSubstr("table1"));
   EXPECT_THAT(again.output, HasSubstr("(reused)"));
   EXPECT_EQ(read_file(dir / "eval" / "trials.csv"), trials);
+  EXPECT_THAT(again.output, HasSubstr("training"));
+
+  // Another configuration in the same folder is refused, naming the folder's record.
+  const auto other = reproduce("--quick -q --train-episodes 41 --out " + dir.string());
+  EXPECT_EQ(other.code, 3) << other.output;
+  EXPECT_THAT(other.output, HasSubstr("reproduce_config.json: the folder holds a run of another "
+                                      "configuration; use another --out"));
 }
 
 TEST(Reproduce, FullRunWithoutTheSharedMapsSaysWhatToDo) {
