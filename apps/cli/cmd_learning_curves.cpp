@@ -23,6 +23,7 @@ struct CurvesOptions {
   std::string reward = "distance";
   double distance_prior = 0.0;
   std::int64_t last = 100;
+  int threads = 1;
   std::string out;
 };
 
@@ -44,6 +45,7 @@ void run(CurvesOptions& o) {
   curves.agents_min = lo;
   curves.agents_max = hi;
   curves.last = o.last;
+  curves.threads = o.threads;
   curves.validate();
   const auto dir = prepare_out_dir(o.out, "learning-curves", /*allow_existing=*/true);
   exp::run_learning_curves(curves, dir);
@@ -78,6 +80,9 @@ void add_learning_curves_command(CLI::App& parent) {
   app->add_option("--max-decisions", o->config.max_decisions, "decision cap per episode")
       ->capture_default_str();
   app->add_option("--seed", o->config.seed, "root seed")->capture_default_str();
+  app->add_option("--threads", o->threads,
+                  "trainings at once; 0 = all cores (the numbers do not depend on it)")
+      ->capture_default_str();
   app->add_option("--out", o->out,
                   "output folder; rerunning with it resumes (default runs/learning-curves-<utc>)")
       ->type_name("DIR");

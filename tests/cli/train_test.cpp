@@ -105,5 +105,22 @@ TEST(Train, PeriodicEvaluationWritesEvalCsv) {
   EXPECT_EQ(std::count(eval.begin(), eval.end(), '\n'), 5);  // header + 2 evaluations x 2 trials
 }
 
+// Figure 5's trainings are independent: the same numbers, in the same order, on one or two
+// threads.
+TEST(LearningCurves, ThreadCountDoesNotChangeTheResults) {
+  const std::string args =
+      "learning-curves --map-size 50x40 --map-seed 2 --episodes 5 --last 2 --agents 1-2 "
+      "--seed 4 -q";
+  const auto one = testing::make_temp_dir("curves") / "one";
+  const auto two = testing::make_temp_dir("curves") / "two";
+  ASSERT_EQ(testing::run_cli(args + " --threads 1 --out " + one.string()).code, 0);
+  const auto o = testing::run_cli(args + " --threads 2 --out " + two.string());
+  ASSERT_EQ(o.code, 0) << o.output;
+  const std::string csv = read_file(one / "figure5.csv");
+  EXPECT_EQ(std::count(csv.begin(), csv.end(), '\n'), 5);  // header + 2 modes x 2 team sizes
+  EXPECT_EQ(read_file(two / "figure5.csv"), csv);
+  EXPECT_TRUE(std::filesystem::exists(two / "figure5.png"));
+}
+
 }  // namespace
 }  // namespace magex
