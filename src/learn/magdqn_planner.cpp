@@ -2,6 +2,7 @@
 #include "magex/learn/magdqn_planner.hpp"
 
 #include <algorithm>
+#include <filesystem>
 #include <limits>
 #include <utility>
 
@@ -51,7 +52,25 @@ std::shared_ptr<const ScaledLaplacian> region_graph_operator(const seg::RegionGr
 
 MagDqnPlanner::MagDqnPlanner(const plan::PlannerConfig& config,
                              const std::optional<ChebGcnConfig>& expected)
-    : MagDqnPlanner(config, load_for_planner(config, expected)) {}
+    : MagDqnPlanner(config, load_for_planner(config, expected)) {
+  // A decentralised model: model-agent<k>.json beside model.json holds agent k's network (as
+  // `magex train --mode decentralised` writes them), the same shape as agent 0's.
+  const std::filesystem::path path(config.model_path);
+  if (path.filename() != "model.json")
+    return;
+  for (int k = 1;; ++k) {
+    const auto sibling = path.parent_path() / ("model-agent" + std::to_string(k) + ".json");
+    if (!std::filesystem::exists(sibling))
+      break;
+    agent_networks_.push_back(load_model(sibling, network_.config()));
+  }
+}
+
+const ChebGcn& MagDqnPlanner::network_for(int agent) const {
+  if (agent >= 1 && agent <= static_cast<int>(agent_networks_.size()))
+    return agent_networks_[static_cast<std::size_t>(agent - 1)];
+  return network_;
+}
 
 MagDqnPlanner::MagDqnPlanner(const plan::PlannerConfig& config, ChebGcn network, DecisionHook* hook)
     : GraphPlanner(config),
@@ -197,7 +216,7 @@ void MagDqnPlanner::assign_nodes(const sim::World& world, std::span<const int> i
     if (hook_ != nullptr) {
       choice = hook_->choose(world, agent, state_, valid_);
     } else {
-      network_.q_values(*operator_, state_, workspace_, q_, valid_);
+      network_for(agent).q_values(*operator_, state_, workspace_, q_, valid_);
       choice = masked_argmax(std::span<const float>(q_.data(), static_cast<std::size_t>(q_.size())),
                              valid_);
     }

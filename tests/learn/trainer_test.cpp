@@ -15,6 +15,7 @@
 #include "magex/map/grid_map.hpp"
 #include "magex/seg/region_graph.hpp"
 #include "magex/sim/episode.hpp"
+#include "test_support.hpp"
 
 namespace magex::learn {
 namespace {
@@ -280,6 +281,33 @@ TEST(MagDqnPlanner, SavedAndLoadedModelsDecideAlike) {
       EXPECT_EQ(logs[0][i].t, logs[1][i].t);
     }
   }
+}
+
+// A decentralised model's agent k decides with model-agent<k>.json; agents beyond the files fall
+// back to model.json; a sibling of another shape is refused.
+TEST(MagDqnPlanner, LoadsEveryAgentsNetworkOfADecentralisedModel) {
+  const auto dir = magex::testing::make_temp_dir("magdqn_dec");
+  ChebGcnConfig shape;
+  ChebGcn shared(shape, 1);
+  save_model(dir / "model.json", shared);
+  save_model(dir / "model-agent1.json", ChebGcn(shape, 2));
+  save_model(dir / "model-agent2.json", ChebGcn(shape, 3));
+  plan::PlannerConfig pc;
+  pc.model_path = (dir / "model.json").string();
+  const MagDqnPlanner planner(pc);
+  ASSERT_EQ(planner.agent_network_count(), 2);
+  const auto params = [](const ChebGcn& n) {
+    return std::vector<float>(n.parameters().begin(), n.parameters().end());
+  };
+  EXPECT_EQ(params(planner.network_for(0)), params(shared));
+  EXPECT_EQ(params(planner.network_for(1)), params(ChebGcn(shape, 2)));
+  EXPECT_EQ(params(planner.network_for(2)), params(ChebGcn(shape, 3)));
+  EXPECT_EQ(params(planner.network_for(7)), params(shared));
+  ChebGcnConfig wider = shape;
+  wider.layer_widths = {16, 16};
+  save_model(dir / "model-agent3.json", ChebGcn(wider, 4));
+  EXPECT_THAT([&] { MagDqnPlanner p(pc); },
+              ::testing::ThrowsMessage<InputError>(HasSubstr("model-agent3.json")));
 }
 
 TEST(MagDqnPlanner, RefusesModelsForOtherFeaturesAndMissingFiles) {

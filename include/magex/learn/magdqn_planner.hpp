@@ -67,7 +67,9 @@ class MagDqnPlanner final : public plan::GraphPlanner {
  public:
   /// Loads the model from config.model_path. Throws ConfigError when no path is given and one
   /// InputError (see load_model) for a missing, truncated or mismatched file; `expected`, when
-  /// given, is the shape the caller requires (another feature set or K is refused).
+  /// given, is the shape the caller requires (another feature set or K is refused). When the
+  /// path ends in model.json, model-agent1.json, model-agent2.json, ... beside it (a
+  /// decentralised model) are loaded too, each checked against model.json's shape.
   explicit MagDqnPlanner(const plan::PlannerConfig& config,
                          const std::optional<ChebGcnConfig>& expected = std::nullopt);
   /// Uses a network in memory (trainer, evaluation). `hook`, when not null, makes the decisions
@@ -86,6 +88,11 @@ class MagDqnPlanner final : public plan::GraphPlanner {
   void set_operator(const seg::RegionGraph* graph, std::shared_ptr<const ScaledLaplacian> op);
   const std::shared_ptr<const ScaledLaplacian>& graph_operator() const { return operator_; }
   const ChebGcn& network() const { return network_; }
+  /// The network that decides for `agent`: agent k's of a decentralised model (model-agent<k>.json
+  /// beside model.json), else the shared one (agents beyond the model's count use it too).
+  const ChebGcn& network_for(int agent) const;
+  /// Networks loaded besides the shared one (0 for a centralised model).
+  int agent_network_count() const { return static_cast<int>(agent_networks_.size()); }
   FeatureSet feature_set() const { return features_; }
 
   /// The state of `agent` with `pending` nodes counting as targeted by another agent, into
@@ -99,6 +106,7 @@ class MagDqnPlanner final : public plan::GraphPlanner {
 
  private:
   ChebGcn network_;
+  std::vector<ChebGcn> agent_networks_;  ///< agents 1.. of a decentralised model
   FeatureSet features_;
   DecisionHook* hook_ = nullptr;
   const seg::RegionGraph* operator_graph_ = nullptr;
