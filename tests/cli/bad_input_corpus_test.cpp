@@ -9,6 +9,7 @@
 #include <filesystem>
 #include <fstream>
 #include <map>
+#include <ostream>
 #include <regex>
 #include <sstream>
 #include <string>
@@ -31,6 +32,9 @@ struct CorpusCase {
   std::string command;
   int line = 0;
 };
+
+// gtest (and so ctest's test names) show a case by its name rather than its bytes.
+void PrintTo(const CorpusCase& c, std::ostream* os) { *os << c.name; }
 
 fs::path corpus_dir() { return fs::path(MAGEX_SOURCE_DIR) / "tests" / "corpus"; }
 
