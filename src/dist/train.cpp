@@ -94,44 +94,6 @@ learn::EpisodeLog unpack_episode(const std::string& bytes,
   return log;
 }
 
-std::string fmt(double v) {
-  char buffer[64];
-  std::snprintf(buffer, sizeof(buffer), "%.6g", v);
-  return buffer;
-}
-
-// The maps of a run, prepared, and the trainer on them (what exp::run_training builds).
-struct PreparedRun {
-  std::vector<exp::PreparedMap> prepared;
-  std::unique_ptr<learn::Trainer> trainer;
-};
-
-PreparedRun prepare_run(const exp::TrainingRunConfig& config, bool quiet) {
-  config.validate();
-  const learn::TrainConfig& c = config.train;
-  std::optional<learn::ChebGcn> initial;
-  if (config.initial_model)
-    initial = learn::load_model(*config.initial_model, c.network);
-  PreparedRun run;
-  run.prepared.reserve(config.maps.size());
-  for (const exp::MapSource& s : config.maps) {
-    run.prepared.push_back(exp::prepare(s, config.segmentation, c.sim.sensor_range_cells));
-  }
-  std::vector<learn::TrainingMap> maps;
-  for (const exp::PreparedMap& p : run.prepared) {
-    maps.push_back({p.name, &p.map, &p.graph});
-    if (!quiet) {
-      log_info("map " + p.name + ": " + std::to_string(p.map.width()) + "x" +
-               std::to_string(p.map.height()) + " cells, " + std::to_string(p.graph.num_nodes()) +
-               " nodes");
-    }
-  }
-  run.trainer = std::make_unique<learn::Trainer>(c, maps);
-  if (initial)
-    run.trainer->set_initial_network(*initial);
-  return run;
-}
-
 std::string pack_parameters(const std::vector<float>& parameters) {
   Packer p;
   p.put_vector(parameters);
@@ -308,105 +270,45 @@ void run_actor(learn::Trainer& trainer) {
   act(trainer, *payload);
 }
 
+namespace {
+
+// The learner's episodes: from the actors, through a Learner, into exp::run_training's loop.
+class LearnerSource final : public exp::EpisodeSource {
+ public:
+  LearnerSource(Gate& gate, std::int64_t sync_every) : gate_(gate), sync_every_(sync_every) {}
+  void begin(learn::Trainer& trainer, std::int64_t end_episode) override {
+    if (trainer.episode() < end_episode) {
+      learner_ = std::make_unique<Learner>(gate_, trainer, end_episode, sync_every_);
+    } else {
+      gate_.open("");  // nothing to do: the actors are released with an empty range
+    }
+  }
+  learn::EpisodeLog next(learn::Trainer&) override { return learner_->next(); }
+  void finish(nlohmann::json& manifest_config) override {
+    // Each rank's CPU time: what the run would take on idle cores is about the largest.
+    if (learner_) manifest_config["dispatch"]["rank_cpu_s"] = learner_->finish();
+  }
+
+ private:
+  Gate& gate_;
+  std::int64_t sync_every_;
+  std::unique_ptr<Learner> learner_;
+};
+
+}  // namespace
+
 exp::TrainingRunResult run_training_learner(Gate& gate, const exp::TrainingRunConfig& config,
                                             const std::filesystem::path& dir,
                                             const std::string& command_line,
                                             std::int64_t sync_every) {
-  namespace fs = std::filesystem;
-  using Clock = std::chrono::steady_clock;
-  const auto started = Clock::now();
-  PreparedRun run = prepare_run(config, /*quiet=*/false);
-  learn::Trainer& trainer = *run.trainer;
-  const learn::TrainConfig& c = config.train;
-
-  const fs::path checkpoint = dir / "checkpoint.bin";
-  const fs::path train_csv = dir / "train.csv";
-  const fs::path eval_csv = dir / "eval.csv";
-  if (config.resume && fs::exists(checkpoint)) {
-    trainer.load_checkpoint(checkpoint);
-    log_info("resuming at episode " + std::to_string(trainer.episode()));
-  }
-  exp::truncate_training_log(train_csv, exp::kTrainCsvHeader, trainer.episode());
-  if (config.eval_every > 0) {
-    exp::truncate_training_log(eval_csv, exp::kTrainEvalCsvHeader, trainer.episode());
-  }
-
-  exp::Manifest manifest;
-  manifest.command = "train";
-  manifest.command_line = command_line;
-  manifest.config = config.manifest_config;
-  manifest.config["segmentation"] = config.segmentation.to_json();
-  manifest.config["maps"] = nlohmann::json::array();
-  for (const exp::PreparedMap& p : run.prepared)
-    manifest.config["maps"].push_back(p.name);
-  manifest.config["dispatch"] = {{"mpi_ranks", size()},
-                                 {"learner", 0},
-                                 {"actors", size() - 1},
-                                 {"sync_every_episodes", sync_every},
-                                 {"log_order", "arrival"}};
-  manifest.started_utc = exp::utc_now_iso8601();
-  exp::write_manifest(dir, manifest);
-
-  exp::TrainingRunResult result;
-  std::int64_t end = c.episodes;
-  if (config.stop_after > 0)
-    end = std::min(end, trainer.episode() + config.stop_after);
-  if (trainer.episode() < end) {
-    Learner learner(gate, trainer, end, sync_every);
-    auto last = Clock::now();
-    while (trainer.episode() < end) {
-      ++result.ran;
-      const learn::EpisodeLog log = learner.next();
-      const auto now = Clock::now();
-      const double wall = std::chrono::duration<double>(now - last).count();
-      last = now;
-      append_line_durable(train_csv, exp::train_csv_row(log));
-      char line[512];
-      std::snprintf(line, sizeof(line),
-                    "episode %lld/%lld (#%lld) %s agents=%d eps=%.3f return=%.3f distance=%.1f "
-                    "coverage=%.3f loss=%.4g (%.3f s)",
-                    static_cast<long long>(trainer.episode()), static_cast<long long>(c.episodes),
-                    static_cast<long long>(log.episode), log.map.c_str(), log.agents, log.epsilon,
-                    log.episode_return, log.mean_distance, log.coverage, log.loss, wall);
-      log_info(line);
-      const std::int64_t done = trainer.episode();
-      if (config.eval_every > 0 && (done % config.eval_every == 0 || done == c.episodes)) {
-        double sum_m = 0.0;
-        double sum_h = 0.0;
-        for (const learn::EvalRow& r : trainer.evaluate(config.eval_trials, config.eval_agents)) {
-          append_line_durable(
-              eval_csv, std::to_string(done) + "," + r.map + "," + std::to_string(r.agents) + "," +
-                            std::to_string(r.trial) + "," + fmt(r.magdqn_distance) + "," +
-                            fmt(r.hungarian_distance) + "," + fmt(r.magdqn_coverage));
-          sum_m += r.magdqn_distance;
-          sum_h += r.hungarian_distance;
-        }
-        char line2[160];
-        std::snprintf(line2, sizeof(line2),
-                      "eval after %lld episodes: magdqn/hungarian distance = %.3f",
-                      static_cast<long long>(done), sum_h > 0.0 ? sum_m / sum_h : 0.0);
-        log_info(line2);
-      }
-      if (done % config.checkpoint_every == 0 || done == end) {
-        exp::save_models(trainer, dir);
-        trainer.save_checkpoint(checkpoint);
-      }
-    }
-    // Each rank's CPU time: what the run would take on idle cores is about the largest.
-    manifest.config["dispatch"]["rank_cpu_s"] = learner.finish();
-  } else {
-    gate.open("");  // nothing to do: the actors are released with an empty range
-    if (!fs::exists(dir / "model.json"))
-      exp::save_models(trainer, dir);
-  }
-  result.episodes_done = trainer.episode();
-  result.wall_s = std::chrono::duration<double>(Clock::now() - started).count();
-  manifest.finished_utc = exp::utc_now_iso8601();
-  manifest.wall_s = result.wall_s;
-  manifest.stages["episodes_per_s"] =
-      result.wall_s > 0 ? static_cast<double>(result.ran) / result.wall_s : 0.0;
-  exp::write_manifest(dir, manifest);
-  return result;
+  exp::TrainingRunConfig run = config;
+  run.manifest_config["dispatch"] = {{"mpi_ranks", size()},
+                                     {"learner", 0},
+                                     {"actors", size() - 1},
+                                     {"sync_every_episodes", sync_every},
+                                     {"log_order", "arrival"}};
+  LearnerSource source(gate, sync_every);
+  return exp::run_training(run, dir, command_line, &source);
 }
 
 void run_training_actor(const exp::TrainingRunConfig& config) {
@@ -416,12 +318,12 @@ void run_training_actor(const exp::TrainingRunConfig& config) {
   if (!payload || payload->empty())
     return;
   set_interdependent(true);  // from here on the learner counts on this rank
-  PreparedRun run;
+  exp::PreparedTraining run;
   {
     const LogLevel level = log_level();
     if (level < LogLevel::kWarning)
       set_log_level(LogLevel::kWarning);
-    run = prepare_run(config, /*quiet=*/true);
+    run = exp::prepare_training(config, /*quiet=*/true);
     set_log_level(level);
   }
   act(*run.trainer, *payload);

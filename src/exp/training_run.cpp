@@ -1,6 +1,7 @@
 // SPDX-License-Identifier: MIT
 #include "magex/exp/training_run.hpp"
 
+#include <algorithm>
 #include <chrono>
 #include <cstdio>
 #include <string_view>
@@ -142,29 +143,37 @@ void save_models(const learn::Trainer& trainer, const fs::path& dir) {
   }
 }
 
-TrainingRunResult run_training(const TrainingRunConfig& config, const fs::path& dir,
-                               const std::string& command_line) {
-  using Clock = std::chrono::steady_clock;
+PreparedTraining prepare_training(const TrainingRunConfig& config, bool quiet) {
   config.validate();
   const learn::TrainConfig& c = config.train;
   std::optional<learn::ChebGcn> initial;
   if (config.initial_model) initial = learn::load_model(*config.initial_model, c.network);
-
-  const auto started = Clock::now();
-  std::vector<PreparedMap> prepared;
-  prepared.reserve(config.maps.size());
+  PreparedTraining run;
+  run.maps.reserve(config.maps.size());
   for (const MapSource& s : config.maps) {
-    prepared.push_back(prepare(s, config.segmentation, c.sim.sensor_range_cells));
+    run.maps.push_back(prepare(s, config.segmentation, c.sim.sensor_range_cells));
   }
   std::vector<learn::TrainingMap> maps;
-  for (const PreparedMap& p : prepared) {
+  for (const PreparedMap& p : run.maps) {
     maps.push_back({p.name, &p.map, &p.graph});
-    log_info("map " + p.name + ": " + std::to_string(p.map.width()) + "x" +
-             std::to_string(p.map.height()) + " cells, " + std::to_string(p.graph.num_nodes()) +
-             " nodes");
+    if (!quiet) {
+      log_info("map " + p.name + ": " + std::to_string(p.map.width()) + "x" +
+               std::to_string(p.map.height()) + " cells, " + std::to_string(p.graph.num_nodes()) +
+               " nodes");
+    }
   }
-  learn::Trainer trainer(c, maps);
-  if (initial) trainer.set_initial_network(*initial);
+  run.trainer = std::make_unique<learn::Trainer>(c, maps);
+  if (initial) run.trainer->set_initial_network(*initial);
+  return run;
+}
+
+TrainingRunResult run_training(const TrainingRunConfig& config, const fs::path& dir,
+                               const std::string& command_line, EpisodeSource* source) {
+  using Clock = std::chrono::steady_clock;
+  const auto started = Clock::now();
+  PreparedTraining run = prepare_training(config);
+  learn::Trainer& trainer = *run.trainer;
+  const learn::TrainConfig& c = config.train;
 
   const fs::path checkpoint = dir / "checkpoint.bin";
   const fs::path train_csv = dir / "train.csv";
@@ -182,27 +191,35 @@ TrainingRunResult run_training(const TrainingRunConfig& config, const fs::path& 
   manifest.config = config.manifest_config;
   manifest.config["segmentation"] = config.segmentation.to_json();
   manifest.config["maps"] = nlohmann::json::array();
-  for (const PreparedMap& p : prepared) manifest.config["maps"].push_back(p.name);
+  for (const PreparedMap& p : run.maps) manifest.config["maps"].push_back(p.name);
   manifest.started_utc = utc_now_iso8601();
   write_manifest(dir, manifest);
 
   TrainingRunResult result;
-  while (trainer.episode() < c.episodes &&
-         (config.stop_after == 0 || result.ran < config.stop_after)) {
+  std::int64_t end = c.episodes;
+  if (config.stop_after > 0) end = std::min(end, trainer.episode() + config.stop_after);
+  end = std::max(end, trainer.episode());
+  if (source != nullptr) source->begin(trainer, end);
+  auto last = Clock::now();
+  while (trainer.episode() < end) {
     ++result.ran;
-    const auto t0 = Clock::now();
-    const learn::EpisodeLog log = trainer.run_episode();
-    const double wall = std::chrono::duration<double>(Clock::now() - t0).count();
+    const learn::EpisodeLog log = source != nullptr ? source->next(trainer) : trainer.run_episode();
+    const auto now = Clock::now();
+    const double wall = std::chrono::duration<double>(now - last).count();
+    last = now;
     append_line_durable(train_csv, train_csv_row(log));
+    const std::int64_t done = trainer.episode();
+    // A distributed run's episodes arrive out of order: the row's own number is shown too.
+    const std::string id =
+        log.episode + 1 == done ? std::string() : " (#" + std::to_string(log.episode) + ")";
     char line[512];
     std::snprintf(line, sizeof(line),
-                  "episode %lld/%lld %s agents=%d eps=%.3f return=%.3f distance=%.1f "
+                  "episode %lld/%lld%s %s agents=%d eps=%.3f return=%.3f distance=%.1f "
                   "coverage=%.3f loss=%.4g (%.3f s)",
-                  static_cast<long long>(log.episode + 1), static_cast<long long>(c.episodes),
+                  static_cast<long long>(done), static_cast<long long>(c.episodes), id.c_str(),
                   log.map.c_str(), log.agents, log.epsilon, log.episode_return, log.mean_distance,
                   log.coverage, log.loss, wall);
     log_info(line);
-    const std::int64_t done = trainer.episode();
     if (config.eval_every > 0 && (done % config.eval_every == 0 || done == c.episodes)) {
       double sum_m = 0.0;
       double sum_h = 0.0;
@@ -221,18 +238,20 @@ TrainingRunResult run_training(const TrainingRunConfig& config, const fs::path& 
                     static_cast<long long>(done), sum_h > 0.0 ? sum_m / sum_h : 0.0);
       log_info(line2);
     }
-    if (done % config.checkpoint_every == 0 || done == c.episodes ||
-        result.ran == config.stop_after) {
+    if (done % config.checkpoint_every == 0 || done == end) {
       save_models(trainer, dir);
       trainer.save_checkpoint(checkpoint);
     }
   }
+  if (source != nullptr) source->finish(manifest.config);
   // A finished run that was resumed with nothing left to do still leaves its models in place.
   if (result.ran == 0 && !fs::exists(dir / "model.json")) save_models(trainer, dir);
   result.episodes_done = trainer.episode();
   result.wall_s = std::chrono::duration<double>(Clock::now() - started).count();
   manifest.finished_utc = utc_now_iso8601();
   manifest.wall_s = result.wall_s;
+  manifest.stages["episodes_per_s"] =
+      result.wall_s > 0 ? static_cast<double>(result.ran) / result.wall_s : 0.0;
   write_manifest(dir, manifest);
   return result;
 }

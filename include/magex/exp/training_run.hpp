@@ -4,6 +4,7 @@
 #include <cstdint>
 #include <filesystem>
 #include <functional>
+#include <memory>
 #include <optional>
 #include <string>
 #include <vector>
@@ -12,6 +13,7 @@
 
 #include "magex/exp/map_source.hpp"
 #include "magex/exp/segmentation_settings.hpp"
+#include "magex/exp/trial.hpp"
 #include "magex/learn/trainer.hpp"
 
 namespace magex::exp {
@@ -65,11 +67,35 @@ void truncate_training_log(const std::filesystem::path& path, const char* header
 /// Writes model.json (network 0) and model-agent<k>.json (decentralised networks 1..).
 void save_models(const learn::Trainer& trainer, const std::filesystem::path& dir);
 
+/// The maps of a run, prepared (loaded, segmented), and a trainer on them, started from
+/// config.initial_model when given. Validates the config; logs each map unless `quiet`.
+struct PreparedTraining {
+  std::vector<PreparedMap> maps;
+  std::unique_ptr<learn::Trainer> trainer;
+};
+PreparedTraining prepare_training(const TrainingRunConfig& config, bool quiet = false);
+
+/// Where a run's episodes come from. Without one the trainer runs them itself; a distributed
+/// learner (magex::dist) receives them from actors and learns from their transitions.
+class EpisodeSource {
+ public:
+  virtual ~EpisodeSource() = default;
+  /// Called once, after any checkpoint is loaded, with the episode to stop before (> the
+  /// trainer's counter when episodes are left, else equal: nothing to run).
+  virtual void begin(learn::Trainer& trainer, std::int64_t end_episode) = 0;
+  /// The next finished episode's log; the trainer's episode counter has moved past it.
+  virtual learn::EpisodeLog next(learn::Trainer& trainer) = 0;
+  /// Called after the last episode: may add to the manifest's config.
+  virtual void finish(nlohmann::json& manifest_config) = 0;
+};
+
 /// Trains into `dir` (which must exist): prepares the maps, resumes from DIR/checkpoint.bin when
 /// config.resume, appends train.csv (and eval.csv) row by row, writes the models and the
 /// checkpoint every checkpoint_every episodes and at the end, and manifest.json. Progress on
-/// stderr. Throws what the readers and configs throw.
+/// stderr. Throws what the readers and configs throw. `source`, when given, supplies the
+/// episodes instead of the trainer (see EpisodeSource); the files are the same.
 TrainingRunResult run_training(const TrainingRunConfig& config, const std::filesystem::path& dir,
-                               const std::string& command_line = "");
+                               const std::string& command_line = "",
+                               EpisodeSource* source = nullptr);
 
 }  // namespace magex::exp
