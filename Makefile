@@ -36,7 +36,9 @@ bench: setup
 # undefined-behaviour sanitizers; any UBSan report fails (-fno-sanitize-recover=undefined,
 # halt_on_error), LeakSanitizer runs with tests/lsan.supp. CI runs it after `make test`. It skips
 # the tests labelled slow, as `make test` does, and the MPI tests (Mpi*: Open MPI's own
-# allocations, in libmpi and the plugins it loads, show as leaks; `make test` runs them).
+# allocations, in libmpi and the plugins it loads, show as leaks; `make test` runs them) and
+# Reproduce.QuickRun* (the whole pipeline with its trainings, about 10 minutes under ASan; its
+# parts are each tested under ASan, and `make test` runs it).
 ASAN_ENV = ASAN_OPTIONS=detect_leaks=1:strict_string_checks=1 \
   UBSAN_OPTIONS=halt_on_error=1:print_stacktrace=1 \
   LSAN_OPTIONS=suppressions=$(CURDIR)/tests/lsan.supp
@@ -44,7 +46,7 @@ ASAN_ENV = ASAN_OPTIONS=detect_leaks=1:strict_string_checks=1 \
 asan: setup
 	cmake -S . -B build/asan -DCMAKE_BUILD_TYPE=Debug -DMAGEX_SANITIZE=ON -DMAGEX_BUILD_TESTS=ON
 	cmake --build build/asan -j$(JOBS)
-	cd build/asan && $(ASAN_ENV) ctest --output-on-failure -j$(JOBS) -LE slow -E '^Mpi' --timeout 1200
+	cd build/asan && $(ASAN_ENV) ctest --output-on-failure -j$(JOBS) -LE slow -E '^(Mpi|Reproduce\.QuickRun)' --timeout 1200
 
 clean:
 	rm -rf build

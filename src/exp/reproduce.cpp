@@ -410,6 +410,9 @@ std::vector<StageRecord> run_reproduce(const ReproduceConfig& config, const fs::
   manifest.command = "reproduce";
   manifest.command_line = command_line;
   manifest.started_utc = utc_now_iso8601();
+  // Every map is read before anything is written, so a bad --map is one error and leaves no
+  // folder that the corrected command would be refused from.
+  for (const MapSource& source : config.eval.maps) (void)load_map(source);
   ensure_directory(out_dir);
   // A folder holds one configuration: its stages are reused only by the same one.
   const fs::path identity_file = out_dir / "reproduce_config.json";
