@@ -16,7 +16,9 @@ if [[ ! -x $binary ]]; then
   echo "fuzz/run.sh: $binary not built (see docs/fuzzing.md)" >&2
   exit 2
 fi
-mkdir -p "$build/corpus/$target" "$build/artifacts/$target"
+mkdir -p "$build/corpus/$target" "$build/artifacts/$target" "$build/tmp"
+# The targets' scratch folders (libFuzzer ends a run without atexit handlers) stay in the build.
+export TMPDIR=$build/tmp
 exec nice -n 10 "$binary" -max_total_time="$seconds" -rss_limit_mb=2048 -timeout=10 \
   -print_final_stats=1 -artifact_prefix="$build/artifacts/$target/" "$@" \
   "$build/corpus/$target" "$here/corpus/$target"
