@@ -4,13 +4,12 @@
 #include <algorithm>
 #include <atomic>
 #include <chrono>
-#include <exception>
-#include <mutex>
-#include <thread>
 #include <cmath>
-#include <cstdio>
+#include <exception>
 #include <map>
+#include <mutex>
 #include <sstream>
+#include <thread>
 #include <utility>
 
 #include "magex/core/error.hpp"
@@ -24,13 +23,13 @@ namespace {
 
 namespace fs = std::filesystem;
 
-std::string fmt(double v) {
-  char buffer[64];
-  std::snprintf(buffer, sizeof(buffer), "%.6g", v);
-  return buffer;
-}
-
 using Key = std::pair<std::string, int>;
+
+std::string curve_row(const CurvePoint& p, const LearningCurvesConfig& config) {
+  return p.mode + "," + std::to_string(p.agents) + "," + std::to_string(config.train.episodes) +
+         "," + std::to_string(config.last) + "," + format_number(p.mean_distance) + "," +
+         format_number(p.std_distance) + "," + format_number(p.coverage);
+}
 
 std::map<Key, CurvePoint> read_finished(const fs::path& csv, const LearningCurvesConfig& config) {
   std::map<Key, CurvePoint> done;
@@ -43,10 +42,12 @@ std::map<Key, CurvePoint> read_finished(const fs::path& csv, const LearningCurve
   int line_no = 1;
   while (std::getline(in, line)) {
     ++line_no;
-    if (line.empty() || in.eof()) continue;  // a torn last line (no newline) is dropped
+    if (line.empty() || in.eof())
+      continue;  // a torn last line (no newline) is dropped
     std::vector<std::string> f;
     std::stringstream ss(line);
-    for (std::string item; std::getline(ss, item, ',');) f.push_back(item);
+    for (std::string item; std::getline(ss, item, ',');)
+      f.push_back(item);
     const std::string where = csv.string() + ":" + std::to_string(line_no);
     if (f.size() != 7) {
       throw InputError(where, "expected 7 columns, found " + std::to_string(f.size()));
@@ -77,7 +78,8 @@ std::map<Key, CurvePoint> read_finished(const fs::path& csv, const LearningCurve
 }  // namespace
 
 void LearningCurvesConfig::validate() const {
-  if (modes.empty()) throw ConfigError("modes", "(none)", "must name at least one mode");
+  if (modes.empty())
+    throw ConfigError("modes", "(none)", "must name at least one mode");
   if (agents_min < 1 || agents_max < agents_min) {
     throw ConfigError("agents", std::to_string(agents_min) + "-" + std::to_string(agents_max),
                       "must be a range MIN-MAX with 1 <= MIN <= MAX");
@@ -85,7 +87,8 @@ void LearningCurvesConfig::validate() const {
   if (train.episodes < 1) {
     throw ConfigError("episodes", std::to_string(train.episodes), "must be >= 1");
   }
-  if (threads < 0) throw ConfigError("threads", std::to_string(threads), "must be >= 0");
+  if (threads < 0)
+    throw ConfigError("threads", std::to_string(threads), "must be >= 0");
   if (last < 1 || last > train.episodes) {
     throw ConfigError("last", std::to_string(last),
                       "must be in [1, episodes = " + std::to_string(train.episodes) + "]");
@@ -111,11 +114,8 @@ std::vector<CurvePoint> run_learning_curves(const LearningCurvesConfig& config,
     done = read_finished(csv, config);
     // Rewritten without a torn tail, so the rows appended next start on a line of their own.
     std::string text = std::string(kFigure5CsvHeader) + "\n";
-    for (const auto& [key, p] : done) {
-      text += p.mode + "," + std::to_string(p.agents) + "," +
-              std::to_string(config.train.episodes) + "," + std::to_string(config.last) + "," +
-              fmt(p.mean_distance) + "," + fmt(p.std_distance) + "," + fmt(p.coverage) + "\n";
-    }
+    for (const auto& [key, p] : done)
+      text += curve_row(p, config) + "\n";
     write_file_atomic(csv, text);
   } else {
     write_file_atomic(csv, std::string(kFigure5CsvHeader) + "\n");
@@ -123,7 +123,8 @@ std::vector<CurvePoint> run_learning_curves(const LearningCurvesConfig& config,
   std::vector<std::pair<learn::TrainMode, int>> pending;
   for (learn::TrainMode mode : config.modes) {
     for (int n = config.agents_min; n <= config.agents_max; ++n) {
-      if (!done.count({learn::to_string(mode), n})) pending.emplace_back(mode, n);
+      if (!done.count({learn::to_string(mode), n}))
+        pending.emplace_back(mode, n);
     }
   }
   std::mutex mutex;  // guards done, the CSV and the first error
@@ -134,7 +135,8 @@ std::vector<CurvePoint> run_learning_curves(const LearningCurvesConfig& config,
     for (std::size_t i = next++; i < pending.size(); i = next++) {
       {
         const std::lock_guard<std::mutex> lock(mutex);
-        if (error) return;
+        if (error)
+          return;
       }
       try {
         const auto [mode, n] = pending[i];
@@ -159,44 +161,40 @@ std::vector<CurvePoint> run_learning_curves(const LearningCurvesConfig& config,
         p.mode = learn::to_string(mode);
         p.agents = n;
         p.mean_distance = sum / k;
-        p.std_distance =
-            std::sqrt(std::max(sum_sq / k - p.mean_distance * p.mean_distance, 0.0));
+        p.std_distance = std::sqrt(std::max(sum_sq / k - p.mean_distance * p.mean_distance, 0.0));
         p.coverage = coverage / k;
         const double wall =
             std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
         const std::lock_guard<std::mutex> lock(mutex);
-        append_line_durable(csv, p.mode + "," + std::to_string(n) + "," +
-                                     std::to_string(tc.episodes) + "," +
-                                     std::to_string(config.last) + "," + fmt(p.mean_distance) +
-                                     "," + fmt(p.std_distance) + "," + fmt(p.coverage));
+        append_line_durable(csv, curve_row(p, config));
         done[{p.mode, n}] = p;
-        log_info("figure 5 [" + std::to_string(++finished) + "/" +
-                 std::to_string(pending.size()) + "] " + p.mode + " with " + std::to_string(n) +
-                 " agents: mean distance " + fmt(p.mean_distance) + " over the last " +
-                 std::to_string(config.last) + " episodes (" + fmt(wall) + " s)");
+        log_info("figure 5 [" + std::to_string(++finished) + "/" + std::to_string(pending.size()) +
+                 "] " + p.mode + " with " + std::to_string(n) + " agents: mean distance " +
+                 format_number(p.mean_distance) + " over the last " + std::to_string(config.last) +
+                 " episodes (" + format_number(wall) + " s)");
       } catch (...) {
         const std::lock_guard<std::mutex> lock(mutex);
-        if (!error) error = std::current_exception();
+        if (!error)
+          error = std::current_exception();
       }
     }
   };
-  const int threads =
-      config.threads > 0 ? config.threads
-                         : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+  const int threads = config.threads > 0
+                          ? config.threads
+                          : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
   std::vector<std::thread> pool;
   for (int t = 1; t < std::min<int>(threads, static_cast<int>(pending.size())); ++t)
     pool.emplace_back(worker);
   worker();
-  for (std::thread& t : pool) t.join();
-  if (error) std::rethrow_exception(error);
+  for (std::thread& t : pool)
+    t.join();
+  if (error)
+    std::rethrow_exception(error);
   // In a fixed order, whatever order the trainings finished in.
   std::string text = std::string(kFigure5CsvHeader) + "\n";
   for (learn::TrainMode mode : config.modes) {
     for (int n = config.agents_min; n <= config.agents_max; ++n) {
-      const CurvePoint& p = done.at({learn::to_string(mode), n});
-      text += p.mode + "," + std::to_string(n) + "," + std::to_string(config.train.episodes) +
-              "," + std::to_string(config.last) + "," + fmt(p.mean_distance) + "," +
-              fmt(p.std_distance) + "," + fmt(p.coverage) + "\n";
+      text += curve_row(done.at({learn::to_string(mode), n}), config) + "\n";
     }
   }
   write_file_atomic(csv, text);

@@ -20,15 +20,10 @@ namespace {
 
 namespace fs = std::filesystem;
 
-std::string fmt(double v) {
-  char buffer[64];
-  std::snprintf(buffer, sizeof(buffer), "%.6g", v);
-  return buffer;
-}
-
 int count_fields(std::string_view line) {
   int fields = 1;
-  for (char c : line) fields += c == ',' ? 1 : 0;
+  for (char c : line)
+    fields += c == ',' ? 1 : 0;
   return fields;
 }
 
@@ -37,23 +32,29 @@ int count_fields(std::string_view line) {
 void TrainingRunConfig::validate() const {
   train.validate();
   segmentation.validate();
-  if (maps.empty()) throw ConfigError("maps", "(none)", "training needs at least one map");
-  for (const MapSource& m : maps) m.validate();
+  if (maps.empty())
+    throw ConfigError("maps", "(none)", "training needs at least one map");
+  for (const MapSource& m : maps)
+    m.validate();
   if (checkpoint_every < 1) {
     throw ConfigError("checkpoint_every", std::to_string(checkpoint_every), "must be >= 1");
   }
-  if (stop_after < 0) throw ConfigError("stop_after", std::to_string(stop_after), "must be >= 0");
-  if (eval_every < 0) throw ConfigError("eval_every", std::to_string(eval_every), "must be >= 0");
+  if (stop_after < 0)
+    throw ConfigError("stop_after", std::to_string(stop_after), "must be >= 0");
+  if (eval_every < 0)
+    throw ConfigError("eval_every", std::to_string(eval_every), "must be >= 0");
   if (eval_trials < 1) {
     throw ConfigError("eval_trials", std::to_string(eval_trials), "must be >= 1");
   }
   for (int a : eval_agents) {
-    if (a < 1) throw ConfigError("eval_agents", std::to_string(a), "must be >= 1");
+    if (a < 1)
+      throw ConfigError("eval_agents", std::to_string(a), "must be >= 1");
   }
 }
 
 std::vector<MapSource> generated_training_maps(std::uint64_t seed, int count) {
-  if (count < 0) throw ConfigError("generated", std::to_string(count), "must be >= 0");
+  if (count < 0)
+    throw ConfigError("generated", std::to_string(count), "must be >= 0");
   std::vector<MapSource> out;
   for (int g = 0; g < count; ++g) {
     MapSource s;
@@ -95,8 +96,9 @@ nlohmann::json training_identity(const learn::TrainConfig& c) {
 
 std::string train_csv_row(const learn::EpisodeLog& log) {
   return std::to_string(log.episode) + "," + log.map + "," + std::to_string(log.agents) + "," +
-         fmt(log.epsilon) + "," + fmt(log.episode_return) + "," + fmt(log.mean_distance) + "," +
-         fmt(log.coverage) + "," + fmt(log.loss) + "," + std::to_string(log.transitions) + "," +
+         format_number(log.epsilon) + "," + format_number(log.episode_return) + "," +
+         format_number(log.mean_distance) + "," + format_number(log.coverage) + "," +
+         format_number(log.loss) + "," + std::to_string(log.transitions) + "," +
          std::to_string(log.updates) + "," + sim::to_string(log.status);
 }
 
@@ -113,11 +115,13 @@ void truncate_training_log(const fs::path& path, const char* header, std::int64_
     // A line without its newline is the torn tail of a killed run: dropped.
     for (std::size_t start = pos + 1; start < text.size();) {
       const std::size_t end = text.find('\n', start);
-      if (end == std::string::npos) break;
+      if (end == std::string::npos)
+        break;
       ++line_no;
       const std::string_view line(text.data() + start, end - start);
       start = end + 1;
-      if (line.empty()) continue;
+      if (line.empty())
+        continue;
       if (count_fields(line) != fields) {
         throw InputError(path.string() + ":" + std::to_string(line_no),
                          "expected " + std::to_string(fields) + " columns, found " +
@@ -130,7 +134,8 @@ void truncate_training_log(const fs::path& path, const char* header, std::int64_
         throw InputError(path.string() + ":" + std::to_string(line_no),
                          "expected an episode number in the first column");
       }
-      if (row_episode < episode) kept += std::string(line) + "\n";
+      if (row_episode < episode)
+        kept += std::string(line) + "\n";
     }
   }
   write_file_atomic(path, kept);
@@ -147,7 +152,8 @@ PreparedTraining prepare_training(const TrainingRunConfig& config, bool quiet) {
   config.validate();
   const learn::TrainConfig& c = config.train;
   std::optional<learn::ChebGcn> initial;
-  if (config.initial_model) initial = learn::load_model(*config.initial_model, c.network);
+  if (config.initial_model)
+    initial = learn::load_model(*config.initial_model, c.network);
   PreparedTraining run;
   run.maps.reserve(config.maps.size());
   for (const MapSource& s : config.maps) {
@@ -163,7 +169,8 @@ PreparedTraining prepare_training(const TrainingRunConfig& config, bool quiet) {
     }
   }
   run.trainer = std::make_unique<learn::Trainer>(c, maps);
-  if (initial) run.trainer->set_initial_network(*initial);
+  if (initial)
+    run.trainer->set_initial_network(*initial);
   return run;
 }
 
@@ -183,7 +190,8 @@ TrainingRunResult run_training(const TrainingRunConfig& config, const fs::path& 
     log_info("resuming at episode " + std::to_string(trainer.episode()));
   }
   truncate_training_log(train_csv, kTrainCsvHeader, trainer.episode());
-  if (config.eval_every > 0) truncate_training_log(eval_csv, kTrainEvalCsvHeader, trainer.episode());
+  if (config.eval_every > 0)
+    truncate_training_log(eval_csv, kTrainEvalCsvHeader, trainer.episode());
 
   Manifest manifest;
   manifest.command = "train";
@@ -191,15 +199,18 @@ TrainingRunResult run_training(const TrainingRunConfig& config, const fs::path& 
   manifest.config = config.manifest_config;
   manifest.config["segmentation"] = config.segmentation.to_json();
   manifest.config["maps"] = nlohmann::json::array();
-  for (const PreparedMap& p : run.maps) manifest.config["maps"].push_back(p.name);
+  for (const PreparedMap& p : run.maps)
+    manifest.config["maps"].push_back(p.name);
   manifest.started_utc = utc_now_iso8601();
   write_manifest(dir, manifest);
 
   TrainingRunResult result;
   std::int64_t end = c.episodes;
-  if (config.stop_after > 0) end = std::min(end, trainer.episode() + config.stop_after);
+  if (config.stop_after > 0)
+    end = std::min(end, trainer.episode() + config.stop_after);
   end = std::max(end, trainer.episode());
-  if (source != nullptr) source->begin(trainer, end);
+  if (source != nullptr)
+    source->begin(trainer, end);
   auto last = Clock::now();
   while (trainer.episode() < end) {
     ++result.ran;
@@ -225,10 +236,10 @@ TrainingRunResult run_training(const TrainingRunConfig& config, const fs::path& 
       double sum_h = 0.0;
       for (const learn::EvalRow& r : trainer.evaluate(config.eval_trials, config.eval_agents)) {
         append_line_durable(eval_csv, std::to_string(done) + "," + r.map + "," +
-                                          std::to_string(r.agents) + "," +
-                                          std::to_string(r.trial) + "," + fmt(r.magdqn_distance) +
-                                          "," + fmt(r.hungarian_distance) + "," +
-                                          fmt(r.magdqn_coverage));
+                                          std::to_string(r.agents) + "," + std::to_string(r.trial) +
+                                          "," + format_number(r.magdqn_distance) + "," +
+                                          format_number(r.hungarian_distance) + "," +
+                                          format_number(r.magdqn_coverage));
         sum_m += r.magdqn_distance;
         sum_h += r.hungarian_distance;
       }
@@ -243,9 +254,11 @@ TrainingRunResult run_training(const TrainingRunConfig& config, const fs::path& 
       trainer.save_checkpoint(checkpoint);
     }
   }
-  if (source != nullptr) source->finish(manifest.config);
+  if (source != nullptr)
+    source->finish(manifest.config);
   // A finished run that was resumed with nothing left to do still leaves its models in place.
-  if (result.ran == 0 && !fs::exists(dir / "model.json")) save_models(trainer, dir);
+  if (result.ran == 0 && !fs::exists(dir / "model.json"))
+    save_models(trainer, dir);
   result.episodes_done = trainer.episode();
   result.wall_s = std::chrono::duration<double>(Clock::now() - started).count();
   manifest.finished_utc = utc_now_iso8601();
