@@ -128,7 +128,15 @@ void add_train_command(CLI::App& parent) {
                   "add -W x (path distance in mean edge lengths) to every Q-value, a fixed prior "
                   "the network corrects; needs --features paper+territory; 0 = none")
       ->capture_default_str();
-  app->add_option("--reward", o->reward, "reward: team, agent or distance (docs/learn.md)")
+  app->add_option("--decision", o->config.network.decision,
+                  "how Q-values become targets: sequential (the paper's: idle agents in index "
+                  "order), joint (the idle agents together, maximising their summed Q) or team "
+                  "(re-assign the whole team at every event, maximising the summed Q); recorded "
+                  "in the model file")
+      ->check(CLI::IsMember(
+          {learn::kSequentialDecision, learn::kJointDecision, learn::kTeamDecision}))
+      ->capture_default_str();
+  app->add_option("--reward", o->reward, "reward: team, agent, distance or team-distance (docs/learn.md)")
       ->capture_default_str();
   app->add_option("--coverage-weight", o->config.coverage_weight, "beta of the reward")
       ->capture_default_str();

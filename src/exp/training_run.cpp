@@ -66,7 +66,7 @@ std::vector<MapSource> generated_training_maps(std::uint64_t seed, int count) {
 }
 
 nlohmann::json training_identity(const learn::TrainConfig& c) {
-  return {{"episodes", c.episodes},
+  nlohmann::json identity = {{"episodes", c.episodes},
           {"agents", std::to_string(c.agents_min) + "-" + std::to_string(c.agents_max)},
           {"mode", learn::to_string(c.mode)},
           {"features", c.network.feature_set},
@@ -92,6 +92,10 @@ nlohmann::json training_identity(const learn::TrainConfig& c) {
           {"seed", c.seed},
           {"sensor_range_cells", c.sim.sensor_range_cells},
           {"explored_rule", plan::to_string(c.planner.explored_rule)}};
+  // Only when not the default, so that runs recorded before the option existed still match.
+  if (c.network.decision != learn::kSequentialDecision)
+    identity["decision"] = c.network.decision;
+  return identity;
 }
 
 std::string train_csv_row(const learn::EpisodeLog& log) {

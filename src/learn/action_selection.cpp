@@ -2,6 +2,7 @@
 #include "magex/learn/action_selection.hpp"
 
 #include "magex/core/check.hpp"
+#include "magex/plan/hungarian.hpp"
 
 namespace magex::learn {
 
@@ -40,6 +41,29 @@ std::optional<int> epsilon_greedy(std::span<const float> q, std::span<const std:
   }
   MAGEX_CHECK(false);
   return std::nullopt;
+}
+
+std::vector<int> max_q_assignment(std::span<const float> q, int rows, int n,
+                                  std::span<const int> nodes) {
+  MAGEX_CHECK(rows >= 0 && n >= 0 && q.size() == static_cast<std::size_t>(rows) * n);
+  const int cols = static_cast<int>(nodes.size());
+  std::vector<int> out(static_cast<std::size_t>(rows), -1);
+  if (rows == 0 || cols == 0) return out;
+  std::vector<double> cost(static_cast<std::size_t>(rows) * static_cast<std::size_t>(cols));
+  for (int i = 0; i < rows; ++i) {
+    for (int j = 0; j < cols; ++j) {
+      const int v = nodes[static_cast<std::size_t>(j)];
+      MAGEX_CHECK(v >= 0 && v < n);
+      cost[static_cast<std::size_t>(i) * cols + j] =
+          -static_cast<double>(q[static_cast<std::size_t>(i) * n + v]);
+    }
+  }
+  const plan::AssignmentSolution solution = plan::solve_assignment(cost, rows, cols);
+  for (int i = 0; i < rows; ++i) {
+    const int j = solution.row_to_col[static_cast<std::size_t>(i)];
+    if (j >= 0) out[static_cast<std::size_t>(i)] = nodes[static_cast<std::size_t>(j)];
+  }
+  return out;
 }
 
 }  // namespace magex::learn

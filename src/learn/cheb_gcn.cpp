@@ -39,6 +39,10 @@ void ChebGcnConfig::validate() const {
   for (float w : input_prior) {
     if (!std::isfinite(w)) throw ConfigError("input_prior", std::to_string(w), "must be finite");
   }
+  if (decision != kSequentialDecision && decision != kJointDecision &&
+      decision != kTeamDecision) {
+    throw ConfigError("decision", decision, "must be 'sequential', 'joint' or 'team'");
+  }
   if (chebyshev_order < 1) {
     throw ConfigError("chebyshev_order", std::to_string(chebyshev_order), "must be >= 1");
   }

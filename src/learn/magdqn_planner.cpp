@@ -6,6 +6,7 @@
 #include <limits>
 #include <utility>
 
+#include "magex/core/check.hpp"
 #include "magex/core/error.hpp"
 #include "magex/graph/laplacian.hpp"
 #include "magex/learn/action_selection.hpp"
@@ -34,6 +35,14 @@ FeatureSet feature_set_of(const ChebGcn& network, const std::string& where) {
 }
 
 }  // namespace
+
+std::vector<int> DecisionHook::choose_jointly(const sim::World& /*world*/,
+                                              std::span<const int> /*agents*/,
+                                              std::span<const int> /*idle*/,
+                                              const std::vector<FeatureMatrix>& /*states*/,
+                                              std::span<const std::uint8_t> /*valid*/) {
+  throw PlanningError("magdqn: this decision hook does not take team decisions");
+}
 
 double mean_edge_length(const seg::RegionGraph& graph) {
   double sum = 0.0;
@@ -77,7 +86,9 @@ MagDqnPlanner::MagDqnPlanner(const plan::PlannerConfig& config, ChebGcn network,
       network_(std::move(network)),
       features_(
           feature_set_of(network_, config.model_path.empty() ? "network" : config.model_path)),
-      hook_(hook) {}
+      hook_(hook),
+      team_(network_.config().decision == kTeamDecision),
+      joint_(network_.config().decision == kJointDecision) {}
 
 plan::Capabilities MagDqnPlanner::capabilities() const {
   plan::Capabilities c = GraphPlanner::capabilities();
@@ -150,7 +161,10 @@ void MagDqnPlanner::build_state(const sim::World& world, int agent, std::span<co
     const int here = g.label(world.agent(j).position);
     if (here >= 0)
       others_.push_back(here);
-    const int target = target_node(world, j);
+    // Under the team rule every target is re-decided at once, so the state holds the other
+    // agents' positions only: a target marking would make each agent's Q depend on the targets
+    // being replaced, and the assignment swing from one event to the next.
+    const int target = team_ ? -1 : target_node(world, j);
     if (target >= 0)
       others_.push_back(target);
   }
@@ -198,6 +212,10 @@ void MagDqnPlanner::assign_nodes(const sim::World& world, std::span<const int> i
                                  const std::vector<int>& available, plan::PlanResult& out) {
   if (operator_ == nullptr)
     throw PlanningError("magdqn: plan() called before reset()");
+  if (team_ || joint_) {
+    assign_jointly(world, idle_agents, available, out);
+    return;
+  }
   const int n = tracker().num_nodes();
   pending_.clear();
   for (int agent : idle_agents) {
@@ -224,6 +242,51 @@ void MagDqnPlanner::assign_nodes(const sim::World& world, std::span<const int> i
       continue;
     pending_.push_back(*choice);
     assign(agent, *choice, out);
+  }
+}
+
+void MagDqnPlanner::assign_jointly(const sim::World& world, std::span<const int> idle_agents,
+                                   const std::vector<int>& available, plan::PlanResult& out) {
+  // team: every agent over every unexplored node; joint: the idle agents over the nodes no busy
+  // agent targets (busy agents keep their targets, as under sequential decisions).
+  const std::vector<int> nodes = team_ ? tracker().unexplored_nodes() : available;
+  rows_.clear();
+  if (team_) {
+    for (int i = 0; i < world.num_agents(); ++i)
+      rows_.push_back(i);
+  } else {
+    rows_.assign(idle_agents.begin(), idle_agents.end());
+    std::sort(rows_.begin(), rows_.end());
+  }
+  if (nodes.empty() || rows_.empty())
+    return;
+  const int n = tracker().num_nodes();
+  const int rows = static_cast<int>(rows_.size());
+  valid_.assign(static_cast<std::size_t>(n), 0);
+  for (int v : nodes)
+    valid_[static_cast<std::size_t>(v)] = 1;
+  team_states_.resize(static_cast<std::size_t>(rows));
+  for (int r = 0; r < rows; ++r)
+    build_state(world, rows_[static_cast<std::size_t>(r)], {}, team_states_[static_cast<std::size_t>(r)]);
+  std::vector<int> choice;
+  if (hook_ != nullptr) {
+    choice = hook_->choose_jointly(world, rows_, idle_agents, team_states_, valid_);
+    MAGEX_CHECK_EQ(choice.size(), static_cast<std::size_t>(rows));
+  } else {
+    team_q_.resize(static_cast<std::size_t>(rows) * static_cast<std::size_t>(n));
+    for (int r = 0; r < rows; ++r) {
+      network_for(rows_[static_cast<std::size_t>(r)])
+          .q_values(*operator_, team_states_[static_cast<std::size_t>(r)], workspace_, q_, valid_);
+      std::copy(q_.data(), q_.data() + n, team_q_.begin() + static_cast<std::ptrdiff_t>(r) * n);
+    }
+    choice = max_q_assignment(team_q_, rows, n, nodes);
+  }
+  for (int r = 0; r < rows; ++r) {
+    const int agent = rows_[static_cast<std::size_t>(r)];
+    const int node = choice[static_cast<std::size_t>(r)];
+    if (node < 0 || target_node(world, agent) == node)
+      continue;  // no node for this agent, or already heading there
+    assign(agent, node, out);
   }
 }
 

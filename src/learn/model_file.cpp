@@ -86,6 +86,7 @@ void save_model(const std::filesystem::path& path, const ChebGcn& network) {
   doc["chebyshev_order"] = config.chebyshev_order;
   doc["layer_widths"] = config.layer_widths;
   if (!config.input_prior.empty()) doc["input_prior"] = config.input_prior;
+  if (config.decision != kSequentialDecision) doc["decision"] = config.decision;
   doc["parameter_count"] = network.parameter_count();
   nlohmann::json params = nlohmann::json::array();
   for (float p : network.parameters()) params.push_back(p);
@@ -120,6 +121,7 @@ ChebGcn load_model(const std::filesystem::path& path,
   config.layer_widths = field<std::vector<int>>(doc, where, "layer_widths");
   if (doc.contains("input_prior"))
     config.input_prior = field<std::vector<float>>(doc, where, "input_prior");
+  if (doc.contains("decision")) config.decision = field<std::string>(doc, where, "decision");
   try {
     config.validate();
   } catch (const ConfigError& e) {
@@ -151,6 +153,11 @@ ChebGcn load_model(const std::filesystem::path& path,
       throw InputError(where, "built with input prior " + prior_text(config.input_prior) +
                                   ", the options ask for " + prior_text(expected->input_prior) +
                                   " (--distance-prior)");
+    }
+    if (config.decision != expected->decision) {
+      throw InputError(where, "built for decision rule '" + config.decision +
+                                  "', the options ask for '" + expected->decision +
+                                  "' (--decision)");
     }
   }
   const auto declared = field<std::size_t>(doc, where, "parameter_count");

@@ -33,7 +33,8 @@ Enum parse_named(const std::string& key, const std::string& text,
 
 constexpr std::pair<const char*, RewardKind> kRewards[] = {{"team", RewardKind::kTeam},
                                                            {"agent", RewardKind::kAgent},
-                                                           {"distance", RewardKind::kDistance}};
+                                                           {"distance", RewardKind::kDistance},
+                                                           {"team-distance", RewardKind::kTeamDistance}};
 constexpr std::pair<const char*, DiscountMode> kDiscounts[] = {
     {"decision", DiscountMode::kPerDecision}, {"elapsed", DiscountMode::kElapsed}};
 constexpr std::pair<const char*, TrainMode> kModes[] = {
@@ -206,17 +207,62 @@ class Trainer::Session final : public DecisionHook {
     const std::span<const float> q(q_.data(), static_cast<std::size_t>(q_.size()));
     const std::optional<int> action =
         epsilon_ > 0.0 ? epsilon_greedy(q, valid, epsilon_, *rng_) : masked_argmax(q, valid);
-    if (action) {
-      Open& o = open_[static_cast<std::size_t>(agent)];
-      o.active = true;
-      o.state = state;
-      o.action = *action;
-      o.time = world.time();
-      o.distance = world.agent(agent).distance;
-      o.team_cells = static_cast<double>(world.detected_count());
-      o.own_cells = own_cells_[static_cast<std::size_t>(agent)];
-    }
+    if (action)
+      open(world, agent, state, *action);
     return action;
+  }
+
+  // The joint and team rules: the greedy assignment over the agents' Q-values; each idle agent
+  // then explores with probability epsilon (a uniformly random valid node no other row got). A
+  // transition runs from one choice of a node to the next choice of another node (or the end),
+  // so an agent that keeps its target at an event continues its transition.
+  std::vector<int> choose_jointly(const sim::World& world, std::span<const int> agents,
+                                  std::span<const int> idle,
+                                  const std::vector<FeatureMatrix>& states,
+                                  std::span<const std::uint8_t> valid) override {
+    const int rows = static_cast<int>(agents.size());
+    const int n = static_cast<int>(valid.size());
+    nodes_.clear();
+    for (int v = 0; v < n; ++v) {
+      if (valid[static_cast<std::size_t>(v)] != 0)
+        nodes_.push_back(v);
+    }
+    team_q_.resize(static_cast<std::size_t>(rows) * static_cast<std::size_t>(n));
+    for (int r = 0; r < rows; ++r) {
+      const ChebGcn& net = trainer_->network(trainer_->network_for(agents[static_cast<std::size_t>(r)]));
+      net.q_values(*trainer_->operators_[map_], states[static_cast<std::size_t>(r)], workspace_,
+                   q_, valid);
+      std::copy(q_.data(), q_.data() + n, team_q_.begin() + static_cast<std::ptrdiff_t>(r) * n);
+    }
+    std::vector<int> choice = max_q_assignment(team_q_, rows, n, nodes_);
+    if (epsilon_ > 0.0) {
+      for (int r = 0; r < rows; ++r) {
+        const int agent = agents[static_cast<std::size_t>(r)];
+        if (std::find(idle.begin(), idle.end(), agent) == idle.end() ||
+            !rng_->bernoulli(epsilon_))
+          continue;
+        free_.clear();
+        for (int v : nodes_) {
+          bool taken = false;
+          for (int k = 0; k < rows && !taken; ++k)
+            taken = k != r && choice[static_cast<std::size_t>(k)] == v;
+          if (!taken)
+            free_.push_back(v);
+        }
+        if (!free_.empty())
+          choice[static_cast<std::size_t>(r)] = free_[rng_->uniform_index(free_.size())];
+      }
+    }
+    for (int r = 0; r < rows; ++r) {
+      const int agent = agents[static_cast<std::size_t>(r)];
+      const int node = choice[static_cast<std::size_t>(r)];
+      const Open& o = open_[static_cast<std::size_t>(agent)];
+      if (node < 0 || (o.active && o.action == node))
+        continue;
+      close(agent, world.time(), &states[static_cast<std::size_t>(r)], valid, /*done=*/false, 0.0);
+      open(world, agent, states[static_cast<std::size_t>(r)], node);
+    }
+    return choice;
   }
 
   // Credits each newly detected cell to the agent that detected it: detection happens when an
@@ -271,11 +317,33 @@ class Trainer::Session final : public DecisionHook {
     int action = 0;
     double time = 0.0;
     double distance = 0.0;
+    double team_distance = 0.0;  ///< summed over the team
     double team_cells = 0.0;
     double own_cells = 0.0;
   };
 
   const TrainConfig& config() const { return trainer_->config_; }
+
+  static double team_distance(const std::vector<double>& distances) {
+    double sum = 0.0;
+    for (double d : distances)
+      sum += d;
+    return sum;
+  }
+
+  void open(const sim::World& world, int agent, const FeatureMatrix& state, int action) {
+    Open& o = open_[static_cast<std::size_t>(agent)];
+    o.active = true;
+    o.state = state;
+    o.action = action;
+    o.time = world.time();
+    o.distance = world.agent(agent).distance;
+    o.team_distance = 0.0;
+    for (int j = 0; j < world.num_agents(); ++j)
+      o.team_distance += world.agent(j).distance;
+    o.team_cells = static_cast<double>(world.detected_count());
+    o.own_cells = own_cells_[static_cast<std::size_t>(agent)];
+  }
 
   void sync(const sim::World& world) {
     for (int j = 0; j < world.num_agents(); ++j) {
@@ -299,7 +367,10 @@ class Trainer::Session final : public DecisionHook {
     o.active = false;
     const double d_scale = trainer_->distance_scale_[map_];
     const double c_scale = trainer_->cell_scale_[map_];
-    const double walked = (last_distance_[static_cast<std::size_t>(agent)] - o.distance) / d_scale;
+    const double walked =
+        config().reward == RewardKind::kTeamDistance
+            ? (team_distance(last_distance_) - o.team_distance) / d_scale
+            : (last_distance_[static_cast<std::size_t>(agent)] - o.distance) / d_scale;
     double cells = 0.0;
     if (config().reward == RewardKind::kTeam)
       cells = last_detected_ - o.team_cells;
@@ -364,6 +435,9 @@ class Trainer::Session final : public DecisionHook {
   std::vector<CollectedTransition>* collect_ = nullptr;
   ChebGcn::Workspace workspace_;
   ChebGcn::Vector q_;
+  std::vector<int> nodes_;
+  std::vector<int> free_;
+  std::vector<float> team_q_;
 };
 
 Trainer::Trainer(const TrainConfig& config, std::vector<TrainingMap> maps)
@@ -385,6 +459,11 @@ Trainer::Trainer(const TrainConfig& config, std::vector<TrainingMap> maps)
     const std::uint64_t seed =
         mix_seed(config_.seed, {hash_string("network"), static_cast<std::uint64_t>(k)});
     learners_.push_back(std::make_unique<DqnLearner>(config_.network, config_.dqn, seed));
+    if (!config_.network.input_prior.empty()) {
+      // With a prior the untrained policy is the prior exactly; the network learns corrections.
+      learners_.back()->online().zero_head();
+      learners_.back()->sync_target();
+    }
     replays_.push_back(std::make_unique<ReplayBuffer>(config_.dqn.replay_capacity));
   }
 }

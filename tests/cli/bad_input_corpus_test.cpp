@@ -141,6 +141,9 @@ TEST_P(BadInputCorpus, GivesItsExitCodeAndOneErrorLine) {
   if (text.find("{model_w4}") != std::string::npos) {
     values["{model_w4}"] = make_model(tmp, "w4", "--widths 4");
   }
+  if (text.find("{model_team}") != std::string::npos) {
+    values["{model_team}"] = make_model(tmp, "team", "--widths 4 --decision team");
+  }
   if (HasFatalFailure()) return;
 
   // Setup steps: earlier state in the output folder that the command must refuse.

@@ -114,6 +114,23 @@ TEST(ActionSelection, EpsilonGreedyExploresOnlyValidNodes) {
   for (int i = 0; i < 50; ++i) EXPECT_EQ(epsilon_greedy(q, valid, 0.5, a), epsilon_greedy(q, valid, 0.5, b));
 }
 
+// Two agents, three nodes. Agent 0 prefers node 0 a little (Q 5 against 4), agent 1 can only
+// use node 0 well (5 against 0 and -1): picking greedily in index order (agent 0 takes node 0,
+// agent 1 node 1) sums 5 + 0, the assignment gives 4 + 5.
+TEST(ActionSelection, MaxQAssignmentMaximisesTheTeamsSum) {
+  const std::vector<float> q = {5, 4, 1, /**/ 5, 0, -1};
+  const std::vector<int> all = {0, 1, 2};
+  EXPECT_EQ(max_q_assignment(q, 2, 3, all), (std::vector<int>{1, 0}));
+  // Only the listed nodes count: without node 0 agent 0 gets 1 (4) and agent 1 gets 2 (-1)...
+  const std::vector<int> without0 = {1, 2};
+  EXPECT_EQ(max_q_assignment(q, 2, 3, without0), (std::vector<int>{1, 2}));
+  // ...and with one node left, the agent that gains most from it gets it, the other none.
+  const std::vector<int> only0 = {0};
+  const std::vector<float> q2 = {5, 4, 1, /**/ 6, 0, -1};
+  EXPECT_EQ(max_q_assignment(q2, 2, 3, only0), (std::vector<int>{-1, 0}));
+  EXPECT_EQ(max_q_assignment(q2, 2, 3, {}), (std::vector<int>{-1, -1}));
+}
+
 TEST(NodeFeatures, PaperOneHotWithPriorities) {
   const std::vector<std::uint8_t> explored{0, 1, 1, 0, 1};
   const std::vector<int> others{2, 3};

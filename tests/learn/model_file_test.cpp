@@ -140,5 +140,28 @@ TEST(ModelFile, InputPriorRoundTripsAndAMismatchIsOneClearError) {
   EXPECT_TRUE(distance_prior(FeatureSet::kPaper, 0.0).empty());
 }
 
+TEST(ModelFile, DecisionRuleRoundTripsAndAMismatchIsOneClearError) {
+  const auto dir = magex::testing::make_temp_dir("learn_model_decision");
+  ChebGcnConfig sequential;
+  save_model(dir / "sequential.json", ChebGcn(sequential, 3));
+  // The paper's rule is the default and is not written, so older files read the same.
+  EXPECT_EQ(read_file(dir / "sequential.json").find("decision"), std::string::npos);
+  ChebGcnConfig team = sequential;
+  team.decision = kTeamDecision;
+  save_model(dir / "team.json", ChebGcn(team, 3));
+  EXPECT_NE(read_file(dir / "team.json").find("\"decision\":\"team\""), std::string::npos);
+  EXPECT_EQ(load_model(dir / "team.json").config().decision, kTeamDecision);
+  EXPECT_EQ(load_model(dir / "team.json", team).config(), team);
+  EXPECT_THAT([&] { load_model(dir / "team.json", sequential); },
+              ::testing::ThrowsMessage<InputError>(::testing::AllOf(
+                  HasSubstr("team.json"), HasSubstr("built for decision rule 'team'"),
+                  HasSubstr("ask for 'sequential'"))));
+  std::string text = read_file(dir / "team.json");
+  text.replace(text.find("\"team\""), 6, "\"tean\"");
+  write_file_atomic(dir / "odd.json", text);
+  EXPECT_THAT([&] { load_model(dir / "odd.json"); },
+              ::testing::ThrowsMessage<InputError>(HasSubstr("'sequential', 'joint' or 'team'")));
+}
+
 }  // namespace
 }  // namespace magex::learn

@@ -13,6 +13,7 @@
 #include "magex/learn/magdqn_planner.hpp"
 #include "magex/learn/model_file.hpp"
 #include "magex/map/grid_map.hpp"
+#include "magex/plan/hungarian_planner.hpp"
 #include "magex/seg/region_graph.hpp"
 #include "magex/sim/episode.hpp"
 #include "test_support.hpp"
@@ -58,6 +59,22 @@ ChebGcn nearest_network() {
   return net;
 }
 
+// The same on paper+territory (column 4: grid path distance in 10 mean edge lengths) with the
+// team decision rule: the untrained distance-prior network, i.e. Hungarian's costs.
+ChebGcn team_distance_network() {
+  ChebGcnConfig c;
+  c.feature_set = "paper+territory";
+  c.input_features = 6;
+  c.chebyshev_order = 1;
+  c.layer_widths = {1};
+  c.decision = kTeamDecision;
+  ChebGcn net(c, 1);
+  const std::vector<float> p = {0, 0, 0, 0, 1, 0, /*bias*/ 0, /*head w*/ -1, /*head c*/ 0};
+  EXPECT_EQ(net.parameter_count(), p.size());
+  std::copy(p.begin(), p.end(), net.parameters().begin());
+  return net;
+}
+
 TrainConfig hand_config(RewardKind reward) {
   TrainConfig c;
   c.network = nearest_network().config();
@@ -94,16 +111,21 @@ TEST(Trainer, AsynchronousTransitionsOfAHandMadeEpisode) {
     double team;   // reward under "team"
     double own;    // reward under "agent"
     double plain;  // reward under "distance"
+    double shared;  // reward under "team-distance"
     double discount;
     bool done;
   };
   // Cells newly detected: t 0-3: 3, 2, 1 (agent 0) and 5, 6, 7 (agent 1); t 3-13: 8-11.
   const std::vector<Expected> expected = {
-      {0, 0, 0.0, 3.0, -3 / d + 6 / cell, -3 / d + 3 / cell, -3 / d, std::pow(0.7, 3 / d), false},
-      {0, 3, 3.0, 13.0, -10 / d + 4 / cell + 1, -10 / d + 4 / cell + 1, -10 / d + 1, 0.0, true},
-      {1, 2, 0.0, 13.0, -3 / d + 10 / cell + 1, -3 / d + 3 / cell + 1, -3 / d + 1, 0.0, true},
+      {0, 0, 0.0, 3.0, -3 / d + 6 / cell, -3 / d + 3 / cell, -3 / d, -6 / d, std::pow(0.7, 3 / d),
+       false},
+      {0, 3, 3.0, 13.0, -10 / d + 4 / cell + 1, -10 / d + 4 / cell + 1, -10 / d + 1, -10 / d + 1,
+       0.0, true},
+      {1, 2, 0.0, 13.0, -3 / d + 10 / cell + 1, -3 / d + 3 / cell + 1, -3 / d + 1, -16 / d + 1,
+       0.0, true},
   };
-  for (RewardKind kind : {RewardKind::kTeam, RewardKind::kAgent, RewardKind::kDistance}) {
+  for (RewardKind kind : {RewardKind::kTeam, RewardKind::kAgent, RewardKind::kDistance,
+                          RewardKind::kTeamDistance}) {
     SCOPED_TRACE(to_string(kind));
     Trainer trainer(hand_config(kind), corridor.maps());
     trainer.set_initial_network(nearest_network());
@@ -116,9 +138,10 @@ TEST(Trainer, AsynchronousTransitionsOfAHandMadeEpisode) {
     for (std::size_t i = 0; i < got.size(); ++i) {
       SCOPED_TRACE(i);
       const Expected& e = expected[i];
-      const double reward = kind == RewardKind::kTeam    ? e.team
-                            : kind == RewardKind::kAgent ? e.own
-                                                         : e.plain;
+      const double reward = kind == RewardKind::kTeam           ? e.team
+                            : kind == RewardKind::kAgent        ? e.own
+                            : kind == RewardKind::kTeamDistance ? e.shared
+                                                                : e.plain;
       EXPECT_EQ(got[i].agent, e.agent);
       EXPECT_EQ(got[i].action, e.action);
       EXPECT_DOUBLE_EQ(got[i].start_time, e.start);
@@ -143,6 +166,40 @@ TEST(Trainer, PerDecisionDiscountIsGamma) {
   ASSERT_EQ(trainer.last_transitions().size(), 3u);
   EXPECT_DOUBLE_EQ(trainer.last_transitions()[0].discount, 0.5);
   EXPECT_DOUBLE_EQ(trainer.last_transitions()[1].discount, 0.0);
+}
+
+// The team rule on the hand-made episode: at t = 0 agents 0 and 1 (in B) take A and C; at t = 3
+// both arrive, D is left and goes to agent 1 (4 cells away, agent 0 is 10 away); agent 0 has no
+// node, keeps its transition open and stops. At t = 7 every node is explored (the MDP ends);
+// the clean-up then takes each agent one cell further, to cells 0 and 12: 4 + 8 cells walked.
+TEST(Trainer, TeamDecisionsReassignTheWholeTeam) {
+  const Corridor corridor;
+  const double d = 10.0 / 3.0;
+  TrainConfig c = hand_config(RewardKind::kDistance);
+  c.network = team_distance_network().config();
+  Trainer trainer(c, corridor.maps());
+  trainer.set_initial_network(team_distance_network());
+  const EpisodeLog log = trainer.run_episode();
+  EXPECT_DOUBLE_EQ(log.mean_distance, 6.0);
+  const auto& got = trainer.last_transitions();
+  ASSERT_EQ(got.size(), 3u);
+  EXPECT_EQ(got[0].agent, 1);
+  EXPECT_EQ(got[0].action, 2);
+  EXPECT_DOUBLE_EQ(got[0].end_time, 3.0);
+  EXPECT_NEAR(got[0].reward, -3 / d, 1e-12);
+  EXPECT_NEAR(got[0].discount, std::pow(0.7, 3 / d), 1e-12);
+  EXPECT_FALSE(got[0].done);
+  EXPECT_EQ(got[1].agent, 0);
+  EXPECT_EQ(got[1].action, 0);
+  EXPECT_DOUBLE_EQ(got[1].start_time, 0.0);
+  EXPECT_DOUBLE_EQ(got[1].end_time, 7.0);
+  EXPECT_NEAR(got[1].reward, -3 / d + 1, 1e-12);
+  EXPECT_TRUE(got[1].done);
+  EXPECT_EQ(got[2].agent, 1);
+  EXPECT_EQ(got[2].action, 3);
+  EXPECT_DOUBLE_EQ(got[2].start_time, 3.0);
+  EXPECT_NEAR(got[2].reward, -4 / d + 1, 1e-12);
+  EXPECT_TRUE(got[2].done);
 }
 
 TrainConfig learning_config(TrainMode mode) {
@@ -239,6 +296,8 @@ TEST(TrainConfig, RejectsBadValues) {
   EXPECT_THAT([] { parse_reward("tem"); },
               ::testing::ThrowsMessage<ConfigError>(HasSubstr("team, agent, distance")));
   EXPECT_EQ(parse_train_mode("decentralised"), TrainMode::kDecentralised);
+  EXPECT_EQ(parse_reward("team-distance"), RewardKind::kTeamDistance);
+  EXPECT_EQ(to_string(RewardKind::kTeamDistance), "team-distance");
   EXPECT_EQ(parse_discount_mode("elapsed"), DiscountMode::kElapsed);
 }
 
@@ -351,6 +410,42 @@ TEST(MagDqnPlanner, TargetsOnlyUnexploredUntargetedNodes) {
   EXPECT_EQ(r.decision_log[2].target, (Cell{11, 0}));
   EXPECT_EQ(r.decision_log[2].agent, 2);
   EXPECT_EQ(r.status, sim::EpisodeStatus::kCovered);
+}
+
+// With Q = -(Hungarian's cost), the team rule makes Hungarian's decisions, event by event.
+TEST(MagDqnPlanner, TeamRuleOnDistancesDecidesAsHungarian) {
+  const Corridor corridor;
+  plan::PlannerConfig pc;
+  for (int agents : {1, 2, 3, 5}) {
+    SCOPED_TRACE(agents);
+    std::vector<std::vector<sim::DecisionRecord>> logs;
+    for (int which = 0; which < 2; ++which) {
+      std::unique_ptr<plan::Planner> planner;
+      if (which == 0)
+        planner = std::make_unique<MagDqnPlanner>(pc, team_distance_network());
+      else
+        planner = std::make_unique<plan::HungarianPlanner>(pc);
+      plan::Problem p;
+      p.map = &corridor.map;
+      p.graph = &corridor.graph;
+      p.start = Cell{5, 0};
+      p.num_agents = agents;
+      planner->reset(p);
+      plan::PlannerController controller(*planner);
+      sim::SimConfig sim;
+      sim.sensor_range_cells = 1;
+      const auto r = sim::run_episode(corridor.map, p.start, agents, controller, sim);
+      EXPECT_EQ(r.status, sim::EpisodeStatus::kCovered);
+      logs.push_back(r.decision_log);
+    }
+    ASSERT_EQ(logs[0].size(), logs[1].size());
+    EXPECT_FALSE(logs[0].empty());
+    for (std::size_t i = 0; i < logs[0].size(); ++i) {
+      EXPECT_EQ(logs[0][i].agent, logs[1][i].agent);
+      EXPECT_EQ(logs[0][i].target, logs[1][i].target);
+      EXPECT_EQ(logs[0][i].t, logs[1][i].t);
+    }
+  }
 }
 
 }  // namespace

@@ -4,6 +4,7 @@
 #include <cstdint>
 #include <optional>
 #include <span>
+#include <vector>
 
 #include "magex/core/rng.hpp"
 
@@ -23,5 +24,13 @@ std::optional<float> masked_max(std::span<const float> q, std::span<const std::u
 /// Precondition: 0 <= epsilon <= 1 (see EpsilonSchedule).
 std::optional<int> epsilon_greedy(std::span<const float> q, std::span<const std::uint8_t> valid,
                                   double epsilon, Rng& rng);
+
+/// The team decision: assigns each of `rows` agents a distinct one of `nodes` so that the sum of
+/// their Q-values is largest (a linear assignment, plan::solve_assignment on -Q). `q` is
+/// row-major rows x n: q[i n + v] = Q(s_i, v), read only at the listed nodes. Returns, per
+/// agent, its node or -1 (only when there are more agents than nodes). Ties go as the solver
+/// breaks them (deterministically).
+std::vector<int> max_q_assignment(std::span<const float> q, int rows, int n,
+                                  std::span<const int> nodes);
 
 }  // namespace magex::learn

@@ -2,6 +2,7 @@
 #pragma once
 
 #include <Eigen/Dense>
+#include <algorithm>
 #include <cstdint>
 #include <limits>
 #include <span>
@@ -14,6 +15,10 @@ namespace magex::learn {
 
 /// Feature-set name for inputs that are none of the named node feature sets (any count).
 inline constexpr const char* kCustomFeatureSet = "custom";
+/// ChebGcnConfig::decision values.
+inline constexpr const char* kSequentialDecision = "sequential";
+inline constexpr const char* kJointDecision = "joint";
+inline constexpr const char* kTeamDecision = "team";
 
 /// Shape of a Chebyshev graph-convolution Q-network.
 struct ChebGcnConfig {
@@ -27,8 +32,15 @@ struct ChebGcnConfig {
   /// "paper+territory" and -kTerritoryUnits on column 4 it is minus the path distance in mean
   /// edge lengths, the distance reward of reaching v, so the network learns the rest.
   std::vector<float> input_prior;
+  /// How the planner turns Q-values into targets, recorded in model files (absent = sequential):
+  /// "sequential" (the paper's: idle agents pick their argmax in index order), "joint" (the idle
+  /// agents of an event together, maximising the sum of their Q-values) or "team" (at every
+  /// decision event the whole team is re-assigned, maximising the sum of Q(s_i, v_i) over
+  /// distinct unexplored nodes, as the Hungarian baseline minimises the sum of distances).
+  std::string decision = "sequential";
   /// Throws ConfigError for a count below 1 or unlike the named feature set's, an unknown set, an
-  /// order below 1, an empty or non-positive width, or a prior of the wrong size.
+  /// order below 1, an empty or non-positive width, a prior of the wrong size or an unknown
+  /// decision rule.
   void validate() const;
   /// Number of parameters: sum over layers of K F_in F_out + F_out, plus F_last + 1 for the head.
   std::size_t parameter_count() const;
@@ -94,6 +106,11 @@ class BasicChebGcn {
   std::span<Scalar> parameters() { return parameters_; }
   std::span<const Scalar> parameters() const { return parameters_; }
   std::size_t parameter_count() const { return parameters_.size(); }
+  /// Sets the head's weights and offset to zero, so every output is the input prior alone.
+  void zero_head() {
+    std::fill(parameters_.begin() + static_cast<std::ptrdiff_t>(head_), parameters_.end(),
+              Scalar(0));
+  }
 
   /// Q(s, v) for every node v of one state: `features` is n x F_0; q becomes size n. With a
   /// non-empty `valid` mask (size n, 1 = valid) only valid nodes are evaluated; the others are

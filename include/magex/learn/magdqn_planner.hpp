@@ -34,6 +34,13 @@ class DecisionHook {
   /// chosen, at least one); empty leaves the agent waiting.
   virtual std::optional<int> choose(const sim::World& world, int agent, const FeatureMatrix& state,
                                     std::span<const std::uint8_t> valid) = 0;
+  /// A joint decision (decision rules "joint" and "team"): per entry of `agents`, its node or -1
+  /// (keep its target), given each one's state and the valid nodes; `idle` lists the agents that
+  /// need a target now. The default throws PlanningError.
+  virtual std::vector<int> choose_jointly(const sim::World& world, std::span<const int> agents,
+                                          std::span<const int> idle,
+                                          const std::vector<FeatureMatrix>& states,
+                                          std::span<const std::uint8_t> valid);
   virtual void on_event(const sim::World& /*world*/) {}
   virtual void on_all_explored(const sim::World& /*world*/) {}
 };
@@ -51,7 +58,7 @@ double mean_edge_length(const seg::RegionGraph& graph);
 /// Built on plan::GraphPlanner, so the explored rule, the replanning when a target node becomes
 /// explored, and the clean-up fallback are exactly those of the Hungarian baseline.
 ///
-/// Decisions: idle agents decide in index order; each sees the nodes chosen by the agents before
+/// Decisions (decision rule "sequential", the paper's): idle agents decide in index order; each sees the nodes chosen by the agents before
 /// it (and the targets of busy agents, and the nodes other agents stand in) as "another agent",
 /// the paper's state. The argmax runs over the unexplored nodes that no other agent targets
 /// (masking; the paper does not say, and an explored or already targeted node only adds
@@ -61,6 +68,19 @@ double mean_edge_length(const seg::RegionGraph& graph);
 /// path distance from the agent's cell (the cell it enters next when moving) to each node's
 /// centre, as Hungarian's costs, and the same from the nearest other agent. Deviation from the paper:
 /// decisions are asynchronous (continuous time), not in lock-step rounds.
+///
+/// Decision rule "joint" (ChebGcnConfig::decision, from the model file; an extension): the idle
+/// agents of an event are assigned together, maximising the sum of their Q(s_i, v_i) over the
+/// nodes no busy agent targets (max_q_assignment), instead of one after the other; states as
+/// under "sequential" without the pending choices.
+///
+/// Decision rule "team" (also an extension): at every
+/// decision event the whole team is re-assigned, as by the Hungarian baseline, maximising the
+/// sum of Q(s_i, v_i) over distinct unexplored nodes (max_q_assignment); s_i marks only the
+/// nodes the other agents stand in as "another agent" (their targets are being re-decided). An agent whose node is its current
+/// target keeps going; one left without a node (more agents than nodes) keeps its target. With
+/// the paper+territory features, a distance prior of weight W and a zero network, Q(s_i, v) =
+/// -W d_i(v) / e, so the rule is exactly the Hungarian baseline's.
 ///
 /// The same weights serve every graph and team size. Not thread-safe: one per trial.
 class MagDqnPlanner final : public plan::GraphPlanner {
@@ -113,7 +133,15 @@ class MagDqnPlanner final : public plan::GraphPlanner {
   std::shared_ptr<const ScaledLaplacian> operator_;
   void report_all_explored(const sim::World& world);
 
+  void assign_jointly(const sim::World& world, std::span<const int> idle_agents,
+                      const std::vector<int>& available, plan::PlanResult& out);
+
   bool all_explored_reported_ = false;
+  bool team_ = false;
+  bool joint_ = false;
+  std::vector<int> rows_;
+  std::vector<FeatureMatrix> team_states_;
+  std::vector<float> team_q_;
   // Reused buffers.
   std::vector<std::uint8_t> explored_;
   std::vector<int> others_;

@@ -32,8 +32,11 @@ enum class RewardKind {
   kTeam,      ///< "team": -d + beta c, c counting every agent's detections in that interval
   kAgent,     ///< "agent": -d + beta c, c counting only this agent's own detections
   kDistance,  ///< "distance": -d; only the terminal bonus rewards finishing
+  /// "team-distance": -D, D the distance the whole team walked in that interval (in mean edge
+  /// lengths): every agent is charged for the team's walking, the objective of all of them.
+  kTeamDistance,
 };
-/// "team", "agent" or "distance".
+/// "team", "agent", "distance" or "team-distance".
 std::string to_string(RewardKind kind);
 /// Parses a reward name; throws ConfigError naming the key 'reward' and the known names.
 RewardKind parse_reward(const std::string& name);
