@@ -136,6 +136,11 @@ void add_train_command(CLI::App& parent) {
       ->check(CLI::IsMember(
           {learn::kSequentialDecision, learn::kJointDecision, learn::kTeamDecision}))
       ->capture_default_str();
+  app->add_option("--train-decision", o->config.train_decision,
+                  "decision rule of the training episodes, if not --decision's (the model "
+                  "acts with --decision)")
+      ->check(CLI::IsMember(
+          {learn::kSequentialDecision, learn::kJointDecision, learn::kTeamDecision}));
   app->add_option("--reward", o->reward, "reward: team, agent, distance or team-distance (docs/learn.md)")
       ->capture_default_str();
   app->add_option("--coverage-weight", o->config.coverage_weight, "beta of the reward")

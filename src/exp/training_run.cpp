@@ -95,6 +95,8 @@ nlohmann::json training_identity(const learn::TrainConfig& c) {
   // Only when not the default, so that runs recorded before the option existed still match.
   if (c.network.decision != learn::kSequentialDecision)
     identity["decision"] = c.network.decision;
+  if (!c.train_decision.empty())
+    identity["train_decision"] = c.train_decision;
   return identity;
 }
 

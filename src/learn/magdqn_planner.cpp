@@ -90,6 +90,13 @@ MagDqnPlanner::MagDqnPlanner(const plan::PlannerConfig& config, ChebGcn network,
       team_(network_.config().decision == kTeamDecision),
       joint_(network_.config().decision == kJointDecision) {}
 
+void MagDqnPlanner::set_decision_rule(const std::string& rule) {
+  if (rule != kSequentialDecision && rule != kJointDecision && rule != kTeamDecision)
+    throw ConfigError("decision", rule, "must be 'sequential', 'joint' or 'team'");
+  team_ = rule == kTeamDecision;
+  joint_ = rule == kJointDecision;
+}
+
 plan::Capabilities MagDqnPlanner::capabilities() const {
   plan::Capabilities c = GraphPlanner::capabilities();
   c.learned = true;

@@ -169,6 +169,15 @@ void TrainConfig::validate() const {
   if (max_decisions < 0) {
     throw ConfigError("max_decisions", std::to_string(max_decisions), "must be >= 0");
   }
+  if (!train_decision.empty()) {
+    ChebGcnConfig rule = network;
+    rule.decision = train_decision;
+    try {
+      rule.validate();
+    } catch (const ConfigError&) {
+      throw ConfigError("train_decision", train_decision, "must be 'sequential', 'joint' or 'team'");
+    }
+  }
   if (updates_per_transition < 0) {
     throw ConfigError("updates_per_transition", std::to_string(updates_per_transition),
                       "must be >= 0");
@@ -558,6 +567,8 @@ EpisodeLog Trainer::play(std::int64_t episode, Trainer* learning,
   Session session(*this, learning, m, agents, epsilon, rng);
   session.set_collect(collect);
   MagDqnPlanner planner(config_.planner, network(0), &session);
+  if (!config_.train_decision.empty())
+    planner.set_decision_rule(config_.train_decision);
   planner.set_operator(maps_[m].graph, operators_[m]);
   plan::Problem problem;
   problem.map = maps_[m].map;

@@ -61,13 +61,13 @@ ChebGcn nearest_network() {
 
 // The same on paper+territory (column 4: grid path distance in 10 mean edge lengths) with the
 // team decision rule: the untrained distance-prior network, i.e. Hungarian's costs.
-ChebGcn team_distance_network() {
+ChebGcn team_distance_network(const char* decision = kTeamDecision) {
   ChebGcnConfig c;
   c.feature_set = "paper+territory";
   c.input_features = 6;
   c.chebyshev_order = 1;
   c.layer_widths = {1};
-  c.decision = kTeamDecision;
+  c.decision = decision;
   ChebGcn net(c, 1);
   const std::vector<float> p = {0, 0, 0, 0, 1, 0, /*bias*/ 0, /*head w*/ -1, /*head c*/ 0};
   EXPECT_EQ(net.parameter_count(), p.size());
@@ -200,6 +200,48 @@ TEST(Trainer, TeamDecisionsReassignTheWholeTeam) {
   EXPECT_DOUBLE_EQ(got[2].start_time, 3.0);
   EXPECT_NEAR(got[2].reward, -4 / d + 1, 1e-12);
   EXPECT_TRUE(got[2].done);
+}
+
+// train_decision makes the training episodes use another rule than the one the model acts with:
+// a team-acting model trained under the joint rule plays exactly the joint model's episode (and
+// not the team model's, which differs on this start).
+TEST(Trainer, TrainDecisionOverridesTheModelsRuleInTraining) {
+  const Corridor corridor;
+  std::vector<std::vector<TransitionRecord>> runs;
+  for (const char* rule : {kJointDecision, kTeamDecision, kJointDecision}) {
+    TrainConfig c = hand_config(RewardKind::kDistance);
+    c.agents_min = c.agents_max = 3;
+    c.start = Cell{2, 0};
+    c.network = team_distance_network(rule).config();
+    if (runs.size() == 2) {
+      c.network.decision = kTeamDecision;
+      c.train_decision = kJointDecision;
+    }
+    Trainer trainer(c, corridor.maps());
+    trainer.set_initial_network(team_distance_network(c.network.decision.c_str()));
+    trainer.run_episode();
+    runs.push_back(trainer.last_transitions());
+  }
+  const auto same = [](const std::vector<TransitionRecord>& a,
+                       const std::vector<TransitionRecord>& b) {
+    if (a.size() != b.size()) return false;
+    for (std::size_t i = 0; i < a.size(); ++i) {
+      if (a[i].agent != b[i].agent || a[i].action != b[i].action || a[i].end_time != b[i].end_time)
+        return false;
+    }
+    return true;
+  };
+  EXPECT_FALSE(same(runs[0], runs[1]));  // the two rules do differ on this episode
+  ASSERT_EQ(runs[0].size(), runs[2].size());
+  for (std::size_t i = 0; i < runs[0].size(); ++i) {
+    EXPECT_EQ(runs[0][i].agent, runs[2][i].agent);
+    EXPECT_EQ(runs[0][i].action, runs[2][i].action);
+    EXPECT_EQ(runs[0][i].end_time, runs[2][i].end_time);
+  }
+  TrainConfig bad = hand_config(RewardKind::kDistance);
+  bad.train_decision = "greedy";
+  EXPECT_THAT([&] { bad.validate(); },
+              ::testing::ThrowsMessage<ConfigError>(HasSubstr("train_decision")));
 }
 
 TrainConfig learning_config(TrainMode mode) {
@@ -412,17 +454,21 @@ TEST(MagDqnPlanner, TargetsOnlyUnexploredUntargetedNodes) {
   EXPECT_EQ(r.status, sim::EpisodeStatus::kCovered);
 }
 
-// With Q = -(Hungarian's cost), the team rule makes Hungarian's decisions, event by event.
-TEST(MagDqnPlanner, TeamRuleOnDistancesDecidesAsHungarian) {
+// With Q = -(Hungarian's cost), the team rule makes Hungarian's decisions, event by event, and
+// the joint rule those of Hungarian assigning only the idle agents.
+TEST(MagDqnPlanner, JointAndTeamRulesOnDistancesDecideAsHungarian) {
   const Corridor corridor;
+  for (const bool team : {true, false}) {
   plan::PlannerConfig pc;
+  pc.hungarian_reassign_all = team;
   for (int agents : {1, 2, 3, 5}) {
-    SCOPED_TRACE(agents);
+    SCOPED_TRACE(std::to_string(agents) + (team ? " team" : " joint"));
     std::vector<std::vector<sim::DecisionRecord>> logs;
     for (int which = 0; which < 2; ++which) {
       std::unique_ptr<plan::Planner> planner;
       if (which == 0)
-        planner = std::make_unique<MagDqnPlanner>(pc, team_distance_network());
+        planner = std::make_unique<MagDqnPlanner>(
+            pc, team_distance_network(team ? kTeamDecision : kJointDecision));
       else
         planner = std::make_unique<plan::HungarianPlanner>(pc);
       plan::Problem p;
@@ -445,6 +491,7 @@ TEST(MagDqnPlanner, TeamRuleOnDistancesDecidesAsHungarian) {
       EXPECT_EQ(logs[0][i].target, logs[1][i].target);
       EXPECT_EQ(logs[0][i].t, logs[1][i].t);
     }
+  }
   }
 }
 

@@ -104,6 +104,9 @@ class MagDqnPlanner final : public plan::GraphPlanner {
   plan::PlanResult plan(const sim::World& world, std::span<const int> idle_agents) override;
   bool on_agent_step(const sim::World& world, int agent) override;
 
+  /// Acts with another decision rule than the model's ("sequential", "joint" or "team"; the
+  /// trainer's TrainConfig::train_decision). Throws ConfigError for another name.
+  void set_decision_rule(const std::string& rule);
   /// Makes the next reset() on `graph` use `op` (the trainer shares one per map).
   void set_operator(const seg::RegionGraph* graph, std::shared_ptr<const ScaledLaplacian> op);
   const std::shared_ptr<const ScaledLaplacian>& graph_operator() const { return operator_; }

@@ -73,6 +73,10 @@ struct TrainConfig {
   DiscountMode discount_mode = DiscountMode::kPerDecision;
   std::int64_t max_decisions = 100;  ///< the paper's cap of decisions per episode; 0 = none
   int updates_per_transition = 1;    ///< gradient steps per stored transition, >= 0
+  /// The decision rule of the training episodes; empty = the model's (network.decision). The
+  /// model file records network.decision, the rule the trained policy acts with (and the
+  /// periodic greedy evaluation uses), so a policy can be trained under "joint" and act "team".
+  std::string train_decision;
   std::uint64_t seed = 1;
   /// Every episode starts here when set (tests, demonstrations); else a uniformly drawn cell
   /// inside some segment of the drawn map. Must then be such a cell on every map.
