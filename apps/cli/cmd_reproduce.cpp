@@ -4,6 +4,7 @@
 #include <cstdio>
 
 #include "commands.hpp"
+#include "magex/core/check.hpp"
 #include "magex/core/error.hpp"
 #include "magex/exp/reproduce.hpp"
 #include "magex/learn/node_features.hpp"
@@ -23,9 +24,33 @@ struct ReproduceOptions {
   int train_generated = -1;
   std::int64_t figure5_episodes = -1;
   int figure5_agents = -1;
-  std::string features = "paper+distance";
-  double distance_prior = 0.0;
+  std::string recipe = "paper";
+  std::string features;          ///< empty: the recipe's
+  double distance_prior = -1.0;  ///< negative: the recipe's
 };
+
+// The MAG-DQN training recipes (docs/learn.md): "paper" is Algorithm 2 as the paper gives it
+// (sequential decisions, per-agent distance reward); "team" trains a one-unit network on the
+// exact-distance features with the distance prior and the team-distance reward under the joint
+// rule, and lets the model act under the team rule (table (a3) of docs/learn.md).
+void apply_recipe(const std::string& recipe, learn::TrainConfig& train, std::string& features,
+                  double& distance_prior) {
+  if (recipe == "paper") {
+    if (features.empty()) features = "paper+distance";
+    if (distance_prior < 0.0) distance_prior = 0.0;
+    return;
+  }
+  MAGEX_CHECK(recipe == "team");
+  if (features.empty()) features = "paper+territory";
+  if (distance_prior < 0.0) distance_prior = 1.0;
+  train.network.chebyshev_order = 1;
+  train.network.layer_widths = {1};
+  train.network.decision = learn::kTeamDecision;
+  train.train_decision = learn::kJointDecision;
+  train.reward = learn::RewardKind::kTeamDistance;
+  train.dqn.double_dqn = true;
+  train.max_decisions = 0;  // the decision cap counts every assignment
+}
 
 const char* const kPaperMaps[] = {"lab_f_scan.png", "lab_b_scan.png", "lab_intel.png"};
 
@@ -46,6 +71,7 @@ void run(ReproduceOptions& o) {
   o.config.figure5_episodes = pick(o.figure5_episodes, std::int64_t{800}, std::int64_t{30});
   o.config.figure5_last = std::min<std::int64_t>(o.quick ? 10 : 100, o.config.figure5_episodes);
   o.config.figure5_agents_max = pick(o.figure5_agents, 10, 2);
+  apply_recipe(o.recipe, train, o.features, o.distance_prior);
   const learn::FeatureSet features = learn::parse_feature_set(o.features);
   train.network.feature_set = learn::feature_set_name(features);
   train.network.input_features = learn::feature_count(features);
@@ -109,12 +135,18 @@ void add_reproduce_command(CLI::App& parent) {
                   "Figure 5 episodes per team size and mode (default 800, quick 30)");
   app->add_option("--figure5-agents", o->figure5_agents,
                   "Figure 5 team sizes 1..N (default 10, quick 2)");
+  app->add_option("--recipe", o->recipe,
+                  "MAG-DQN training recipe: paper (Algorithm 2: sequential decisions, each "
+                  "agent's distance) or team (one-unit network, distance prior, team-distance "
+                  "reward, trained under the joint rule, acting under the team rule)")
+      ->check(CLI::IsMember({"paper", "team"}))
+      ->capture_default_str();
   app->add_option("--features", o->features,
-                  "MAG-DQN node features: paper, paper+distance, extended, paper+territory")
-      ->capture_default_str();
+                  "MAG-DQN node features: paper, paper+distance, extended, paper+territory "
+                  "(default: the recipe's, paper+distance or paper+territory)");
   app->add_option("--distance-prior", o->distance_prior,
-                  "weight of the fixed distance prior in Q (needs paper+territory; 0 = none)")
-      ->capture_default_str();
+                  "weight of the fixed distance prior in Q (needs paper+territory; 0 = none; "
+                  "default: the recipe's, 0 or 1)");
   app->add_flag("--no-crop", o->no_crop, "keep the full images instead of their content boxes");
   app->add_option("--seed", o->config.eval.seed, "root seed of the starts")->capture_default_str();
   app->add_option("--threads", o->config.eval.threads, "worker threads; 0 = all cores")

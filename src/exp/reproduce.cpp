@@ -285,6 +285,12 @@ std::string write_report(const ReproduceConfig& config, const fs::path& dir,
           std::to_string(config.eval.agents_max) + " drawn per episode, features `" +
           config.train.network.feature_set + "`" +
           (config.train.network.input_prior.empty() ? "" : " with the distance prior") +
+          ", decision rule `" + config.train.network.decision + "`" +
+          (config.train.train_decision.empty() ||
+                   config.train.train_decision == config.train.network.decision
+               ? std::string()
+               : " (trained under `" + config.train.train_decision + "`)") +
+          ", reward `" + learn::to_string(config.train.reward) + "`" +
           ". Table I's `magdqn` row is " +
           (config.table_model.empty() ? std::string("the centralised model")
                                       : "`" + config.table_model + "`") +

@@ -77,6 +77,22 @@ TEST(Reproduce, QuickRunWritesTheReportFiguresAndTrials) {
                                       "configuration; use another --out"));
 }
 
+// The team recipe trains a team-acting model under the joint rule and says so in the report.
+TEST(Reproduce, TeamRecipeTrainsATeamActingModel) {
+  const auto dir = testing::make_temp_dir("repro_team") / "out";
+  const auto o = reproduce("--quick -q --recipe team --train-episodes 6 --figure5-episodes 4 "
+                           "--figure5-agents 1 --out " + dir.string());
+  ASSERT_EQ(o.code, 0) << o.output;
+  const std::string report = read_file(dir / "REPORT.md");
+  EXPECT_THAT(report, HasSubstr("features `paper+territory` with the distance prior, decision "
+                                "rule `team` (trained under `joint`), reward `team-distance`"));
+  const std::string model = read_file(dir / "train" / "centralised" / "model.json");
+  EXPECT_THAT(model, HasSubstr("\"decision\":\"team\""));
+  EXPECT_THAT(model, HasSubstr("\"layer_widths\":[1]"));
+  const std::string train_config = read_file(dir / "reproduce_config.json");
+  EXPECT_THAT(train_config, HasSubstr("\"train_decision\": \"joint\""));
+}
+
 TEST(Reproduce, FullRunWithoutTheSharedMapsSaysWhatToDo) {
   const auto o = reproduce("--out " + testing::make_temp_dir("repro").string());
   EXPECT_EQ(o.code, 2);
