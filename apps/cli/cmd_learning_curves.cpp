@@ -76,7 +76,8 @@ void add_learning_curves_command(CLI::App& parent) {
                   "add -W x (path distance in mean edge lengths) to every Q-value, a fixed prior "
                   "the network corrects; needs --features paper+territory; 0 = none")
       ->capture_default_str();
-  app->add_option("--reward", o->reward, "reward: team, agent, distance or team-distance")->capture_default_str();
+  app->add_option("--reward", o->reward, "reward: team, agent, distance or team-distance")
+      ->capture_default_str();
   app->add_option("--max-decisions", o->config.max_decisions, "decision cap per episode")
       ->capture_default_str();
   app->add_option("--seed", o->config.seed, "root seed")->capture_default_str();

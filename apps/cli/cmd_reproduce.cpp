@@ -36,13 +36,17 @@ struct ReproduceOptions {
 void apply_recipe(const std::string& recipe, learn::TrainConfig& train, std::string& features,
                   double& distance_prior) {
   if (recipe == "paper") {
-    if (features.empty()) features = "paper+distance";
-    if (distance_prior < 0.0) distance_prior = 0.0;
+    if (features.empty())
+      features = "paper+distance";
+    if (distance_prior < 0.0)
+      distance_prior = 0.0;
     return;
   }
   MAGEX_CHECK(recipe == "team");
-  if (features.empty()) features = "paper+territory";
-  if (distance_prior < 0.0) distance_prior = 1.0;
+  if (features.empty())
+    features = "paper+territory";
+  if (distance_prior < 0.0)
+    distance_prior = 1.0;
   train.network.chebyshev_order = 1;
   train.network.layer_widths = {1};
   train.network.decision = learn::kTeamDecision;

@@ -133,15 +133,16 @@ void add_train_command(CLI::App& parent) {
                   "order), joint (the idle agents together, maximising their summed Q) or team "
                   "(re-assign the whole team at every event, maximising the summed Q); recorded "
                   "in the model file")
-      ->check(CLI::IsMember(
-          {learn::kSequentialDecision, learn::kJointDecision, learn::kTeamDecision}))
+      ->check(
+          CLI::IsMember({learn::kSequentialDecision, learn::kJointDecision, learn::kTeamDecision}))
       ->capture_default_str();
   app->add_option("--train-decision", o->config.train_decision,
                   "decision rule of the training episodes, if not --decision's (the model "
                   "acts with --decision)")
-      ->check(CLI::IsMember(
-          {learn::kSequentialDecision, learn::kJointDecision, learn::kTeamDecision}));
-  app->add_option("--reward", o->reward, "reward: team, agent, distance or team-distance (docs/learn.md)")
+      ->check(
+          CLI::IsMember({learn::kSequentialDecision, learn::kJointDecision, learn::kTeamDecision}));
+  app->add_option("--reward", o->reward,
+                  "reward: team, agent, distance or team-distance (docs/learn.md)")
       ->capture_default_str();
   app->add_option("--coverage-weight", o->config.coverage_weight, "beta of the reward")
       ->capture_default_str();

@@ -48,7 +48,8 @@ std::vector<int> max_q_assignment(std::span<const float> q, int rows, int n,
   MAGEX_CHECK(rows >= 0 && n >= 0 && q.size() == static_cast<std::size_t>(rows) * n);
   const int cols = static_cast<int>(nodes.size());
   std::vector<int> out(static_cast<std::size_t>(rows), -1);
-  if (rows == 0 || cols == 0) return out;
+  if (rows == 0 || cols == 0)
+    return out;
   std::vector<double> cost(static_cast<std::size_t>(rows) * static_cast<std::size_t>(cols));
   for (int i = 0; i < rows; ++i) {
     for (int j = 0; j < cols; ++j) {
@@ -61,7 +62,8 @@ std::vector<int> max_q_assignment(std::span<const float> q, int rows, int n,
   const plan::AssignmentSolution solution = plan::solve_assignment(cost, rows, cols);
   for (int i = 0; i < rows; ++i) {
     const int j = solution.row_to_col[static_cast<std::size_t>(i)];
-    if (j >= 0) out[static_cast<std::size_t>(i)] = nodes[static_cast<std::size_t>(j)];
+    if (j >= 0)
+      out[static_cast<std::size_t>(i)] = nodes[static_cast<std::size_t>(j)];
   }
   return out;
 }

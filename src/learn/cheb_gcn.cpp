@@ -39,8 +39,7 @@ void ChebGcnConfig::validate() const {
   for (float w : input_prior) {
     if (!std::isfinite(w)) throw ConfigError("input_prior", std::to_string(w), "must be finite");
   }
-  if (decision != kSequentialDecision && decision != kJointDecision &&
-      decision != kTeamDecision) {
+  if (!is_decision_rule(decision)) {
     throw ConfigError("decision", decision, "must be 'sequential', 'joint' or 'team'");
   }
   if (chebyshev_order < 1) {

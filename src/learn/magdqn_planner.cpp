@@ -44,6 +44,26 @@ std::vector<int> DecisionHook::choose_jointly(const sim::World& /*world*/,
   throw PlanningError("magdqn: this decision hook does not take team decisions");
 }
 
+std::vector<int> greedy_joint_choice(const std::function<const ChebGcn&(int)>& network_of,
+                                     const ScaledLaplacian& op,
+                                     const std::vector<FeatureMatrix>& states,
+                                     std::span<const std::uint8_t> valid, ChebGcn::Workspace& ws,
+                                     ChebGcn::Vector& q, std::vector<float>& matrix) {
+  const int rows = static_cast<int>(states.size());
+  const int n = static_cast<int>(valid.size());
+  std::vector<int> nodes;
+  for (int v = 0; v < n; ++v) {
+    if (valid[static_cast<std::size_t>(v)] != 0)
+      nodes.push_back(v);
+  }
+  matrix.resize(static_cast<std::size_t>(rows) * static_cast<std::size_t>(n));
+  for (int r = 0; r < rows; ++r) {
+    network_of(r).q_values(op, states[static_cast<std::size_t>(r)], ws, q, valid);
+    std::copy(q.data(), q.data() + n, matrix.begin() + static_cast<std::ptrdiff_t>(r) * n);
+  }
+  return max_q_assignment(matrix, rows, n, nodes);
+}
+
 double mean_edge_length(const seg::RegionGraph& graph) {
   double sum = 0.0;
   for (const seg::RegionEdge& e : graph.edges)
@@ -91,7 +111,7 @@ MagDqnPlanner::MagDqnPlanner(const plan::PlannerConfig& config, ChebGcn network,
       joint_(network_.config().decision == kJointDecision) {}
 
 void MagDqnPlanner::set_decision_rule(const std::string& rule) {
-  if (rule != kSequentialDecision && rule != kJointDecision && rule != kTeamDecision)
+  if (!is_decision_rule(rule))
     throw ConfigError("decision", rule, "must be 'sequential', 'joint' or 'team'");
   team_ = rule == kTeamDecision;
   joint_ = rule == kJointDecision;
@@ -274,19 +294,16 @@ void MagDqnPlanner::assign_jointly(const sim::World& world, std::span<const int>
     valid_[static_cast<std::size_t>(v)] = 1;
   team_states_.resize(static_cast<std::size_t>(rows));
   for (int r = 0; r < rows; ++r)
-    build_state(world, rows_[static_cast<std::size_t>(r)], {}, team_states_[static_cast<std::size_t>(r)]);
+    build_state(world, rows_[static_cast<std::size_t>(r)], {},
+                team_states_[static_cast<std::size_t>(r)]);
   std::vector<int> choice;
   if (hook_ != nullptr) {
     choice = hook_->choose_jointly(world, rows_, idle_agents, team_states_, valid_);
     MAGEX_CHECK_EQ(choice.size(), static_cast<std::size_t>(rows));
   } else {
-    team_q_.resize(static_cast<std::size_t>(rows) * static_cast<std::size_t>(n));
-    for (int r = 0; r < rows; ++r) {
-      network_for(rows_[static_cast<std::size_t>(r)])
-          .q_values(*operator_, team_states_[static_cast<std::size_t>(r)], workspace_, q_, valid_);
-      std::copy(q_.data(), q_.data() + n, team_q_.begin() + static_cast<std::ptrdiff_t>(r) * n);
-    }
-    choice = max_q_assignment(team_q_, rows, n, nodes);
+    choice = greedy_joint_choice(
+        [&](int r) -> const ChebGcn& { return network_for(rows_[static_cast<std::size_t>(r)]); },
+        *operator_, team_states_, valid_, workspace_, q_, team_q_);
   }
   for (int r = 0; r < rows; ++r) {
     const int agent = rows_[static_cast<std::size_t>(r)];

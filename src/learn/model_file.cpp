@@ -86,7 +86,8 @@ void save_model(const std::filesystem::path& path, const ChebGcn& network) {
   doc["chebyshev_order"] = config.chebyshev_order;
   doc["layer_widths"] = config.layer_widths;
   if (!config.input_prior.empty()) doc["input_prior"] = config.input_prior;
-  if (config.decision != kSequentialDecision) doc["decision"] = config.decision;
+  if (config.decision != kSequentialDecision)
+    doc["decision"] = config.decision;
   doc["parameter_count"] = network.parameter_count();
   nlohmann::json params = nlohmann::json::array();
   for (float p : network.parameters()) params.push_back(p);
@@ -121,7 +122,8 @@ ChebGcn load_model(const std::filesystem::path& path,
   config.layer_widths = field<std::vector<int>>(doc, where, "layer_widths");
   if (doc.contains("input_prior"))
     config.input_prior = field<std::vector<float>>(doc, where, "input_prior");
-  if (doc.contains("decision")) config.decision = field<std::string>(doc, where, "decision");
+  if (doc.contains("decision"))
+    config.decision = field<std::string>(doc, where, "decision");
   try {
     config.validate();
   } catch (const ConfigError& e) {

@@ -31,10 +31,11 @@ Enum parse_named(const std::string& key, const std::string& text,
   throw ConfigError(key, text, "must be one of " + known);
 }
 
-constexpr std::pair<const char*, RewardKind> kRewards[] = {{"team", RewardKind::kTeam},
-                                                           {"agent", RewardKind::kAgent},
-                                                           {"distance", RewardKind::kDistance},
-                                                           {"team-distance", RewardKind::kTeamDistance}};
+constexpr std::pair<const char*, RewardKind> kRewards[] = {
+    {"team", RewardKind::kTeam},
+    {"agent", RewardKind::kAgent},
+    {"distance", RewardKind::kDistance},
+    {"team-distance", RewardKind::kTeamDistance}};
 constexpr std::pair<const char*, DiscountMode> kDiscounts[] = {
     {"decision", DiscountMode::kPerDecision}, {"elapsed", DiscountMode::kElapsed}};
 constexpr std::pair<const char*, TrainMode> kModes[] = {
@@ -169,14 +170,8 @@ void TrainConfig::validate() const {
   if (max_decisions < 0) {
     throw ConfigError("max_decisions", std::to_string(max_decisions), "must be >= 0");
   }
-  if (!train_decision.empty()) {
-    ChebGcnConfig rule = network;
-    rule.decision = train_decision;
-    try {
-      rule.validate();
-    } catch (const ConfigError&) {
-      throw ConfigError("train_decision", train_decision, "must be 'sequential', 'joint' or 'team'");
-    }
+  if (!train_decision.empty() && !is_decision_rule(train_decision)) {
+    throw ConfigError("train_decision", train_decision, "must be 'sequential', 'joint' or 'team'");
   }
   if (updates_per_transition < 0) {
     throw ConfigError("updates_per_transition", std::to_string(updates_per_transition),
@@ -236,19 +231,15 @@ class Trainer::Session final : public DecisionHook {
       if (valid[static_cast<std::size_t>(v)] != 0)
         nodes_.push_back(v);
     }
-    team_q_.resize(static_cast<std::size_t>(rows) * static_cast<std::size_t>(n));
-    for (int r = 0; r < rows; ++r) {
-      const ChebGcn& net = trainer_->network(trainer_->network_for(agents[static_cast<std::size_t>(r)]));
-      net.q_values(*trainer_->operators_[map_], states[static_cast<std::size_t>(r)], workspace_,
-                   q_, valid);
-      std::copy(q_.data(), q_.data() + n, team_q_.begin() + static_cast<std::ptrdiff_t>(r) * n);
-    }
-    std::vector<int> choice = max_q_assignment(team_q_, rows, n, nodes_);
+    std::vector<int> choice = greedy_joint_choice(
+        [&](int r) -> const ChebGcn& {
+          return trainer_->network(trainer_->network_for(agents[static_cast<std::size_t>(r)]));
+        },
+        *trainer_->operators_[map_], states, valid, workspace_, q_, team_q_);
     if (epsilon_ > 0.0) {
       for (int r = 0; r < rows; ++r) {
         const int agent = agents[static_cast<std::size_t>(r)];
-        if (std::find(idle.begin(), idle.end(), agent) == idle.end() ||
-            !rng_->bernoulli(epsilon_))
+        if (std::find(idle.begin(), idle.end(), agent) == idle.end() || !rng_->bernoulli(epsilon_))
           continue;
         free_.clear();
         for (int v : nodes_) {

@@ -80,8 +80,10 @@ TEST(Reproduce, QuickRunWritesTheReportFiguresAndTrials) {
 // The team recipe trains a team-acting model under the joint rule and says so in the report.
 TEST(Reproduce, TeamRecipeTrainsATeamActingModel) {
   const auto dir = testing::make_temp_dir("repro_team") / "out";
-  const auto o = reproduce("--quick -q --recipe team --train-episodes 6 --figure5-episodes 4 "
-                           "--figure5-agents 1 --out " + dir.string());
+  const auto o = reproduce(
+      "--quick -q --recipe team --train-episodes 6 --figure5-episodes 4 "
+      "--figure5-agents 1 --out " +
+      dir.string());
   ASSERT_EQ(o.code, 0) << o.output;
   const std::string report = read_file(dir / "REPORT.md");
   EXPECT_THAT(report, HasSubstr("features `paper+territory` with the distance prior, decision "

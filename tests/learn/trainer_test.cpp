@@ -121,11 +121,11 @@ TEST(Trainer, AsynchronousTransitionsOfAHandMadeEpisode) {
        false},
       {0, 3, 3.0, 13.0, -10 / d + 4 / cell + 1, -10 / d + 4 / cell + 1, -10 / d + 1, -10 / d + 1,
        0.0, true},
-      {1, 2, 0.0, 13.0, -3 / d + 10 / cell + 1, -3 / d + 3 / cell + 1, -3 / d + 1, -16 / d + 1,
-       0.0, true},
+      {1, 2, 0.0, 13.0, -3 / d + 10 / cell + 1, -3 / d + 3 / cell + 1, -3 / d + 1, -16 / d + 1, 0.0,
+       true},
   };
-  for (RewardKind kind : {RewardKind::kTeam, RewardKind::kAgent, RewardKind::kDistance,
-                          RewardKind::kTeamDistance}) {
+  for (RewardKind kind :
+       {RewardKind::kTeam, RewardKind::kAgent, RewardKind::kDistance, RewardKind::kTeamDistance}) {
     SCOPED_TRACE(to_string(kind));
     Trainer trainer(hand_config(kind), corridor.maps());
     trainer.set_initial_network(nearest_network());
@@ -224,7 +224,8 @@ TEST(Trainer, TrainDecisionOverridesTheModelsRuleInTraining) {
   }
   const auto same = [](const std::vector<TransitionRecord>& a,
                        const std::vector<TransitionRecord>& b) {
-    if (a.size() != b.size()) return false;
+    if (a.size() != b.size())
+      return false;
     for (std::size_t i = 0; i < a.size(); ++i) {
       if (a[i].agent != b[i].agent || a[i].action != b[i].action || a[i].end_time != b[i].end_time)
         return false;
@@ -459,39 +460,39 @@ TEST(MagDqnPlanner, TargetsOnlyUnexploredUntargetedNodes) {
 TEST(MagDqnPlanner, JointAndTeamRulesOnDistancesDecideAsHungarian) {
   const Corridor corridor;
   for (const bool team : {true, false}) {
-  plan::PlannerConfig pc;
-  pc.hungarian_reassign_all = team;
-  for (int agents : {1, 2, 3, 5}) {
-    SCOPED_TRACE(std::to_string(agents) + (team ? " team" : " joint"));
-    std::vector<std::vector<sim::DecisionRecord>> logs;
-    for (int which = 0; which < 2; ++which) {
-      std::unique_ptr<plan::Planner> planner;
-      if (which == 0)
-        planner = std::make_unique<MagDqnPlanner>(
-            pc, team_distance_network(team ? kTeamDecision : kJointDecision));
-      else
-        planner = std::make_unique<plan::HungarianPlanner>(pc);
-      plan::Problem p;
-      p.map = &corridor.map;
-      p.graph = &corridor.graph;
-      p.start = Cell{5, 0};
-      p.num_agents = agents;
-      planner->reset(p);
-      plan::PlannerController controller(*planner);
-      sim::SimConfig sim;
-      sim.sensor_range_cells = 1;
-      const auto r = sim::run_episode(corridor.map, p.start, agents, controller, sim);
-      EXPECT_EQ(r.status, sim::EpisodeStatus::kCovered);
-      logs.push_back(r.decision_log);
+    plan::PlannerConfig pc;
+    pc.hungarian_reassign_all = team;
+    for (int agents : {1, 2, 3, 5}) {
+      SCOPED_TRACE(std::to_string(agents) + (team ? " team" : " joint"));
+      std::vector<std::vector<sim::DecisionRecord>> logs;
+      for (int which = 0; which < 2; ++which) {
+        std::unique_ptr<plan::Planner> planner;
+        if (which == 0)
+          planner = std::make_unique<MagDqnPlanner>(
+              pc, team_distance_network(team ? kTeamDecision : kJointDecision));
+        else
+          planner = std::make_unique<plan::HungarianPlanner>(pc);
+        plan::Problem p;
+        p.map = &corridor.map;
+        p.graph = &corridor.graph;
+        p.start = Cell{5, 0};
+        p.num_agents = agents;
+        planner->reset(p);
+        plan::PlannerController controller(*planner);
+        sim::SimConfig sim;
+        sim.sensor_range_cells = 1;
+        const auto r = sim::run_episode(corridor.map, p.start, agents, controller, sim);
+        EXPECT_EQ(r.status, sim::EpisodeStatus::kCovered);
+        logs.push_back(r.decision_log);
+      }
+      ASSERT_EQ(logs[0].size(), logs[1].size());
+      EXPECT_FALSE(logs[0].empty());
+      for (std::size_t i = 0; i < logs[0].size(); ++i) {
+        EXPECT_EQ(logs[0][i].agent, logs[1][i].agent);
+        EXPECT_EQ(logs[0][i].target, logs[1][i].target);
+        EXPECT_EQ(logs[0][i].t, logs[1][i].t);
+      }
     }
-    ASSERT_EQ(logs[0].size(), logs[1].size());
-    EXPECT_FALSE(logs[0].empty());
-    for (std::size_t i = 0; i < logs[0].size(); ++i) {
-      EXPECT_EQ(logs[0][i].agent, logs[1][i].agent);
-      EXPECT_EQ(logs[0][i].target, logs[1][i].target);
-      EXPECT_EQ(logs[0][i].t, logs[1][i].t);
-    }
-  }
   }
 }
 

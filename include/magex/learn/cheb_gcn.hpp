@@ -19,6 +19,10 @@ inline constexpr const char* kCustomFeatureSet = "custom";
 inline constexpr const char* kSequentialDecision = "sequential";
 inline constexpr const char* kJointDecision = "joint";
 inline constexpr const char* kTeamDecision = "team";
+/// True for "sequential", "joint" and "team".
+inline bool is_decision_rule(const std::string& rule) {
+  return rule == kSequentialDecision || rule == kJointDecision || rule == kTeamDecision;
+}
 
 /// Shape of a Chebyshev graph-convolution Q-network.
 struct ChebGcnConfig {

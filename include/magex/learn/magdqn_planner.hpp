@@ -1,6 +1,8 @@
 // SPDX-License-Identifier: MIT
 #pragma once
 
+#include <functional>
+
 #include <cstdint>
 #include <memory>
 #include <optional>
@@ -45,6 +47,15 @@ class DecisionHook {
   virtual void on_all_explored(const sim::World& /*world*/) {}
 };
 
+/// The greedy choice of the joint and team rules: Q(s_r, v) for each row's state under
+/// network_of(r), then max_q_assignment over the valid nodes (valid[v] != 0). Per row, its node
+/// or -1. `ws`, `q` and `matrix` are reused buffers.
+std::vector<int> greedy_joint_choice(const std::function<const ChebGcn&(int)>& network_of,
+                                     const ScaledLaplacian& op,
+                                     const std::vector<FeatureMatrix>& states,
+                                     std::span<const std::uint8_t> valid, ChebGcn::Workspace& ws,
+                                     ChebGcn::Vector& q, std::vector<float>& matrix);
+
 /// The mean region-graph edge length (cells, at least 1): the distance unit of the rewards and of
 /// the paper+territory features.
 double mean_edge_length(const seg::RegionGraph& graph);
@@ -58,16 +69,16 @@ double mean_edge_length(const seg::RegionGraph& graph);
 /// Built on plan::GraphPlanner, so the explored rule, the replanning when a target node becomes
 /// explored, and the clean-up fallback are exactly those of the Hungarian baseline.
 ///
-/// Decisions (decision rule "sequential", the paper's): idle agents decide in index order; each sees the nodes chosen by the agents before
-/// it (and the targets of busy agents, and the nodes other agents stand in) as "another agent",
-/// the paper's state. The argmax runs over the unexplored nodes that no other agent targets
-/// (masking; the paper does not say, and an explored or already targeted node only adds
-/// distance); when none is left the agent waits and is asked again at the next event, as under
-/// Hungarian. Path distances (feature sets paper+distance and extended) are the region graph's
-/// centre-to-centre distances from the node the agent stands in; paper+territory uses the grid
-/// path distance from the agent's cell (the cell it enters next when moving) to each node's
-/// centre, as Hungarian's costs, and the same from the nearest other agent. Deviation from the paper:
-/// decisions are asynchronous (continuous time), not in lock-step rounds.
+/// Decisions (decision rule "sequential", the paper's): idle agents decide in index order; each
+/// sees the nodes chosen by the agents before it (and the targets of busy agents, and the nodes
+/// other agents stand in) as "another agent", the paper's state. The argmax runs over the
+/// unexplored nodes that no other agent targets (masking; the paper does not say, and an explored
+/// or already targeted node only adds distance); when none is left the agent waits and is asked
+/// again at the next event, as under Hungarian. Path distances (feature sets paper+distance and
+/// extended) are the region graph's centre-to-centre distances from the node the agent stands in;
+/// paper+territory uses the grid path distance from the agent's cell (the cell it enters next when
+/// moving) to each node's centre, as Hungarian's costs, and the same from the nearest other agent.
+/// Deviation from the paper: decisions are asynchronous (continuous time), not in lock-step rounds.
 ///
 /// Decision rule "joint" (ChebGcnConfig::decision, from the model file; an extension): the idle
 /// agents of an event are assigned together, maximising the sum of their Q(s_i, v_i) over the
@@ -77,10 +88,10 @@ double mean_edge_length(const seg::RegionGraph& graph);
 /// Decision rule "team" (also an extension): at every
 /// decision event the whole team is re-assigned, as by the Hungarian baseline, maximising the
 /// sum of Q(s_i, v_i) over distinct unexplored nodes (max_q_assignment); s_i marks only the
-/// nodes the other agents stand in as "another agent" (their targets are being re-decided). An agent whose node is its current
-/// target keeps going; one left without a node (more agents than nodes) keeps its target. With
-/// the paper+territory features, a distance prior of weight W and a zero network, Q(s_i, v) =
-/// -W d_i(v) / e, so the rule is exactly the Hungarian baseline's.
+/// nodes the other agents stand in as "another agent" (their targets are being re-decided). An
+/// agent whose node is its current target keeps going; one left without a node (more agents than
+/// nodes) keeps its target. With the paper+territory features, a distance prior of weight W and a
+/// zero network, Q(s_i, v) = -W d_i(v) / e, so the rule is exactly the Hungarian baseline's.
 ///
 /// The same weights serve every graph and team size. Not thread-safe: one per trial.
 class MagDqnPlanner final : public plan::GraphPlanner {
