@@ -75,6 +75,34 @@ ChebGcn team_distance_network(const char* decision = kTeamDecision) {
   return net;
 }
 
+// One episode of `planner` on the corridor from (5, 0), sensor range 1: its decision log.
+std::vector<sim::DecisionRecord> corridor_decisions(const Corridor& corridor,
+                                                    plan::Planner& planner, int agents) {
+  plan::Problem p;
+  p.map = &corridor.map;
+  p.graph = &corridor.graph;
+  p.start = Cell{5, 0};
+  p.num_agents = agents;
+  planner.reset(p);
+  plan::PlannerController controller(planner);
+  sim::SimConfig sim;
+  sim.sensor_range_cells = 1;
+  const auto r = sim::run_episode(corridor.map, p.start, agents, controller, sim);
+  EXPECT_EQ(r.status, sim::EpisodeStatus::kCovered);
+  return r.decision_log;
+}
+
+void expect_same_decisions(const std::vector<sim::DecisionRecord>& a,
+                           const std::vector<sim::DecisionRecord>& b) {
+  ASSERT_EQ(a.size(), b.size());
+  EXPECT_FALSE(a.empty());
+  for (std::size_t i = 0; i < a.size(); ++i) {
+    EXPECT_EQ(a[i].agent, b[i].agent);
+    EXPECT_EQ(a[i].target, b[i].target);
+    EXPECT_EQ(a[i].t, b[i].t);
+  }
+}
+
 TrainConfig hand_config(RewardKind reward) {
   TrainConfig c;
   c.network = nearest_network().config();
@@ -357,31 +385,10 @@ TEST(MagDqnPlanner, SavedAndLoadedModelsDecideAlike) {
   plan::PlannerConfig pc;
   pc.model_path = path.string();
   for (int agents : {1, 2, 3}) {
-    std::vector<std::vector<sim::DecisionRecord>> logs;
-    for (int which = 0; which < 2; ++which) {
-      std::unique_ptr<MagDqnPlanner> planner =
-          which == 0 ? std::make_unique<MagDqnPlanner>(pc, trainer.network())
-                     : std::make_unique<MagDqnPlanner>(pc);
-      plan::Problem p;
-      p.map = &corridor.map;
-      p.graph = &corridor.graph;
-      p.start = Cell{5, 0};
-      p.num_agents = agents;
-      planner->reset(p);
-      plan::PlannerController controller(*planner);
-      sim::SimConfig sim;
-      sim.sensor_range_cells = 1;
-      const auto r = sim::run_episode(corridor.map, p.start, agents, controller, sim);
-      EXPECT_EQ(r.status, sim::EpisodeStatus::kCovered);
-      logs.push_back(r.decision_log);
-    }
-    ASSERT_EQ(logs[0].size(), logs[1].size());
-    EXPECT_FALSE(logs[0].empty());
-    for (std::size_t i = 0; i < logs[0].size(); ++i) {
-      EXPECT_EQ(logs[0][i].agent, logs[1][i].agent);
-      EXPECT_EQ(logs[0][i].target, logs[1][i].target);
-      EXPECT_EQ(logs[0][i].t, logs[1][i].t);
-    }
+    MagDqnPlanner in_memory(pc, trainer.network());
+    MagDqnPlanner loaded(pc);
+    expect_same_decisions(corridor_decisions(corridor, in_memory, agents),
+                          corridor_decisions(corridor, loaded, agents));
   }
 }
 
@@ -464,34 +471,10 @@ TEST(MagDqnPlanner, JointAndTeamRulesOnDistancesDecideAsHungarian) {
     pc.hungarian_reassign_all = team;
     for (int agents : {1, 2, 3, 5}) {
       SCOPED_TRACE(std::to_string(agents) + (team ? " team" : " joint"));
-      std::vector<std::vector<sim::DecisionRecord>> logs;
-      for (int which = 0; which < 2; ++which) {
-        std::unique_ptr<plan::Planner> planner;
-        if (which == 0)
-          planner = std::make_unique<MagDqnPlanner>(
-              pc, team_distance_network(team ? kTeamDecision : kJointDecision));
-        else
-          planner = std::make_unique<plan::HungarianPlanner>(pc);
-        plan::Problem p;
-        p.map = &corridor.map;
-        p.graph = &corridor.graph;
-        p.start = Cell{5, 0};
-        p.num_agents = agents;
-        planner->reset(p);
-        plan::PlannerController controller(*planner);
-        sim::SimConfig sim;
-        sim.sensor_range_cells = 1;
-        const auto r = sim::run_episode(corridor.map, p.start, agents, controller, sim);
-        EXPECT_EQ(r.status, sim::EpisodeStatus::kCovered);
-        logs.push_back(r.decision_log);
-      }
-      ASSERT_EQ(logs[0].size(), logs[1].size());
-      EXPECT_FALSE(logs[0].empty());
-      for (std::size_t i = 0; i < logs[0].size(); ++i) {
-        EXPECT_EQ(logs[0][i].agent, logs[1][i].agent);
-        EXPECT_EQ(logs[0][i].target, logs[1][i].target);
-        EXPECT_EQ(logs[0][i].t, logs[1][i].t);
-      }
+      MagDqnPlanner magdqn(pc, team_distance_network(team ? kTeamDecision : kJointDecision));
+      plan::HungarianPlanner hungarian(pc);
+      expect_same_decisions(corridor_decisions(corridor, magdqn, agents),
+                            corridor_decisions(corridor, hungarian, agents));
     }
   }
 }
