@@ -41,7 +41,7 @@ std::vector<int> DecisionHook::choose_jointly(const sim::World& /*world*/,
                                               std::span<const int> /*idle*/,
                                               const std::vector<FeatureMatrix>& /*states*/,
                                               std::span<const std::uint8_t> /*valid*/) {
-  throw PlanningError("magdqn: this decision hook does not take team decisions");
+  throw PlanningError("magdqn: this decision hook does not take joint or team decisions");
 }
 
 std::vector<int> greedy_joint_choice(const std::function<const ChebGcn&(int)>& network_of,

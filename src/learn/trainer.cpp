@@ -324,7 +324,7 @@ class Trainer::Session final : public DecisionHook {
 
   const TrainConfig& config() const { return trainer_->config_; }
 
-  static double team_distance(const std::vector<double>& distances) {
+  static double sum_of(const std::vector<double>& distances) {
     double sum = 0.0;
     for (double d : distances)
       sum += d;
@@ -369,7 +369,7 @@ class Trainer::Session final : public DecisionHook {
     const double c_scale = trainer_->cell_scale_[map_];
     const double walked =
         config().reward == RewardKind::kTeamDistance
-            ? (team_distance(last_distance_) - o.team_distance) / d_scale
+            ? (sum_of(last_distance_) - o.team_distance) / d_scale
             : (last_distance_[static_cast<std::size_t>(agent)] - o.distance) / d_scale;
     double cells = 0.0;
     if (config().reward == RewardKind::kTeam)
