@@ -154,6 +154,9 @@ void add_train_command(CLI::App& parent) {
   app->add_option("--gamma", o->config.dqn.discount, "discount factor")->capture_default_str();
   app->add_option("--lr", o->config.dqn.adam.learning_rate, "Adam learning rate")
       ->capture_default_str();
+  app->add_option("--lr-end", o->config.learning_rate_end,
+                  "learning rate at the last episode, falling linearly from --lr (default: "
+                  "constant --lr)");
   app->add_option("--batch", o->config.dqn.batch_size, "batch size")->capture_default_str();
   app->add_option("--target-sync", o->config.dqn.target_sync_updates,
                   "updates between target-network copies")

@@ -98,6 +98,8 @@ nlohmann::json training_identity(const learn::TrainConfig& c) {
     identity["decision"] = c.network.decision;
   if (!c.train_decision.empty())
     identity["train_decision"] = c.train_decision;
+  if (c.learning_rate_end)
+    identity["lr_end"] = *c.learning_rate_end;
   return identity;
 }
 
@@ -181,6 +183,36 @@ PreparedTraining prepare_training(const TrainingRunConfig& config, bool quiet) {
   return run;
 }
 
+namespace {
+
+// A resumed run must continue with the options it started with (the checkpoint checks the seed,
+// features, mode and maps; the rest, such as the learning rate, only the manifest records).
+// How the run is spread over processes ("dispatch", with what a distributed run adds at its end)
+// is not compared, nor are keys only the manifest has.
+void check_resumed_options(const fs::path& manifest_path, const nlohmann::json& now) {
+  if (!fs::exists(manifest_path) || !now.is_object())
+    return;  // a checkpoint without a manifest: nothing to compare
+  nlohmann::json before;
+  try {
+    before = nlohmann::json::parse(read_file(manifest_path)).at("config");
+  } catch (const nlohmann::json::exception&) {
+    throw InputError(manifest_path.string(), "not a readable manifest, expected the run's own");
+  }
+  for (const auto& [key, value] : now.items()) {
+    if (key == "dispatch")
+      continue;
+    if (!before.contains(key) || before.at(key) != value) {
+      throw InputError(manifest_path.string(),
+                       "the run was started with " + key + " = " +
+                           (before.contains(key) ? before.at(key).dump() : "(unset)") +
+                           ", the options give " + value.dump() +
+                           "; resume with the options it started with");
+    }
+  }
+}
+
+}  // namespace
+
 TrainingRunResult run_training(const TrainingRunConfig& config, const fs::path& dir,
                                const std::string& command_line, EpisodeSource* source) {
   using Clock = std::chrono::steady_clock;
@@ -194,6 +226,7 @@ TrainingRunResult run_training(const TrainingRunConfig& config, const fs::path& 
   const fs::path eval_csv = dir / "eval.csv";
   if (config.resume && fs::exists(checkpoint)) {
     trainer.load_checkpoint(checkpoint);
+    check_resumed_options(dir / "manifest.json", config.manifest_config);
     log_info("resuming at episode " + std::to_string(trainer.episode()));
   }
   truncate_training_log(train_csv, kTrainCsvHeader, trainer.episode());

@@ -31,6 +31,13 @@ Adam::Adam(const AdamConfig& config, std::size_t parameter_count)
   config_.validate();
 }
 
+void Adam::set_learning_rate(double learning_rate) {
+  AdamConfig next = config_;
+  next.learning_rate = learning_rate;
+  next.validate();
+  config_ = next;
+}
+
 double Adam::step(std::span<float> parameters, std::span<float> gradient) {
   MAGEX_CHECK_EQ(parameters.size(), m_.size());
   MAGEX_CHECK_EQ(gradient.size(), m_.size());

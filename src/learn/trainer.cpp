@@ -177,6 +177,10 @@ void TrainConfig::validate() const {
     throw ConfigError("updates_per_transition", std::to_string(updates_per_transition),
                       "must be >= 0");
   }
+  if (learning_rate_end && !(*learning_rate_end > 0.0 && std::isfinite(*learning_rate_end))) {
+    throw ConfigError("learning_rate_end", std::to_string(*learning_rate_end),
+                      "must be a finite learning rate > 0");
+  }
   planner.validate();
   sim.validate();
 }
@@ -187,6 +191,18 @@ EpsilonSchedule TrainConfig::epsilon() const {
   s.end = epsilon_end;
   s.episodes = episodes;
   return s;
+}
+
+double TrainConfig::learning_rate(std::int64_t episode) const {
+  const double first = dqn.adam.learning_rate;
+  if (!learning_rate_end)
+    return first;
+  // The epsilon schedule's interpolation; its [0, 1] check does not apply to learning rates.
+  const double t = episodes <= 1 ? 1.0
+                                 : std::clamp(static_cast<double>(episode) /
+                                                  static_cast<double>(episodes - 1),
+                                              0.0, 1.0);
+  return first + (*learning_rate_end - first) * t;
 }
 
 // One episode's bookkeeping: the decision hook that closes and opens transitions.
@@ -509,6 +525,8 @@ std::int64_t Trainer::learn(CollectedTransition transition, Rng& rng, double& lo
   const auto batch = static_cast<std::size_t>(config_.dqn.batch_size);
   if (replay.size() < batch)
     return 0;
+  if (config_.learning_rate_end)
+    learners_[k]->optimizer().set_learning_rate(config_.learning_rate(episode_));
   for (int u = 0; u < config_.updates_per_transition; ++u) {
     replay.sample(batch, rng, batch_);
     loss_sum += learners_[k]->update(batch_);

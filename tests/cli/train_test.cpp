@@ -87,6 +87,21 @@ TEST(Train, ResumeContinuesAsAnUninterruptedRun) {
   EXPECT_EQ(read_file(dir / "part" / "model.json"), read_file(dir / "full" / "model.json"));
 }
 
+TEST(Train, ResumeWithOtherOptionsIsRefused) {
+  const auto dir = testing::make_temp_dir("train") / "part";
+  ASSERT_EQ(testing::run_cli(kSmall + " --stop-after 2 --out " + dir.string()).code, 0);
+  const std::string log = read_file(dir / "train.csv");
+  const auto o = testing::run_cli(kSmall + " --lr 0.001 --resume --out " + dir.string());
+  EXPECT_EQ(o.code, 3) << o.output;
+  EXPECT_THAT(o.output, HasSubstr("manifest.json: the run was started with lr = 0.01, the "
+                                  "options give 0.001"));
+  EXPECT_EQ(std::count(o.output.begin(), o.output.end(), '\n'), 1) << o.output;
+  EXPECT_EQ(read_file(dir / "train.csv"), log);  // nothing appended
+  const auto added = testing::run_cli(kSmall + " --lr-end 0.001 --resume --out " + dir.string());
+  EXPECT_THAT(added.output, HasSubstr("lr_end = (unset)"));
+  EXPECT_EQ(testing::run_cli(kSmall + " --resume --out " + dir.string()).code, 0);
+}
+
 TEST(Train, WithoutResumeAnExistingRunIsNotOverwritten) {
   const auto dir = testing::make_temp_dir("train") / "out";
   ASSERT_EQ(testing::run_cli(kSmall + " --out " + dir.string()).code, 0);

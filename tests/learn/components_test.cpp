@@ -55,6 +55,29 @@ TEST(Adam, StepsMatchTheTextbookUpdate) {
   EXPECT_EQ(adam.steps(), 3);
 }
 
+TEST(Adam, ANewLearningRateScalesTheNextStep) {
+  AdamConfig config;
+  config.learning_rate = 0.1;
+  Adam a(config, 1);
+  Adam b(config, 1);
+  std::vector<float> pa{0.0f}, pb{0.0f};
+  std::vector<float> g{0.5f};
+  a.step(pa, g);
+  g = {0.5f};
+  b.step(pb, g);
+  b.set_learning_rate(0.025);
+  const float before = pa[0];
+  g = {-0.2f};
+  a.step(pa, g);
+  g = {-0.2f};
+  b.step(pb, g);
+  // Same moments, a quarter of the step.
+  EXPECT_NEAR(pb[0] - before, (pa[0] - before) / 4, 1e-7);
+  EXPECT_DOUBLE_EQ(b.config().learning_rate, 0.025);
+  EXPECT_THROW(b.set_learning_rate(0.0), ConfigError);
+  EXPECT_DOUBLE_EQ(b.config().learning_rate, 0.025);  // a refused rate changes nothing
+}
+
 TEST(Adam, ClipsTheGlobalGradientNorm) {
   AdamConfig config;
   config.max_grad_norm = 1.0;

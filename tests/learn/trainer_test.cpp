@@ -314,19 +314,54 @@ TEST(Trainer, FixedSeedRunsAreIdentical) {
   }
 }
 
+TEST(Trainer, LearningRateFallsLinearlyWhenAnEndIsSet) {
+  TrainConfig c = learning_config(TrainMode::kCentralised);
+  c.episodes = 5;
+  c.dqn.adam.learning_rate = 0.01;
+  EXPECT_DOUBLE_EQ(c.learning_rate(3), 0.01);  // unset: constant
+  c.learning_rate_end = 0.002;
+  EXPECT_DOUBLE_EQ(c.learning_rate(0), 0.01);
+  EXPECT_NEAR(c.learning_rate(2), 0.006, 1e-15);
+  EXPECT_DOUBLE_EQ(c.learning_rate(4), 0.002);
+  EXPECT_DOUBLE_EQ(c.learning_rate(9), 0.002);  // past the schedule
+  c.learning_rate_end = 0.0;
+  EXPECT_THAT([&] { c.validate(); },
+              ::testing::ThrowsMessage<ConfigError>(HasSubstr("learning_rate_end")));
+
+  // The trainer uses it: an end equal to the start is the constant rate bit for bit, a lower
+  // end moves the weights less and so ends elsewhere.
+  const Corridor corridor;
+  const auto train = [&](std::optional<double> end) {
+    TrainConfig t = learning_config(TrainMode::kCentralised);
+    t.learning_rate_end = end;
+    Trainer trainer(t, corridor.maps());
+    std::int64_t updates = 0;
+    for (int e = 0; e < t.episodes; ++e)
+      updates += trainer.run_episode().updates;
+    EXPECT_GT(updates, 0);
+    return parameters(trainer, 0);
+  };
+  const double lr = learning_config(TrainMode::kCentralised).dqn.adam.learning_rate;
+  const std::vector<float> constant = train(std::nullopt);
+  EXPECT_EQ(train(lr), constant);
+  EXPECT_NE(train(lr / 10), constant);
+}
+
 TEST(Trainer, ResumedRunMatchesAnUninterruptedOne) {
   const Corridor corridor;
   const auto path = std::filesystem::path(::testing::TempDir()) / "magex_trainer_resume.bin";
-  Trainer straight(learning_config(TrainMode::kDecentralised), corridor.maps());
+  TrainConfig config = learning_config(TrainMode::kDecentralised);
+  config.learning_rate_end = config.dqn.adam.learning_rate / 10;  // the rate follows the episode
+  Trainer straight(config, corridor.maps());
   for (int e = 0; e < 6; ++e)
     straight.run_episode();
   {
-    Trainer first(learning_config(TrainMode::kDecentralised), corridor.maps());
+    Trainer first(config, corridor.maps());
     for (int e = 0; e < 3; ++e)
       first.run_episode();
     first.save_checkpoint(path);
   }
-  Trainer resumed(learning_config(TrainMode::kDecentralised), corridor.maps());
+  Trainer resumed(config, corridor.maps());
   resumed.load_checkpoint(path);
   EXPECT_EQ(resumed.episode(), 3);
   for (int e = 0; e < 3; ++e)

@@ -32,6 +32,9 @@ class Adam {
   double step(std::span<float> parameters, std::span<float> gradient);
 
   const AdamConfig& config() const { return config_; }
+  /// Changes the learning rate for the steps that follow (a schedule); throws ConfigError
+  /// unless it is finite and > 0.
+  void set_learning_rate(double learning_rate);
   /// Steps taken so far.
   std::int64_t steps() const { return steps_; }
   /// First and second moment estimates (for checkpoints).

@@ -73,6 +73,10 @@ struct TrainConfig {
   DiscountMode discount_mode = DiscountMode::kPerDecision;
   std::int64_t max_decisions = 100;  ///< the paper's cap of decisions per episode; 0 = none
   int updates_per_transition = 1;    ///< gradient steps per stored transition, >= 0
+  /// When set, Adam's learning rate falls linearly from dqn.adam.learning_rate at episode 0 to
+  /// this at the last episode (as epsilon does), so late updates move the weights less; unset =
+  /// constant. Must be > 0.
+  std::optional<double> learning_rate_end;
   /// The decision rule of the training episodes; empty = the model's (network.decision). The
   /// model file records network.decision, the rule the trained policy acts with (and the
   /// periodic greedy evaluation uses), so a policy can be trained under "joint" and act "team".
@@ -87,6 +91,8 @@ struct TrainConfig {
   void validate() const;
   /// The epsilon schedule over `episodes`.
   EpsilonSchedule epsilon() const;
+  /// Adam's learning rate during 0-based episode `episode` (learning_rate_end's schedule).
+  double learning_rate(std::int64_t episode) const;
 };
 
 /// A training map: a working map and its region graph (outliving the trainer).
