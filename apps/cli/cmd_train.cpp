@@ -81,7 +81,6 @@ void run(TrainOptions& o) {
   if (!c.planner.model_path.empty())
     run.initial_model = c.planner.model_path;
   run.manifest_config = exp::training_identity(c);
-  run.manifest_config["agents"] = o.agents;
   run.manifest_config["distance_prior"] = o.distance_prior;
   run.validate();
   if (o.sync_every < 1)

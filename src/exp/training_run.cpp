@@ -186,26 +186,38 @@ PreparedTraining prepare_training(const TrainingRunConfig& config, bool quiet) {
 namespace {
 
 // A resumed run must continue with the options it started with (the checkpoint checks the seed,
-// features, mode and maps; the rest, such as the learning rate, only the manifest records).
-// How the run is spread over processes ("dispatch", with what a distributed run adds at its end)
-// is not compared, nor are keys only the manifest has.
+// features, mode and maps; the rest, such as the learning rate or the segmentation, only the
+// manifest records). An option set on one side only counts as a difference; how the run is
+// spread over processes ("dispatch", with what a distributed run adds at its end) does not.
 void check_resumed_options(const fs::path& manifest_path, const nlohmann::json& now) {
-  if (!fs::exists(manifest_path) || !now.is_object())
+  if (!fs::exists(manifest_path))
     return;  // a checkpoint without a manifest: nothing to compare
   nlohmann::json before;
   try {
     before = nlohmann::json::parse(read_file(manifest_path)).at("config");
-  } catch (const nlohmann::json::exception&) {
-    throw InputError(manifest_path.string(), "not a readable manifest, expected the run's own");
+  } catch (const nlohmann::json::exception& e) {
+    throw InputError(manifest_path.string(), std::string("not a readable manifest (") + e.what() +
+                                                 "), expected the run's own with its \"config\"");
   }
-  for (const auto& [key, value] : now.items()) {
-    if (key == "dispatch")
-      continue;
-    if (!before.contains(key) || before.at(key) != value) {
+  if (!before.is_object())
+    throw InputError(manifest_path.string(), "\"config\" is not an object, expected the options");
+  const auto shown = [](const nlohmann::json& j, const std::string& key) {
+    return j.contains(key) ? j.at(key).dump() : std::string("(unset)");
+  };
+  std::vector<std::string> keys;
+  for (const auto& [key, value] : now.items())
+    keys.push_back(key);
+  for (const auto& [key, value] : before.items()) {
+    if (!now.contains(key))
+      keys.push_back(key);
+  }
+  for (const std::string& key : keys) {
+    if (key == "dispatch" || key == "maps")
+      continue;  // the maps: the checkpoint checks them, by name
+    if (!before.contains(key) || !now.contains(key) || before.at(key) != now.at(key)) {
       throw InputError(manifest_path.string(),
-                       "the run was started with " + key + " = " +
-                           (before.contains(key) ? before.at(key).dump() : "(unset)") +
-                           ", the options give " + value.dump() +
+                       "the run was started with " + key + " = " + shown(before, key) +
+                           ", the options give " + shown(now, key) +
                            "; resume with the options it started with");
     }
   }
@@ -226,7 +238,9 @@ TrainingRunResult run_training(const TrainingRunConfig& config, const fs::path& 
   const fs::path eval_csv = dir / "eval.csv";
   if (config.resume && fs::exists(checkpoint)) {
     trainer.load_checkpoint(checkpoint);
-    check_resumed_options(dir / "manifest.json", config.manifest_config);
+    nlohmann::json options = config.manifest_config;
+    options["segmentation"] = config.segmentation.to_json();
+    check_resumed_options(dir / "manifest.json", options);
     log_info("resuming at episode " + std::to_string(trainer.episode()));
   }
   truncate_training_log(train_csv, kTrainCsvHeader, trainer.episode());

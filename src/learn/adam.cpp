@@ -11,8 +11,8 @@
 namespace magex::learn {
 
 void AdamConfig::validate() const {
-  if (!(learning_rate > 0.0)) {
-    throw ConfigError("learning_rate", std::to_string(learning_rate), "must be > 0");
+  if (!(learning_rate > 0.0 && std::isfinite(learning_rate))) {
+    throw ConfigError("learning_rate", std::to_string(learning_rate), "must be finite and > 0");
   }
   if (!(beta1 >= 0.0 && beta1 < 1.0)) {
     throw ConfigError("beta1", std::to_string(beta1), "must be in [0, 1)");

@@ -197,11 +197,12 @@ double TrainConfig::learning_rate(std::int64_t episode) const {
   const double first = dqn.adam.learning_rate;
   if (!learning_rate_end)
     return first;
-  // The epsilon schedule's interpolation; its [0, 1] check does not apply to learning rates.
-  const double t = episodes <= 1 ? 1.0
-                                 : std::clamp(static_cast<double>(episode) /
-                                                  static_cast<double>(episodes - 1),
-                                              0.0, 1.0);
+  // The epsilon schedule's interpolation (its [0, 1] check does not apply to learning rates).
+  if (episodes <= 1 || episode >= episodes - 1)
+    return *learning_rate_end;
+  if (episode <= 0)
+    return first;
+  const double t = static_cast<double>(episode) / static_cast<double>(episodes - 1);
   return first + (*learning_rate_end - first) * t;
 }
 

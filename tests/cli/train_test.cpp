@@ -98,8 +98,18 @@ TEST(Train, ResumeWithOtherOptionsIsRefused) {
   EXPECT_EQ(std::count(o.output.begin(), o.output.end(), '\n'), 1) << o.output;
   EXPECT_EQ(read_file(dir / "train.csv"), log);  // nothing appended
   const auto added = testing::run_cli(kSmall + " --lr-end 0.001 --resume --out " + dir.string());
-  EXPECT_THAT(added.output, HasSubstr("lr_end = (unset)"));
+  EXPECT_EQ(added.code, 3) << added.output;
+  EXPECT_THAT(added.output, HasSubstr("lr_end = (unset), the options give 0.001"));
+  EXPECT_EQ(read_file(dir / "train.csv"), log);
   EXPECT_EQ(testing::run_cli(kSmall + " --resume --out " + dir.string()).code, 0);
+
+  // An option the run was started with and the resume leaves out.
+  const auto other = testing::make_temp_dir("train") / "lr_end";
+  ASSERT_EQ(
+      testing::run_cli(kSmall + " --lr-end 0.005 --stop-after 2 --out " + other.string()).code, 0);
+  const auto dropped = testing::run_cli(kSmall + " --resume --out " + other.string());
+  EXPECT_EQ(dropped.code, 3) << dropped.output;
+  EXPECT_THAT(dropped.output, HasSubstr("lr_end = 0.005, the options give (unset)"));
 }
 
 TEST(Train, WithoutResumeAnExistingRunIsNotOverwritten) {

@@ -75,6 +75,7 @@ TEST(Adam, ANewLearningRateScalesTheNextStep) {
   EXPECT_NEAR(pb[0] - before, (pa[0] - before) / 4, 1e-7);
   EXPECT_DOUBLE_EQ(b.config().learning_rate, 0.025);
   EXPECT_THROW(b.set_learning_rate(0.0), ConfigError);
+  EXPECT_THROW(b.set_learning_rate(std::numeric_limits<double>::infinity()), ConfigError);
   EXPECT_DOUBLE_EQ(b.config().learning_rate, 0.025);  // a refused rate changes nothing
 }
 

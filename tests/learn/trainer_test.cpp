@@ -322,8 +322,8 @@ TEST(Trainer, LearningRateFallsLinearlyWhenAnEndIsSet) {
   c.learning_rate_end = 0.002;
   EXPECT_DOUBLE_EQ(c.learning_rate(0), 0.01);
   EXPECT_NEAR(c.learning_rate(2), 0.006, 1e-15);
-  EXPECT_DOUBLE_EQ(c.learning_rate(4), 0.002);
-  EXPECT_DOUBLE_EQ(c.learning_rate(9), 0.002);  // past the schedule
+  EXPECT_EQ(c.learning_rate(4), 0.002);  // exactly the end, as epsilon's schedule
+  EXPECT_EQ(c.learning_rate(9), 0.002);  // past the schedule
   c.learning_rate_end = 0.0;
   EXPECT_THAT([&] { c.validate(); },
               ::testing::ThrowsMessage<ConfigError>(HasSubstr("learning_rate_end")));
