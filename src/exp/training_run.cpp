@@ -5,6 +5,7 @@
 #include <chrono>
 #include <cstdio>
 #include <string_view>
+#include <utility>
 
 #include "magex/core/error.hpp"
 #include "magex/core/files.hpp"
@@ -236,10 +237,11 @@ TrainingRunResult run_training(const TrainingRunConfig& config, const fs::path& 
   const fs::path checkpoint = dir / "checkpoint.bin";
   const fs::path train_csv = dir / "train.csv";
   const fs::path eval_csv = dir / "eval.csv";
+  // The run's options as its manifest records them (the maps are added below).
+  nlohmann::json options = config.manifest_config;
+  options["segmentation"] = config.segmentation.to_json();
   if (config.resume && fs::exists(checkpoint)) {
     trainer.load_checkpoint(checkpoint);
-    nlohmann::json options = config.manifest_config;
-    options["segmentation"] = config.segmentation.to_json();
     check_resumed_options(dir / "manifest.json", options);
     log_info("resuming at episode " + std::to_string(trainer.episode()));
   }
@@ -250,8 +252,7 @@ TrainingRunResult run_training(const TrainingRunConfig& config, const fs::path& 
   Manifest manifest;
   manifest.command = "train";
   manifest.command_line = command_line;
-  manifest.config = config.manifest_config;
-  manifest.config["segmentation"] = config.segmentation.to_json();
+  manifest.config = std::move(options);
   manifest.config["maps"] = nlohmann::json::array();
   for (const PreparedMap& p : run.maps)
     manifest.config["maps"].push_back(p.name);

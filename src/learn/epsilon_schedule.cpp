@@ -20,11 +20,15 @@ void EpsilonSchedule::validate() const {
   }
 }
 
-double EpsilonSchedule::value(std::int64_t episode) const {
+double linear_schedule(double start, double end, std::int64_t episodes, std::int64_t episode) {
   if (episodes <= 1 || episode >= episodes - 1) return end;
   if (episode <= 0) return start;
   const double t = static_cast<double>(episode) / static_cast<double>(episodes - 1);
   return start + (end - start) * std::clamp(t, 0.0, 1.0);
+}
+
+double EpsilonSchedule::value(std::int64_t episode) const {
+  return linear_schedule(start, end, episodes, episode);
 }
 
 }  // namespace magex::learn

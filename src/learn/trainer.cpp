@@ -194,16 +194,9 @@ EpsilonSchedule TrainConfig::epsilon() const {
 }
 
 double TrainConfig::learning_rate(std::int64_t episode) const {
-  const double first = dqn.adam.learning_rate;
   if (!learning_rate_end)
-    return first;
-  // The epsilon schedule's interpolation (its [0, 1] check does not apply to learning rates).
-  if (episodes <= 1 || episode >= episodes - 1)
-    return *learning_rate_end;
-  if (episode <= 0)
-    return first;
-  const double t = static_cast<double>(episode) / static_cast<double>(episodes - 1);
-  return first + (*learning_rate_end - first) * t;
+    return dqn.adam.learning_rate;
+  return linear_schedule(dqn.adam.learning_rate, *learning_rate_end, episodes, episode);
 }
 
 // One episode's bookkeeping: the decision hook that closes and opens transitions.
