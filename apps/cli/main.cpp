@@ -6,6 +6,7 @@
 #include <exception>
 #include <optional>
 #include <string>
+#include <utility>
 
 #include "commands.hpp"
 #include "magex/core/error.hpp"
@@ -21,6 +22,50 @@ std::string g_command_line;
 int failed(int code) {
   if (magex::dist::is_interdependent()) magex::dist::abort_all(code);
   return code;
+}
+
+// Configuration fields whose option is not the field with '-' for '_'.
+constexpr std::pair<const char*, const char*> kOptionOfField[] = {
+    {"learning_rate", "--lr"},
+    {"learning_rate_end", "--lr-end"},
+    {"batch_size", "--batch"},
+    {"layer_widths", "--widths"},
+    {"feature_set", "--features"},
+    {"discount", "--gamma"},
+    {"replay_capacity", "--replay"},
+    {"target_sync_updates", "--target-sync"},
+    {"sensor_range_cells", "--sensor-range"},
+    {"coverage_target", "--coverage"},
+    {"sampling_density", "--seg-density"},
+    {"lower_vigilance", "--seg-lower-vigilance"},
+    {"upper_vigilance", "--seg-upper-vigilance"},
+    {"vigilance_scale_cells", "--seg-scale"},
+    {"distance_threshold", "--graph-threshold"},
+    {"frontier_discount_radius_cells", "--frontier-radius"},
+    {"width_cells", "--map-size"},
+    {"height_cells", "--map-size"},
+    {"num_agents", "--agents"},
+};
+
+// The message of a ConfigError raised while parsing: the option of the running subcommand that
+// set the field when there is one (`option '--lr-end' = 0: ...`), the field's name otherwise
+// (fields that no option sets, such as a model file's).
+std::string config_message(const CLI::App& app, const magex::ConfigError& e) {
+  if (e.key().empty()) return e.what();
+  std::string option = "--" + e.key();
+  for (char& c : option) c = c == '_' ? '-' : c;
+  for (const auto& [field, name] : kOptionOfField) {
+    if (e.key() == field) option = name;
+  }
+  for (const CLI::App* sub : app.get_subcommands()) {
+    // A field checked one item at a time may come from a list option (mode from --modes).
+    for (const std::string& name : {option, option + "s"}) {
+      if (sub->get_option_no_throw(name) != nullptr) {
+        return "option '" + name + "' = " + e.value() + ": " + e.expectation();
+      }
+    }
+  }
+  return e.what();
 }
 }  // namespace
 
@@ -68,7 +113,7 @@ int main(int argc, char** argv) {
     std::fprintf(stderr, "error: %s (see 'magex --help')\n", e.what());
     return failed(2);
   } catch (const magex::ConfigError& e) {
-    std::fprintf(stderr, "error: %s\n", e.what());
+    std::fprintf(stderr, "error: %s\n", config_message(app, e).c_str());
     return failed(2);
   } catch (const magex::InputError& e) {
     std::fprintf(stderr, "error: %s\n", e.what());

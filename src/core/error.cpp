@@ -27,7 +27,10 @@ InputError::InputError(const std::string& path, const std::string& message, int 
 
 ConfigError::ConfigError(const std::string& key, const std::string& value,
                          const std::string& expectation)
-    : Error("option '" + key + "' = " + value + ": " + expectation) {}
+    : Error("option '" + key + "' = " + value + ": " + expectation),
+      key_(key),
+      value_(value),
+      expectation_(expectation) {}
 
 ConfigError::ConfigError(const std::string& message) : Error(message) {}
 

@@ -42,7 +42,7 @@ TEST(Eval, BadArgumentsGiveOneErrorLine) {
       {"--agents 0", 2, "at least 1 agent"},
       {"--agents x", 2, "expected N or MIN-MAX"},
       {"--agents ''", 2, "agents"},
-      {"--trials 0", 2, "'trials' = 0: must be >= 1"},
+      {"--trials 0", 2, "'--trials' = 0: must be >= 1"},
       {"--map /nonexistent/lab.png", 3, "/nonexistent/lab.png: no such file"},
   };
   for (const auto& c : cases) {

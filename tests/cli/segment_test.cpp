@@ -53,11 +53,11 @@ TEST(Segment, ParametersOutOfRangeAreRefused) {
     std::string args;
     std::string message;
   } cases[] = {
-      {"--seg-upper-vigilance 0", "'upper_vigilance' = 0: must be in (0, 1)"},
-      {"--seg-lower-vigilance -1", "'lower_vigilance' = -1: must be in (0, 1)"},
-      {"--seg-density 0", "'sampling_density' = 0: must be in (0, 1]"},
-      {"--seg-density 1.5", "'sampling_density' = 1.5: must be in (0, 1]"},
-      {"--graph-threshold -0.1", "'distance_threshold' = -0.1: must be >= 0"},
+      {"--seg-upper-vigilance 0", "'--seg-upper-vigilance' = 0: must be in (0, 1)"},
+      {"--seg-lower-vigilance -1", "'--seg-lower-vigilance' = -1: must be in (0, 1)"},
+      {"--seg-density 0", "'--seg-density' = 0: must be in (0, 1]"},
+      {"--seg-density 1.5", "'--seg-density' = 1.5: must be in (0, 1]"},
+      {"--graph-threshold -0.1", "'--graph-threshold' = -0.1: must be >= 0"},
       {"--segmenter nope", "unknown segmenter 'nope'; known: art, distance"},
   };
   for (const auto& c : cases) {

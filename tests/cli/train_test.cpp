@@ -28,13 +28,13 @@ TEST(Train, BadArgumentsGiveOneErrorLine) {
     int code;
     std::string message;
   } cases[] = {
-      {"--episodes 0", 2, "'episodes' = 0: must be >= 1"},
+      {"--episodes 0", 2, "'--episodes' = 0: must be >= 1"},
       {"--epsilon-start 1.5", 2, "1.5"},
       {"--epsilon-end -0.1", 2, "-0.1"},
-      {"--mode both", 2, "'mode' = both: must be one of centralised, decentralised"},
-      {"--reward tem", 2, "'reward' = tem"},
+      {"--mode both", 2, "'--mode' = both: must be one of centralised, decentralised"},
+      {"--reward tem", 2, "'--reward' = tem"},
       {"--features fancy", 2, "fancy"},
-      {"--agents 0", 2, "agents' = 0-0: must be 1 <= min <= max"},
+      {"--agents 0", 2, "'--agents' = 0-0: must be 1 <= min <= max"},
       {"--model /nonexistent/model.json", 3, "/nonexistent/model.json: no such file"},
       {"--model " + truncated.string(), 3, truncated.string()},
       {"--map /nonexistent/lab.png", 3, "/nonexistent/lab.png: no such file"},

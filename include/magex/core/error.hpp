@@ -23,12 +23,21 @@ class InputError : public Error {
   std::string path_;
 };
 
-/// A configuration or command-line value out of range: `config 'key' = value: expectation`.
+/// A configuration or command-line value out of range: `option 'key' = value: expectation`.
+/// The key is the configuration field; the command line names the option that set it instead
+/// (apps/cli/main.cpp).
 class ConfigError : public Error {
  public:
   ConfigError(const std::string& key, const std::string& value, const std::string& expectation);
   /// A message that does not follow the key/value form (several keys at once, say).
   explicit ConfigError(const std::string& message);
+  /// The field, value and expectation; all empty for the free-form message.
+  const std::string& key() const { return key_; }
+  const std::string& value() const { return value_; }
+  const std::string& expectation() const { return expectation_; }
+
+ private:
+  std::string key_, value_, expectation_;
 };
 
 /// A problem that cannot be planned: a start off the map or inside a wall, no free cell.
