@@ -8,6 +8,7 @@
 
 #include "commands.hpp"
 #include "magex/exp/learning_curves.hpp"
+#include "magex/learn/node_features.hpp"
 #include "magex/learn/trainer.hpp"
 
 namespace magex::cli {
@@ -70,11 +71,12 @@ void add_learning_curves_command(CLI::App& parent) {
   app->add_option("--modes", o->modes, "comma-separated: centralised, decentralised")
       ->capture_default_str();
   app->add_option("--features", o->features,
-                  "node features: paper, paper+distance, extended, paper+territory")
+                  std::string("node features: ") + learn::kFeatureSetNames)
       ->capture_default_str();
   app->add_option("--distance-prior", o->distance_prior,
                   "add -W x (path distance in mean edge lengths) to every Q-value, a fixed prior "
-                  "the network corrects; needs --features paper+territory; 0 = none")
+                  "the network corrects; needs --features paper+territory or paper+territory+team; 0 = "
+                  "none")
       ->capture_default_str();
   app->add_option("--reward", o->reward, "reward: team, agent, distance or team-distance")
       ->capture_default_str();

@@ -146,10 +146,10 @@ void add_reproduce_command(CLI::App& parent) {
       ->check(CLI::IsMember({"paper", "team"}))
       ->capture_default_str();
   app->add_option("--features", o->features,
-                  "MAG-DQN node features: paper, paper+distance, extended, paper+territory "
-                  "(default: the recipe's, paper+distance or paper+territory)");
+                  std::string("MAG-DQN node features: ") + learn::kFeatureSetNames +
+                      " (default: the recipe's, paper+distance or paper+territory)");
   app->add_option("--distance-prior", o->distance_prior,
-                  "weight of the fixed distance prior in Q (needs paper+territory; 0 = none; "
+                  "weight of the fixed distance prior in Q (needs a paper+territory set; 0 = none; "
                   "default: the recipe's, 0 or 1)");
   app->add_flag("--no-crop", o->no_crop, "keep the full images instead of their content boxes");
   app->add_option("--seed", o->config.eval.seed, "root seed of the starts")->capture_default_str();

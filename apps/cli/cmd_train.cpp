@@ -11,6 +11,7 @@
 #include "magex/dist/communicator.hpp"
 #include "magex/dist/train.hpp"
 #include "magex/exp/training_run.hpp"
+#include "magex/learn/node_features.hpp"
 #include "magex/learn/register.hpp"
 
 namespace magex::cli {
@@ -118,14 +119,15 @@ void add_train_command(CLI::App& parent) {
   app->add_option("--mode", o->mode, "centralised (one shared network) or decentralised")
       ->capture_default_str();
   app->add_option("--features", o->features,
-                  "node features: paper, paper+distance, extended, paper+territory")
+                  std::string("node features: ") + learn::kFeatureSetNames)
       ->capture_default_str();
   app->add_option("--widths", o->widths, "Chebyshev layer widths")->capture_default_str();
   app->add_option("--chebyshev-order", o->config.network.chebyshev_order, "K")
       ->capture_default_str();
   app->add_option("--distance-prior", o->distance_prior,
                   "add -W x (path distance in mean edge lengths) to every Q-value, a fixed prior "
-                  "the network corrects; needs --features paper+territory; 0 = none")
+                  "the network corrects; needs --features paper+territory or paper+territory+team; 0 = "
+                  "none")
       ->capture_default_str();
   app->add_option("--decision", o->config.network.decision,
                   "how Q-values become targets: sequential (the paper's: idle agents in index "

@@ -23,7 +23,7 @@ void ChebGcnConfig::validate() const {
       set = parse_feature_set(feature_set);
     } catch (const ConfigError&) {
       throw ConfigError("feature_set", feature_set,
-                        "must be one of: paper, paper+distance, extended, paper+territory, custom");
+                        "must be one of: " + std::string(kFeatureSetNames) + ", custom");
     }
     if (feature_count(set) != input_features) {
       throw ConfigError("input_features", std::to_string(input_features),

@@ -199,7 +199,7 @@ void MagDqnPlanner::build_state(const sim::World& world, int agent, std::span<co
   const int own = g.label(world.agent(agent).position);
   constexpr double kInf = std::numeric_limits<double>::infinity();
   distance_.assign(static_cast<std::size_t>(n), kInf);
-  if (features_ == FeatureSet::kPaperTerritory) {
+  if (has_territory_columns(features_)) {
     // Grid path distances, as Hungarian's costs: from the cell an agent stands in, or enters
     // next when moving, to each node's centre (fields from the centres stay in the cache).
     const auto from = [&](int j) {
@@ -232,6 +232,7 @@ void MagDqnPlanner::build_state(const sim::World& world, int agent, std::span<co
   view.segment_cells = segment_cells_;
   view.other_distance = other_distance_;
   view.distance_unit = distance_unit_;
+  view.team_size = world.num_agents();
   fill_node_features(features_, view, out);
 }
 

@@ -19,17 +19,22 @@ std::string feature_set_name(FeatureSet set) {
       return "extended";
     case FeatureSet::kPaperTerritory:
       return "paper+territory";
+    case FeatureSet::kPaperTerritoryTeam:
+      return "paper+territory+team";
   }
   return "paper";
 }
 
 FeatureSet parse_feature_set(const std::string& name) {
   for (FeatureSet set : {FeatureSet::kPaper, FeatureSet::kPaperDistance, FeatureSet::kExtended,
-                         FeatureSet::kPaperTerritory}) {
+                         FeatureSet::kPaperTerritory, FeatureSet::kPaperTerritoryTeam}) {
     if (feature_set_name(set) == name) return set;
   }
-  throw ConfigError("feature_set", name,
-                    "must be one of: paper, paper+distance, extended, paper+territory");
+  throw ConfigError("feature_set", name, "must be one of: " + std::string(kFeatureSetNames));
+}
+
+bool has_territory_columns(FeatureSet set) {
+  return set == FeatureSet::kPaperTerritory || set == FeatureSet::kPaperTerritoryTeam;
 }
 
 int feature_count(FeatureSet set) {
@@ -42,6 +47,8 @@ int feature_count(FeatureSet set) {
       return 7;
     case FeatureSet::kPaperTerritory:
       return 6;
+    case FeatureSet::kPaperTerritoryTeam:
+      return 8;
   }
   return 4;
 }
@@ -51,9 +58,10 @@ std::vector<float> distance_prior(FeatureSet set, double weight) {
     throw ConfigError("distance_prior", std::to_string(weight), "must be a finite weight >= 0");
   }
   if (weight == 0.0) return {};
-  if (set != FeatureSet::kPaperTerritory) {
+  if (!has_territory_columns(set)) {
     throw ConfigError("distance_prior", std::to_string(weight),
-                      "needs the feature set paper+territory, not " + feature_set_name(set));
+                      "needs the feature set paper+territory or paper+territory+team, not " +
+                          feature_set_name(set));
   }
   std::vector<float> prior(static_cast<std::size_t>(feature_count(set)), 0.0f);
   prior[4] = static_cast<float>(-weight * kTerritoryUnits);
@@ -75,7 +83,7 @@ void fill_node_features(FeatureSet set, const NodeStateView& state, FeatureMatri
     out(state.own_node, 3) = 1.0f;
   }
   if (set == FeatureSet::kPaper) return;
-  if (set == FeatureSet::kPaperTerritory) {
+  if (has_territory_columns(set)) {
     MAGEX_CHECK_EQ(state.path_distance.size(), static_cast<std::size_t>(n));
     MAGEX_CHECK_EQ(state.other_distance.size(), static_cast<std::size_t>(n));
     MAGEX_CHECK(state.distance_unit > 0.0);
@@ -88,6 +96,15 @@ void fill_node_features(FeatureSet set, const NodeStateView& state, FeatureMatri
     for (int v = 0; v < n; ++v) {
       out(v, 4) = column(state.path_distance[static_cast<std::size_t>(v)]);
       out(v, 5) = column(state.other_distance[static_cast<std::size_t>(v)]);
+    }
+    if (set == FeatureSet::kPaperTerritoryTeam) {
+      MAGEX_CHECK(state.team_size >= 1);
+      const auto unexplored = static_cast<int>(
+          std::count(state.explored.begin(), state.explored.end(), std::uint8_t{0}));
+      out.col(6).setConstant(static_cast<float>(
+          std::min(static_cast<double>(state.team_size) / kTeamSizeScale, kTeamColumnCap)));
+      out.col(7).setConstant(n > 0 ? static_cast<float>(unexplored) / static_cast<float>(n)
+                                   : 0.0f);
     }
     return;
   }

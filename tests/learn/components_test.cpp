@@ -228,5 +228,40 @@ TEST(NodeFeatures, TerritoryColumnsAreDistancesInTenEdgeUnitsCapped) {
   EXPECT_FLOAT_EQ(x(2, 5), 0.1f);
 }
 
+TEST(NodeFeatures, TeamColumnsAreTheTeamSizeAndTheUnexploredFractionInEveryRow) {
+  const std::vector<std::uint8_t> explored{0, 1, 0, 1};
+  const std::vector<double> mine{0.0, 25.0, 10.0, 5.0};
+  const std::vector<double> theirs{50.0, 5.0, 5.0, 0.0};
+  const std::vector<int> others{3};
+  NodeStateView state;
+  state.explored = explored;
+  state.other_agent_nodes = others;
+  state.own_node = 0;
+  state.path_distance = mine;
+  state.other_distance = theirs;
+  state.distance_unit = 5.0;
+  state.team_size = 4;
+  FeatureMatrix team;
+  fill_node_features(FeatureSet::kPaperTerritoryTeam, state, team);
+  ASSERT_EQ(team.cols(), 8);
+  EXPECT_EQ(feature_count(parse_feature_set("paper+territory+team")), 8);
+  // The first six columns are paper+territory's...
+  FeatureMatrix territory;
+  fill_node_features(FeatureSet::kPaperTerritory, state, territory);
+  EXPECT_EQ(team.leftCols(6), territory);
+  // ...then 4 agents / 10 and 2 of 4 nodes unexplored, the same in every row.
+  for (int v = 0; v < 4; ++v) {
+    EXPECT_FLOAT_EQ(team(v, 6), 0.4f);
+    EXPECT_FLOAT_EQ(team(v, 7), 0.5f);
+  }
+  // A huge team is capped.
+  state.team_size = 500;
+  fill_node_features(FeatureSet::kPaperTerritoryTeam, state, team);
+  EXPECT_FLOAT_EQ(team(0, 6), static_cast<float>(kTeamColumnCap));
+  // The set takes the distance prior on the same column as paper+territory.
+  EXPECT_EQ(distance_prior(FeatureSet::kPaperTerritoryTeam, 1.0).size(), 8u);
+  EXPECT_FLOAT_EQ(distance_prior(FeatureSet::kPaperTerritoryTeam, 1.0)[4], -10.0f);
+}
+
 }  // namespace
 }  // namespace magex::learn

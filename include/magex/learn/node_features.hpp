@@ -18,14 +18,26 @@ enum class FeatureSet {
   /// "paper+territory": the one-hot, this agent's grid path distance and the nearest other
   /// agent's, both in units of 10 mean region-graph edges, capped at 5 (6)
   kPaperTerritory,
+  /// "paper+territory+team": paper+territory plus two columns the whole graph shares: the team
+  /// size / kTeamSizeScale (capped at kTeamColumnCap) and the fraction of nodes still
+  /// unexplored, so that one network can tell a crowded end game from an open start (8)
+  kPaperTerritoryTeam,
 };
 
-/// The name recorded in model files ("paper", "paper+distance", "extended", "paper+territory").
+/// The feature-set names, for error messages and option help.
+inline constexpr const char* kFeatureSetNames =
+    "paper, paper+distance, extended, paper+territory, paper+territory+team";
+
+/// The name recorded in model files ("paper", "paper+distance", "extended", "paper+territory",
+/// "paper+territory+team").
 std::string feature_set_name(FeatureSet set);
 /// Parses a name; throws ConfigError naming the key 'feature_set' and the known names.
 FeatureSet parse_feature_set(const std::string& name);
-/// Features per node: 4, 5, 7 or 6.
+/// Features per node: 4, 5, 7, 6 or 8.
 int feature_count(FeatureSet set);
+/// Whether the set has the territory distance columns 4 and 5 (paper+territory and
+/// paper+territory+team), which need the grid path distances and allow a distance prior.
+bool has_territory_columns(FeatureSet set);
 
 /// What one agent knows about each node, as plain arrays (no simulator types).
 struct NodeStateView {
@@ -42,17 +54,23 @@ struct NodeStateView {
   std::span<const double> other_distance;
   /// The map's distance unit (mean region-graph edge length, > 0); needed by paper+territory.
   double distance_unit = 0.0;
+  /// The number of agents in the team (>= 1); needed by paper+territory+team.
+  int team_size = 0;
 };
 
 /// Distances in "paper+territory" are divided by this many distance units, then capped.
 inline constexpr double kTerritoryUnits = 10.0;
 /// The cap of a "paper+territory" distance column (also the value for +inf).
 inline constexpr double kTerritoryCap = 5.0;
+/// "paper+territory+team" column 6 is the team size divided by this...
+inline constexpr double kTeamSizeScale = 10.0;
+/// ...capped at this (teams above 20 agents look like 20).
+inline constexpr double kTeamColumnCap = 2.0;
 
 /// The ChebGcnConfig::input_prior that adds -weight x (path distance in mean edge lengths) to
 /// every Q(s, v): weight 1 is the distance reward of walking to v. Empty for weight 0. Throws
 /// ConfigError (key 'distance_prior') for a negative weight or a set without that column
-/// (only paper+territory has it).
+/// (see has_territory_columns).
 std::vector<float> distance_prior(FeatureSet set, double weight);
 
 /// Fills `out` (resized to n x feature_count(set)). Columns 0-3 are the paper's one-hot with the
@@ -60,7 +78,8 @@ std::vector<float> distance_prior(FeatureSet set, double weight);
 /// Column 4: distance / max finite distance (0 when that max is 0, 1 when unreachable). Column 5:
 /// undetected fraction. Column 6: segment size / largest segment size. paper+territory: column
 /// 4 = min(path_distance / (kTerritoryUnits distance_unit), kTerritoryCap), column 5 the same of
-/// other_distance.
+/// other_distance. paper+territory+team: those six, then in every row column 6 =
+/// min(team_size / kTeamSizeScale, kTeamColumnCap) and column 7 = unexplored nodes / n.
 /// Preconditions (checked): array sizes n, node ids in range.
 void fill_node_features(FeatureSet set, const NodeStateView& state, FeatureMatrix& out);
 
