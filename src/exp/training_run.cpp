@@ -4,8 +4,10 @@
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
+#include <string>
 #include <string_view>
 #include <utility>
+#include <vector>
 
 #include "magex/core/error.hpp"
 #include "magex/core/files.hpp"
@@ -224,6 +226,24 @@ void check_resumed_options(const fs::path& manifest_path, const nlohmann::json& 
   }
 }
 
+// Warns once per network whose ReLU units all died (Trainer::constant_networks): it can no
+// longer learn, and its greedy policy is the prior's alone. Session 4's seed-4 run was one.
+void warn_of_constant_networks(const learn::Trainer& trainer, std::int64_t done,
+                               std::vector<bool>& warned) {
+  for (int i : trainer.constant_networks()) {
+    const auto k = static_cast<std::size_t>(i);
+    if (warned[k])
+      continue;
+    warned[k] = true;
+    const std::string which =
+        trainer.num_networks() == 1 ? "the network" : "network " + std::to_string(i);
+    log_warning("after " + std::to_string(done) + " episodes " + which +
+                " adds only a constant to its prior on every replayed state: its ReLU units "
+                "died and it cannot learn further; train again with another --seed or a lower "
+                "--lr");
+  }
+}
+
 }  // namespace
 
 TrainingRunResult run_training(const TrainingRunConfig& config, const fs::path& dir,
@@ -267,6 +287,7 @@ TrainingRunResult run_training(const TrainingRunConfig& config, const fs::path& 
   if (source != nullptr)
     source->begin(trainer, end);
   auto last = Clock::now();
+  std::vector<bool> warned(static_cast<std::size_t>(trainer.num_networks()), false);
   while (trainer.episode() < end) {
     ++result.ran;
     const learn::EpisodeLog log = source != nullptr ? source->next(trainer) : trainer.run_episode();
@@ -307,6 +328,7 @@ TrainingRunResult run_training(const TrainingRunConfig& config, const fs::path& 
     if (done % config.checkpoint_every == 0 || done == end) {
       save_models(trainer, dir);
       trainer.save_checkpoint(checkpoint);
+      warn_of_constant_networks(trainer, done, warned);
     }
   }
   if (source != nullptr)

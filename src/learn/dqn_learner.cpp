@@ -2,6 +2,7 @@
 #include "magex/learn/dqn_learner.hpp"
 
 #include <algorithm>
+#include <limits>
 #include <string>
 #include <utility>
 
@@ -165,6 +166,32 @@ double DqnLearner::update(std::span<const Transition* const> batch) {
   ++updates_;
   if (updates_ % config_.target_sync_updates == 0) sync_target();
   return loss;
+}
+
+bool adds_only_a_constant(const ChebGcn& network, const ReplayBuffer& memory,
+                          std::size_t samples) {
+  const std::size_t count = std::min(samples, memory.size());
+  if (count == 0) return false;
+  // The prior's term alone: the same network with its head zeroed, so that the two Q-values
+  // differ by the learned part, with the prior computed by the same code.
+  ChebGcn prior_only = network;
+  prior_only.zero_head();
+  ChebGcnWorkspace<float> ws;
+  ChebGcn::Vector q;
+  ChebGcn::Vector q_prior;
+  float low = std::numeric_limits<float>::infinity();
+  float high = -std::numeric_limits<float>::infinity();
+  float scale = 1.0f;
+  for (std::size_t i = 0; i < count; ++i) {
+    const Transition& t = memory.at(i);
+    network.q_values(*t.graph, t.state, ws, q);
+    prior_only.q_values(*t.graph, t.state, ws, q_prior);
+    const ChebGcn::Vector learned = q - q_prior;
+    low = std::min(low, learned.minCoeff());
+    high = std::max(high, learned.maxCoeff());
+    scale = std::max(scale, learned.cwiseAbs().maxCoeff());
+  }
+  return high - low <= 1e-5f * scale;
 }
 
 }  // namespace magex::learn

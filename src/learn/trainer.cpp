@@ -498,6 +498,17 @@ const ChebGcn& Trainer::network(int index) const {
   return learners_[static_cast<std::size_t>(index)]->online();
 }
 
+std::vector<int> Trainer::constant_networks() const {
+  constexpr std::size_t kSamples = 256;
+  std::vector<int> out;
+  for (int i = 0; i < num_networks(); ++i) {
+    const auto k = static_cast<std::size_t>(i);
+    if (adds_only_a_constant(learners_[k]->online(), *replays_[k], kSamples))
+      out.push_back(i);
+  }
+  return out;
+}
+
 EpisodeLog Trainer::run_episode() {
   EpisodeLog log = play(episode_, this, nullptr, &records_);
   ++episode_;

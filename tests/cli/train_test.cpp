@@ -5,6 +5,7 @@
 
 #include <algorithm>
 #include <filesystem>
+#include <nlohmann/json.hpp>
 #include <string>
 
 #include "magex/core/files.hpp"
@@ -14,6 +15,7 @@ namespace magex {
 namespace {
 
 using ::testing::HasSubstr;
+using ::testing::Not;
 using ::testing::StartsWith;
 
 // A few quick episodes on a small generated map.
@@ -47,6 +49,32 @@ TEST(Train, BadArgumentsGiveOneErrorLine) {
     EXPECT_EQ(std::count(o.output.begin(), o.output.end(), '\n'), 1) << c.args << "\n" << o.output;
     EXPECT_THAT(o.output, HasSubstr(c.message)) << c.args;
   }
+}
+
+// A network whose ReLU unit died (bias -100 on a one-unit network) gets one warning, however
+// many checkpoints follow; a live one gets none.
+TEST(Train, WarnsOnceOfANetworkWhoseUnitsDied) {
+  const auto dir = testing::make_temp_dir("train");
+  const std::string small_net = " --chebyshev-order 1 --widths 1";
+  ASSERT_EQ(testing::run_cli(kSmall + small_net + " --out " + (dir / "a").string()).code, 0);
+  nlohmann::json model = nlohmann::json::parse(read_file(dir / "a" / "model.json"));
+  ASSERT_EQ(model.at("parameters").size(), 7u);  // 4 features x 1 unit, bias, head w and c
+  model["parameters"][4] = -100.0;
+  write_file_atomic(dir / "dead.json", model.dump());
+  const std::string quiet_small =
+      "train --map-size 60x50 --map-seed 3 --agents 1-3 --episodes 6 --batch 8 --seed 5";
+  const auto dead = testing::run_cli(quiet_small + small_net + " --checkpoint-every 2 --model " +
+                                     (dir / "dead.json").string() + " --out " +
+                                     (dir / "b").string());
+  ASSERT_EQ(dead.code, 0) << dead.output;
+  const std::string warning = "adds only a constant to its prior on every replayed state";
+  EXPECT_THAT(dead.output, HasSubstr("warning: after 2 episodes the network " + warning));
+  EXPECT_EQ(dead.output.find(warning), dead.output.rfind(warning)) << dead.output;
+  const auto live = testing::run_cli(quiet_small + small_net + " --checkpoint-every 2 --model " +
+                                     (dir / "a" / "model.json").string() + " --out " +
+                                     (dir / "c").string());
+  ASSERT_EQ(live.code, 0) << live.output;
+  EXPECT_THAT(live.output, Not(HasSubstr(warning)));
 }
 
 TEST(Train, ModelForOtherFeaturesIsRefused) {

@@ -157,6 +157,35 @@ TEST(DqnLearner, LossFallsOnATinyFixedSeedRegression) {
   }
 }
 
+// Session 4's seed-4 run: the one ReLU unit died, leaving Hungarian's costs plus a constant.
+TEST(DqnLearner, ANetworkWhoseUnitsDiedIsToldFromOneThatStillDependsOnItsInput) {
+  const auto graph = path_graph(4);
+  ReplayBuffer memory(8);
+  EXPECT_FALSE(adds_only_a_constant(linear_net(1, 0, 0, 2, 0.5f), memory, 8));  // empty memory
+  for (int i = 0; i < 3; ++i) {
+    Transition t = transition(graph, {0, 0, 0, 0}, 0.0f, 0.7f, false, {});
+    for (int v = 0; v < 4; ++v) {
+      t.state(v, 0) = 0.5f * static_cast<float>(v + i);
+      t.state(v, 1) = 1.0f;
+    }
+    memory.push(std::move(t));
+  }
+  // Q = 2 relu(x0) + 0.5 depends on x0; with the bias at -100 the unit is dead: Q = 0.5.
+  EXPECT_FALSE(adds_only_a_constant(linear_net(1, 0, 0, 2, 0.5f), memory, 8));
+  EXPECT_TRUE(adds_only_a_constant(linear_net(1, 0, -100, 2, 0.5f), memory, 8));
+  // A unit alive on one state only is still alive (relu(x0 - 2.1) > 0 at the last state only)...
+  EXPECT_FALSE(adds_only_a_constant(linear_net(1, 0, -2.1f, 2, 0.5f), memory, 8));
+  // ...but not if that state is beyond the samples looked at.
+  EXPECT_TRUE(adds_only_a_constant(linear_net(1, 0, -2.1f, 2, 0.5f), memory, 2));
+  // The input prior moves Q with x0, but the learned part of a dead network stays constant.
+  ChebGcnConfig with_prior = custom_config(2, 1, {1});
+  with_prior.input_prior = {-3.0f, 0.0f};
+  ChebGcn dead(with_prior, 0);
+  const std::vector<float> p{1, 0, -100, 2, 0.5f};
+  std::copy(p.begin(), p.end(), dead.parameters().begin());
+  EXPECT_TRUE(adds_only_a_constant(dead, memory, 8));
+}
+
 TEST(DqnConfig, RejectsBadValues) {
   DqnConfig c;
   c.batch_size = 0;

@@ -314,6 +314,32 @@ TEST(Trainer, FixedSeedRunsAreIdentical) {
   }
 }
 
+// A network whose one ReLU unit is dead stays dead under gradient descent (no gradient reaches
+// its weights), and the trainer tells it from a live one.
+TEST(Trainer, TellsANetworkWhoseUnitsDied) {
+  const Corridor corridor;
+  TrainConfig c = learning_config(TrainMode::kCentralised);
+  c.network.chebyshev_order = 1;
+  c.network.layer_widths = {1};
+  Trainer live(c, corridor.maps());
+  Trainer dead(c, corridor.maps());
+  ChebGcn net(c.network, 1);
+  const std::vector<float> p = {1, 1, 1, 1, /*bias*/ -100, /*head w*/ 1, /*head c*/ 0};
+  ASSERT_EQ(net.parameter_count(), p.size());
+  std::copy(p.begin(), p.end(), net.parameters().begin());
+  dead.set_initial_network(net);
+  EXPECT_TRUE(dead.constant_networks().empty());  // nothing replayed yet
+  std::int64_t updates = 0;
+  for (int e = 0; e < 6; ++e) {
+    live.run_episode();
+    updates += dead.run_episode().updates;
+  }
+  EXPECT_GT(updates, 0);
+  EXPECT_EQ(dead.constant_networks(), std::vector<int>{0});
+  EXPECT_TRUE(live.constant_networks().empty());
+  EXPECT_FLOAT_EQ(dead.network().parameters()[4], -100.0f);  // the dead unit got no gradient
+}
+
 TEST(Trainer, LearningRateFallsLinearlyWhenAnEndIsSet) {
   TrainConfig c = learning_config(TrainMode::kCentralised);
   c.episodes = 5;

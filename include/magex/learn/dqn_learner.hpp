@@ -28,6 +28,14 @@ struct DqnConfig {
   void validate() const;
 };
 
+/// Whether the network's learned part adds one constant to its Q-values on the first `samples`
+/// states held in `memory`: Q(s, v) minus the input prior's term spreads by at most 1e-5 of its
+/// largest magnitude (or of 1) over every node of those states. Then every ReLU unit of the last
+/// layer is dead there and the greedy policy is the prior's alone (Hungarian's costs under the
+/// distance prior). False for an empty memory.
+bool adds_only_a_constant(const ChebGcn& network, const ReplayBuffer& memory,
+                          std::size_t samples);
+
 /// Deep Q-learning with experience replay and a periodically synced target network (Mnih et
 /// al. 2015, Nature, "Human-level control through deep reinforcement learning"), optionally
 /// Double DQN (van Hasselt, Guez and Silver 2016, AAAI). TD target

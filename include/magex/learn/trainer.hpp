@@ -173,6 +173,10 @@ class Trainer {
   /// Networks: 1 (centralised) or agents_max (decentralised).
   int num_networks() const { return static_cast<int>(learners_.size()); }
   const ChebGcn& network(int index = 0) const;
+  /// The networks whose learned part adds one constant to their prior on the states of their
+  /// replay memory (adds_only_a_constant on its first 256): their ReLU units died, and gradient
+  /// descent cannot revive them. Empty when every network still depends on its input.
+  std::vector<int> constant_networks() const;
   /// The transitions closed during the last episode, in closing order.
   const std::vector<TransitionRecord>& last_transitions() const { return records_; }
 
