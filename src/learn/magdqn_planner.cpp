@@ -139,6 +139,7 @@ void MagDqnPlanner::reset(const plan::Problem& problem) {
   }
   all_explored_reported_ = false;
   distance_unit_ = mean_edge_length(*problem.graph);
+  frontier_stamp_.reset();
 }
 
 void MagDqnPlanner::report_all_explored(const sim::World& world) {
@@ -202,10 +203,7 @@ void MagDqnPlanner::build_state(const sim::World& world, int agent, std::span<co
   if (has_territory_columns(features_)) {
     // Grid path distances, as Hungarian's costs: from the cell an agent stands in, or enters
     // next when moving, to each node's centre (fields from the centres stay in the cache).
-    const auto from = [&](int j) {
-      const sim::AgentState& a = world.agent(j);
-      return a.is_moving() ? a.path[a.path_next] : a.position;
-    };
+    const auto from = [&](int j) { return world.agent(j).planning_cell(); };
     other_distance_.assign(static_cast<std::size_t>(n), kInf);
     for (int v = 0; v < n; ++v) {
       const map::DistanceField& field = world.distances().field(t.centre(v));
@@ -223,6 +221,18 @@ void MagDqnPlanner::build_state(const sim::World& world, int agent, std::span<co
     for (int v = 0; v < n; ++v)
       distance_[static_cast<std::size_t>(v)] = g.distance(own, v);
   }
+  if (features_ == FeatureSet::kPaperTerritoryFrontier) {
+    update_frontier_distances(world);
+    frontier_ = agent_frontier_[static_cast<std::size_t>(agent)];
+    other_frontier_.assign(static_cast<std::size_t>(n), kInf);
+    for (int j = 0; j < world.num_agents(); ++j) {
+      if (j == agent)
+        continue;
+      const std::vector<double>& theirs = agent_frontier_[static_cast<std::size_t>(j)];
+      for (std::size_t k = 0; k < other_frontier_.size(); ++k)
+        other_frontier_[k] = std::min(other_frontier_[k], theirs[k]);
+    }
+  }
   NodeStateView view;
   view.explored = explored_;
   view.other_agent_nodes = others_;
@@ -233,7 +243,33 @@ void MagDqnPlanner::build_state(const sim::World& world, int agent, std::span<co
   view.other_distance = other_distance_;
   view.distance_unit = distance_unit_;
   view.team_size = world.num_agents();
+  view.frontier_distance = frontier_;
+  view.other_frontier_distance = other_frontier_;
   fill_node_features(features_, view, out);
+}
+
+void MagDqnPlanner::update_frontier_distances(const sim::World& world) {
+  // One field per agent and decision event, shared by every agent's state (the agents' cells
+  // would only churn the world's cache of centre fields).
+  if (frontier_stamp_ && frontier_stamp_->first == world.time() &&
+      frontier_stamp_->second == world.detected_count())
+    return;
+  frontier_stamp_.emplace(world.time(), world.detected_count());
+  const seg::RegionGraph& g = tracker().graph();
+  const int n = tracker().num_nodes();
+  constexpr double kInf = std::numeric_limits<double>::infinity();
+  agent_frontier_.resize(static_cast<std::size_t>(world.num_agents()));
+  for (int j = 0; j < world.num_agents(); ++j) {
+    std::vector<double>& nearest = agent_frontier_[static_cast<std::size_t>(j)];
+    nearest.assign(static_cast<std::size_t>(n), kInf);
+    const map::DistanceField field(world.map(), world.agent(j).planning_cell());
+    for (std::size_t i = 0; i < g.labels.size(); ++i) {
+      const int v = g.labels[i];
+      if (v >= 0 && !world.is_detected(i))
+        nearest[static_cast<std::size_t>(v)] =
+            std::min(nearest[static_cast<std::size_t>(v)], field.distance(i));
+    }
+  }
 }
 
 void MagDqnPlanner::assign_nodes(const sim::World& world, std::span<const int> idle_agents,

@@ -21,20 +21,29 @@ std::string feature_set_name(FeatureSet set) {
       return "paper+territory";
     case FeatureSet::kPaperTerritoryTeam:
       return "paper+territory+team";
+    case FeatureSet::kPaperTerritoryFrontier:
+      return "paper+territory+frontier";
   }
   return "paper";
 }
 
 FeatureSet parse_feature_set(const std::string& name) {
   for (FeatureSet set : {FeatureSet::kPaper, FeatureSet::kPaperDistance, FeatureSet::kExtended,
-                         FeatureSet::kPaperTerritory, FeatureSet::kPaperTerritoryTeam}) {
+                         FeatureSet::kPaperTerritory, FeatureSet::kPaperTerritoryTeam,
+                         FeatureSet::kPaperTerritoryFrontier}) {
     if (feature_set_name(set) == name) return set;
   }
   throw ConfigError("feature_set", name, "must be one of: " + std::string(kFeatureSetNames));
 }
 
 bool has_territory_columns(FeatureSet set) {
-  return set == FeatureSet::kPaperTerritory || set == FeatureSet::kPaperTerritoryTeam;
+  return set == FeatureSet::kPaperTerritory || set == FeatureSet::kPaperTerritoryTeam ||
+         set == FeatureSet::kPaperTerritoryFrontier;
+}
+
+int distance_prior_column(FeatureSet set) {
+  if (set == FeatureSet::kPaperTerritoryFrontier) return 6;
+  return has_territory_columns(set) ? 4 : -1;
 }
 
 int feature_count(FeatureSet set) {
@@ -48,6 +57,7 @@ int feature_count(FeatureSet set) {
     case FeatureSet::kPaperTerritory:
       return 6;
     case FeatureSet::kPaperTerritoryTeam:
+    case FeatureSet::kPaperTerritoryFrontier:
       return 8;
   }
   return 4;
@@ -58,13 +68,13 @@ std::vector<float> distance_prior(FeatureSet set, double weight) {
     throw ConfigError("distance_prior", std::to_string(weight), "must be a finite weight >= 0");
   }
   if (weight == 0.0) return {};
-  if (!has_territory_columns(set)) {
+  const int column = distance_prior_column(set);
+  if (column < 0) {
     throw ConfigError("distance_prior", std::to_string(weight),
-                      "needs the feature set paper+territory or paper+territory+team, not " +
-                          feature_set_name(set));
+                      "needs a paper+territory feature set, not " + feature_set_name(set));
   }
   std::vector<float> prior(static_cast<std::size_t>(feature_count(set)), 0.0f);
-  prior[4] = static_cast<float>(-weight * kTerritoryUnits);
+  prior[static_cast<std::size_t>(column)] = static_cast<float>(-weight * kTerritoryUnits);
   return prior;
 }
 
@@ -105,6 +115,14 @@ void fill_node_features(FeatureSet set, const NodeStateView& state, FeatureMatri
           std::min(static_cast<double>(state.team_size) / kTeamSizeScale, kTeamColumnCap)));
       out.col(7).setConstant(n > 0 ? static_cast<float>(unexplored) / static_cast<float>(n)
                                    : 0.0f);
+    }
+    if (set == FeatureSet::kPaperTerritoryFrontier) {
+      MAGEX_CHECK_EQ(state.frontier_distance.size(), static_cast<std::size_t>(n));
+      MAGEX_CHECK_EQ(state.other_frontier_distance.size(), static_cast<std::size_t>(n));
+      for (int v = 0; v < n; ++v) {
+        out(v, 6) = column(state.frontier_distance[static_cast<std::size_t>(v)]);
+        out(v, 7) = column(state.other_frontier_distance[static_cast<std::size_t>(v)]);
+      }
     }
     return;
   }

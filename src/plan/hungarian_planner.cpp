@@ -54,7 +54,7 @@ void HungarianPlanner::reassign_all(const sim::World& world, PlanResult& out) {
     for (int i = 0; i < rows; ++i) {
       const sim::AgentState& a = world.agent(i);
       // A moving agent finishes its step first: cost from the cell it enters next.
-      const Cell from = a.is_moving() ? a.path[a.path_next] : a.position;
+      const Cell from = a.planning_cell();
       cost[static_cast<std::size_t>(i) * static_cast<std::size_t>(cols) +
            static_cast<std::size_t>(j)] = field.distance(from);
     }

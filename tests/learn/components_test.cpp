@@ -263,5 +263,42 @@ TEST(NodeFeatures, TeamColumnsAreTheTeamSizeAndTheUnexploredFractionInEveryRow) 
   EXPECT_FLOAT_EQ(distance_prior(FeatureSet::kPaperTerritoryTeam, 1.0)[4], -10.0f);
 }
 
+TEST(NodeFeatures, FrontierColumnsAreScaledAndCappedAsTheTerritoryOnes) {
+  constexpr double kInf = std::numeric_limits<double>::infinity();
+  const std::vector<std::uint8_t> explored{0, 1, 0};
+  const std::vector<double> mine{0.0, 25.0, 10.0};
+  const std::vector<double> theirs{50.0, 5.0, 5.0};
+  const std::vector<double> my_frontier{5.0, kInf, 1000.0};
+  const std::vector<double> their_frontier{kInf, 0.0, 2.5};
+  NodeStateView state;
+  state.explored = explored;
+  state.own_node = 0;
+  state.path_distance = mine;
+  state.other_distance = theirs;
+  state.distance_unit = 5.0;  // 10 units = 50 cells
+  state.frontier_distance = my_frontier;
+  state.other_frontier_distance = their_frontier;
+  FeatureMatrix x;
+  fill_node_features(FeatureSet::kPaperTerritoryFrontier, state, x);
+  ASSERT_EQ(x.cols(), 8);
+  EXPECT_EQ(parse_feature_set("paper+territory+frontier"), FeatureSet::kPaperTerritoryFrontier);
+  FeatureMatrix territory;
+  fill_node_features(FeatureSet::kPaperTerritory, state, territory);
+  EXPECT_EQ(x.leftCols(6), territory);
+  const auto cap = static_cast<float>(kTerritoryCap);
+  EXPECT_FLOAT_EQ(x(0, 6), 0.1f);
+  EXPECT_FLOAT_EQ(x(1, 6), cap);  // nothing undetected
+  EXPECT_FLOAT_EQ(x(2, 6), cap);  // 20 units, capped
+  EXPECT_FLOAT_EQ(x(0, 7), cap);
+  EXPECT_FLOAT_EQ(x(1, 7), 0.0f);
+  EXPECT_FLOAT_EQ(x(2, 7), 0.05f);
+  // The distance prior weighs column 6 here, column 4 in the other territory sets.
+  EXPECT_EQ(distance_prior_column(FeatureSet::kPaperTerritoryFrontier), 6);
+  EXPECT_EQ(distance_prior_column(FeatureSet::kPaperTerritory), 4);
+  EXPECT_EQ(distance_prior_column(FeatureSet::kPaperDistance), -1);
+  const std::vector<float> prior = distance_prior(FeatureSet::kPaperTerritoryFrontier, 0.5);
+  EXPECT_EQ(prior, (std::vector<float>{0, 0, 0, 0, 0, 0, -5.0f, 0}));
+}
+
 }  // namespace
 }  // namespace magex::learn

@@ -8,6 +8,7 @@
 #include <optional>
 #include <span>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "magex/learn/cheb_gcn.hpp"
@@ -162,6 +163,13 @@ class MagDqnPlanner final : public plan::GraphPlanner {
   std::vector<double> distance_;
   std::vector<double> other_distance_;
   double distance_unit_ = 1.0;
+  // paper+territory+frontier: per agent, the distance to each node's nearest undetected cell,
+  // computed once per decision event (world time, detected count).
+  void update_frontier_distances(const sim::World& world);
+  std::optional<std::pair<double, std::size_t>> frontier_stamp_;
+  std::vector<std::vector<double>> agent_frontier_;
+  std::vector<double> frontier_;
+  std::vector<double> other_frontier_;
   std::vector<double> undetected_;
   std::vector<double> segment_cells_;
   std::vector<std::uint8_t> valid_;

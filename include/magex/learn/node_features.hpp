@@ -22,22 +22,33 @@ enum class FeatureSet {
   /// size / kTeamSizeScale (capped at kTeamColumnCap) and the fraction of nodes still
   /// unexplored, so that one network can tell a crowded end game from an open start (8)
   kPaperTerritoryTeam,
+  /// "paper+territory+frontier": paper+territory plus the grid path distance from this agent to
+  /// the nearest undetected cell of each node's segment and the same from the nearest other
+  /// agent, in the territory unit and cap: what a node costs until it is seen, rather than until
+  /// its centre is reached (8)
+  kPaperTerritoryFrontier,
 };
 
 /// The feature-set names, for error messages and option help.
 inline constexpr const char* kFeatureSetNames =
-    "paper, paper+distance, extended, paper+territory, paper+territory+team";
+    "paper, paper+distance, extended, paper+territory, paper+territory+team, "
+    "paper+territory+frontier";
 
 /// The name recorded in model files ("paper", "paper+distance", "extended", "paper+territory",
-/// "paper+territory+team").
+/// "paper+territory+team", "paper+territory+frontier").
 std::string feature_set_name(FeatureSet set);
 /// Parses a name; throws ConfigError naming the key 'feature_set' and the known names.
 FeatureSet parse_feature_set(const std::string& name);
-/// Features per node: 4, 5, 7, 6 or 8.
+/// Features per node: 4, 5, 7, 6, 8 or 8.
 int feature_count(FeatureSet set);
-/// Whether the set has the territory distance columns 4 and 5 (paper+territory and
-/// paper+territory+team), which need the grid path distances and allow a distance prior.
+/// Whether the set has the territory distance columns 4 and 5 (paper+territory and the two sets
+/// built on it), which need the grid path distances and allow a distance prior.
 bool has_territory_columns(FeatureSet set);
+/// The column the distance prior weighs: 4 (this agent's distance to the centre) for
+/// paper+territory and paper+territory+team, 6 (its distance to the nearest undetected cell of
+/// the segment) for paper+territory+frontier, -1 for sets without a distance in the territory
+/// unit.
+int distance_prior_column(FeatureSet set);
 
 /// What one agent knows about each node, as plain arrays (no simulator types).
 struct NodeStateView {
@@ -56,6 +67,11 @@ struct NodeStateView {
   double distance_unit = 0.0;
   /// The number of agents in the team (>= 1); needed by paper+territory+team.
   int team_size = 0;
+  /// Path distance from this agent to the nearest undetected cell of each node's segment, and
+  /// the least of the same from the other agents (+inf = none), in the unit of path_distance;
+  /// needed by paper+territory+frontier.
+  std::span<const double> frontier_distance;
+  std::span<const double> other_frontier_distance;
 };
 
 /// Distances in "paper+territory" are divided by this many distance units, then capped.
@@ -67,8 +83,8 @@ inline constexpr double kTeamSizeScale = 10.0;
 /// ...capped at this (teams above 20 agents look like 20).
 inline constexpr double kTeamColumnCap = 2.0;
 
-/// The ChebGcnConfig::input_prior that adds -weight x (path distance in mean edge lengths) to
-/// every Q(s, v): weight 1 is the distance reward of walking to v. Empty for weight 0. Throws
+/// The ChebGcnConfig::input_prior that adds -weight x (path distance in mean edge lengths, on
+/// distance_prior_column) to every Q(s, v): weight 1 is the distance reward of walking to v. Empty for weight 0. Throws
 /// ConfigError (key 'distance_prior') for a negative weight or a set without that column
 /// (see has_territory_columns).
 std::vector<float> distance_prior(FeatureSet set, double weight);
@@ -80,6 +96,8 @@ std::vector<float> distance_prior(FeatureSet set, double weight);
 /// 4 = min(path_distance / (kTerritoryUnits distance_unit), kTerritoryCap), column 5 the same of
 /// other_distance. paper+territory+team: those six, then in every row column 6 =
 /// min(team_size / kTeamSizeScale, kTeamColumnCap) and column 7 = unexplored nodes / n.
+/// paper+territory+frontier: the six, then columns 6 and 7 = frontier_distance and
+/// other_frontier_distance scaled and capped as columns 4 and 5.
 /// Preconditions (checked): array sizes n, node ids in range.
 void fill_node_features(FeatureSet set, const NodeStateView& state, FeatureMatrix& out);
 

@@ -23,6 +23,9 @@ struct AgentState {
   double distance = 0.0;        ///< distance travelled so far (cells; diagonal sqrt 2)
   double next_time = 0.0;       ///< time at which it enters path[path_next], when moving
   bool is_moving() const { return target.has_value() && path_next < path.size(); }
+  /// Where a new plan starts: the cell it enters next when moving (a step is never cut short),
+  /// else the cell it is in.
+  Cell planning_cell() const { return is_moving() ? path[path_next] : position; }
 };
 
 /// The state of an exploration episode: the map, the agents, what has been detected and when.
