@@ -75,8 +75,8 @@ void add_learning_curves_command(CLI::App& parent) {
       ->capture_default_str();
   app->add_option("--distance-prior", o->distance_prior,
                   "add -W x (path distance in mean edge lengths) to every Q-value, a fixed prior "
-                  "the network corrects (with +frontier: the distance to the node's nearest undetected "
-                  "cell); needs a paper+territory feature set; 0 = none")
+                  "the network corrects (with +frontier: the distance to the node's nearest "
+                  "undetected cell); needs a paper+territory feature set; 0 = none")
       ->capture_default_str();
   app->add_option("--reward", o->reward, "reward: team, agent, distance or team-distance")
       ->capture_default_str();

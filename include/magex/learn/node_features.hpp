@@ -39,7 +39,8 @@ inline constexpr const char* kFeatureSetNames =
 std::string feature_set_name(FeatureSet set);
 /// Parses a name; throws ConfigError naming the key 'feature_set' and the known names.
 FeatureSet parse_feature_set(const std::string& name);
-/// Features per node: 4, 5, 7, 6, 8 or 8.
+/// Features per node: paper 4, paper+distance 5, extended 7, paper+territory 6, the two sets
+/// built on it 8.
 int feature_count(FeatureSet set);
 /// Whether the set has the territory distance columns 4 and 5 (paper+territory and the two sets
 /// built on it), which need the grid path distances and allow a distance prior.
@@ -84,9 +85,9 @@ inline constexpr double kTeamSizeScale = 10.0;
 inline constexpr double kTeamColumnCap = 2.0;
 
 /// The ChebGcnConfig::input_prior that adds -weight x (path distance in mean edge lengths, on
-/// distance_prior_column) to every Q(s, v): weight 1 is the distance reward of walking to v. Empty for weight 0. Throws
-/// ConfigError (key 'distance_prior') for a negative weight or a set without that column
-/// (see has_territory_columns).
+/// distance_prior_column) to every Q(s, v): weight 1 is the distance reward of walking to v.
+/// Empty for weight 0. Throws ConfigError (key 'distance_prior') for a negative weight or a set
+/// without that column.
 std::vector<float> distance_prior(FeatureSet set, double weight);
 
 /// Fills `out` (resized to n x feature_count(set)). Columns 0-3 are the paper's one-hot with the
