@@ -223,7 +223,6 @@ void MagDqnPlanner::build_state(const sim::World& world, int agent, std::span<co
   }
   if (features_ == FeatureSet::kPaperTerritoryFrontier) {
     update_frontier_distances(world);
-    frontier_ = agent_frontier_[static_cast<std::size_t>(agent)];
     other_frontier_.assign(static_cast<std::size_t>(n), kInf);
     for (int j = 0; j < world.num_agents(); ++j) {
       if (j == agent)
@@ -243,7 +242,8 @@ void MagDqnPlanner::build_state(const sim::World& world, int agent, std::span<co
   view.other_distance = other_distance_;
   view.distance_unit = distance_unit_;
   view.team_size = world.num_agents();
-  view.frontier_distance = frontier_;
+  if (features_ == FeatureSet::kPaperTerritoryFrontier)
+    view.frontier_distance = agent_frontier_[static_cast<std::size_t>(agent)];
   view.other_frontier_distance = other_frontier_;
   fill_node_features(features_, view, out);
 }

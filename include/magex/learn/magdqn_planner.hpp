@@ -168,7 +168,6 @@ class MagDqnPlanner final : public plan::GraphPlanner {
   void update_frontier_distances(const sim::World& world);
   std::optional<std::pair<double, std::size_t>> frontier_stamp_;
   std::vector<std::vector<double>> agent_frontier_;
-  std::vector<double> frontier_;
   std::vector<double> other_frontier_;
   std::vector<double> undetected_;
   std::vector<double> segment_cells_;
