@@ -179,6 +179,10 @@ void add_train_command(CLI::App& parent) {
   app->add_option("--updates-per-transition", o->config.updates_per_transition,
                   "gradient steps per stored transition")
       ->capture_default_str();
+  app->add_option("--n-step", o->config.n_step,
+                  "transitions per stored return: 1 = one-step TD, n = n-step returns, 0 = the "
+                  "return to the episode's end (Monte Carlo)")
+      ->capture_default_str();
   app->add_option("--seed", o->config.seed, "root seed")->capture_default_str();
   app->add_option("--checkpoint-every", o->checkpoint_every, "episodes between checkpoints")
       ->capture_default_str();

@@ -103,6 +103,8 @@ nlohmann::json training_identity(const learn::TrainConfig& c) {
     identity["train_decision"] = c.train_decision;
   if (c.learning_rate_end)
     identity["lr_end"] = *c.learning_rate_end;
+  if (c.n_step != 1)
+    identity["n_step"] = c.n_step;
   return identity;
 }
 

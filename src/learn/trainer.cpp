@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstring>
+#include <deque>
 #include <optional>
 #include <string_view>
 #include <utility>
@@ -177,6 +178,10 @@ void TrainConfig::validate() const {
     throw ConfigError("updates_per_transition", std::to_string(updates_per_transition),
                       "must be >= 0");
   }
+  if (n_step < 0) {
+    throw ConfigError("n_step", std::to_string(n_step),
+                      "must be >= 1 (transitions per return) or 0 (the return to the episode's end)");
+  }
   if (learning_rate_end && !(*learning_rate_end > 0.0 && std::isfinite(*learning_rate_end))) {
     throw ConfigError("learning_rate_end", std::to_string(*learning_rate_end),
                       "must be a finite learning rate > 0");
@@ -211,6 +216,7 @@ class Trainer::Session final : public DecisionHook {
         rng_(&rng),
         open_(static_cast<std::size_t>(agents)),
         own_cells_(static_cast<std::size_t>(agents), 0.0),
+        pending_(trainer.config_.n_step == 1 ? 0 : static_cast<std::size_t>(agents)),
         last_distance_(static_cast<std::size_t>(agents), 0.0) {}
 
   std::optional<int> choose(const sim::World& world, int agent, const FeatureMatrix& state,
@@ -223,6 +229,8 @@ class Trainer::Session final : public DecisionHook {
         epsilon_ > 0.0 ? epsilon_greedy(q, valid, epsilon_, *rng_) : masked_argmax(q, valid);
     if (action)
       open(world, agent, state, *action);
+    else if (!pending_.empty())
+      flush(agent);  // its next transition will not start from this s'
     return action;
   }
 
@@ -416,6 +424,61 @@ class Trainer::Session final : public DecisionHook {
     if (!done)
       t.next_valid.assign(valid.begin(), valid.end());
     t.state = std::move(o.state);
+    queue(agent, std::move(t));
+  }
+
+  // n-step returns (TrainConfig::n_step): agent i's closed transitions wait until n of them
+  // follow one another; the oldest then leaves with their discounted rewards summed and the
+  // n-th's s' to bootstrap from. A terminal transition, or a break in the agent's chain (it
+  // found no node), sends every waiting one on with what it has.
+  void queue(int agent, Transition t) {
+    const int n = config().n_step;
+    if (n == 1) {
+      emit(agent, std::move(t));
+      return;
+    }
+    std::deque<Transition>& q = pending_[static_cast<std::size_t>(agent)];
+    const bool done = t.done;
+    q.push_back(std::move(t));
+    if (done) {
+      flush(agent);
+    } else if (n > 0 && q.size() >= static_cast<std::size_t>(n)) {
+      emit(agent, n_step_transition(q, static_cast<std::size_t>(n)));
+      q.pop_front();
+    }
+  }
+
+  void flush(int agent) {
+    std::deque<Transition>& q = pending_[static_cast<std::size_t>(agent)];
+    while (!q.empty()) {
+      emit(agent, n_step_transition(q, q.size()));
+      q.pop_front();
+    }
+  }
+
+  // The first of q's transitions with the next count - 1 folded in: r_0 + g_0 r_1 + g_0 g_1 r_2
+  // + ..., the discount g_0 ... g_{count-1} (0 when the last is terminal), the last's s'.
+  static Transition n_step_transition(std::deque<Transition>& q, std::size_t count) {
+    const Transition& last = q[count - 1];
+    Transition t;
+    t.graph = q.front().graph;
+    t.action = q.front().action;
+    t.state = count == 1 ? std::move(q.front().state) : q.front().state;
+    double reward = 0.0;
+    double weight = 1.0;
+    for (std::size_t j = 0; j < count; ++j) {
+      reward += weight * q[j].reward;
+      weight *= q[j].discount;
+    }
+    t.reward = static_cast<float>(reward);
+    t.discount = static_cast<float>(weight);
+    t.done = last.done;
+    t.next_state = last.next_state;
+    t.next_valid = last.next_valid;
+    return t;
+  }
+
+  void emit(int agent, Transition t) {
     CollectedTransition c{trainer_->network_for(agent), static_cast<std::uint32_t>(map_),
                           std::move(t)};
     if (collect_ != nullptr) {
@@ -432,6 +495,7 @@ class Trainer::Session final : public DecisionHook {
   Rng* rng_;
   std::vector<Open> open_;
   std::vector<double> own_cells_;
+  std::vector<std::deque<Transition>> pending_;  // per agent, n-step returns only
   std::vector<double> last_distance_;
   std::vector<std::uint8_t> credited_;  // per cell: credited to an agent
   std::vector<Cell> positions_;         // per agent: position at the last event

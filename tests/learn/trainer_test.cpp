@@ -198,6 +198,92 @@ TEST(Trainer, PerDecisionDiscountIsGamma) {
   EXPECT_DOUBLE_EQ(trainer.last_transitions()[1].discount, 0.0);
 }
 
+// n-step returns on the hand-made episode (transitions as in the test above, gamma 0.5 per
+// decision, reward "distance"): agent 0's two transitions (A: -3/d, then D: -10/d + 1, terminal)
+// and agent 1's one (C: -3/d + 1, terminal). With n = 2 or 0 agent 0's first carries both
+// rewards, r_A + 0.5 r_D, and is terminal; with n = 1 it bootstraps from the state at t = 3.
+TEST(Trainer, NStepReturnsFoldTheAgentsNextRewardsIn) {
+  const Corridor corridor;
+  const double d = 10.0 / 3.0;
+  TrainConfig c = hand_config(RewardKind::kDistance);
+  c.discount_mode = DiscountMode::kPerDecision;
+  c.dqn.discount = 0.5;
+  const double r_a = -3 / d;
+  const double r_d = -10 / d + 1;
+  const double r_c = -3 / d + 1;
+  for (int n : {1, 2, 3, 0}) {
+    SCOPED_TRACE(n);
+    c.n_step = n;
+    Trainer trainer(c, corridor.maps());
+    trainer.set_initial_network(nearest_network());
+    std::vector<CollectedTransition> got;
+    const EpisodeLog log = trainer.collect_episode(0, got);
+    EXPECT_EQ(log.transitions, 3);  // the log counts one-step transitions whatever n is
+    ASSERT_EQ(got.size(), 3u);
+    // Emitted when each return is complete: n = 1 sends agent 0's first at t = 3.
+    const Transition& first = got[0].transition;
+    EXPECT_EQ(first.action, 0);
+    if (n == 1) {
+      EXPECT_NEAR(first.reward, r_a, 1e-6);
+      EXPECT_FLOAT_EQ(first.discount, 0.5f);
+      EXPECT_FALSE(first.done);
+    } else {
+      EXPECT_NEAR(first.reward, r_a + 0.5 * r_d, 1e-6);
+      EXPECT_FLOAT_EQ(first.discount, 0.0f);
+      EXPECT_TRUE(first.done);
+      // s' of the folded transition is the terminal one's s' (its own state again), s is A's.
+      EXPECT_EQ(first.next_state, got[1].transition.next_state);
+      EXPECT_NE(first.state, got[1].transition.state);
+    }
+    EXPECT_EQ(got[1].transition.action, 3);
+    EXPECT_NEAR(got[1].transition.reward, r_d, 1e-6);
+    EXPECT_TRUE(got[1].transition.done);
+    EXPECT_EQ(got[2].transition.action, 2);
+    EXPECT_NEAR(got[2].transition.reward, r_c, 1e-6);
+    EXPECT_TRUE(got[2].transition.done);
+  }
+}
+
+// A three-transition chain cut at n = 2: the first return bootstraps from the second's s' with
+// gamma^2, the second's from the third's, the third (terminal) is its own reward. Checked on the
+// team rule's replanning episode, where each agent takes several nodes in turn.
+TEST(Trainer, NStepReturnsBootstrapFromTheNthState) {
+  const Corridor corridor;
+  TrainConfig c = hand_config(RewardKind::kTeamDistance);
+  c.discount_mode = DiscountMode::kPerDecision;
+  c.dqn.discount = 0.5;
+  c.agents_min = c.agents_max = 1;
+  Trainer one(c, corridor.maps());
+  one.set_initial_network(nearest_network());
+  std::vector<CollectedTransition> steps;
+  one.collect_episode(0, steps);
+  ASSERT_GE(steps.size(), 3u);  // one agent from (4, 0): B's neighbours, then the far end
+  c.n_step = 2;
+  Trainer two(c, corridor.maps());
+  two.set_initial_network(nearest_network());
+  std::vector<CollectedTransition> folded;
+  two.collect_episode(0, folded);
+  ASSERT_EQ(folded.size(), steps.size());
+  for (std::size_t i = 0; i < steps.size(); ++i) {
+    SCOPED_TRACE(i);
+    const Transition& a = steps[i].transition;
+    const Transition& b = folded[i].transition;
+    EXPECT_EQ(b.action, a.action);
+    EXPECT_EQ(b.state, a.state);
+    if (i + 1 < steps.size()) {
+      const Transition& next = steps[i + 1].transition;
+      EXPECT_NEAR(b.reward, a.reward + a.discount * next.reward, 1e-5);
+      EXPECT_FLOAT_EQ(b.discount, a.discount * next.discount);
+      EXPECT_EQ(b.done, next.done);
+      EXPECT_EQ(b.next_state, next.next_state);
+      EXPECT_EQ(b.next_valid, next.next_valid);
+    } else {
+      EXPECT_NEAR(b.reward, a.reward, 1e-6);
+      EXPECT_TRUE(b.done);
+    }
+  }
+}
+
 // The team rule on the hand-made episode: at t = 0 agents 0 and 1 (in B) take A and C; at t = 3
 // both arrive, D is left and goes to agent 1 (4 cells away, agent 0 is 10 away); agent 0 has no
 // node, keeps its transition open and stops. At t = 7 every node is explored (the MDP ends);
@@ -433,6 +519,10 @@ TEST(TrainConfig, RejectsBadValues) {
   EXPECT_EQ(parse_reward("team-distance"), RewardKind::kTeamDistance);
   EXPECT_EQ(to_string(RewardKind::kTeamDistance), "team-distance");
   EXPECT_EQ(parse_discount_mode("elapsed"), DiscountMode::kElapsed);
+  c = TrainConfig{};
+  c.n_step = -1;
+  EXPECT_THAT([&] { c.validate(); },
+              ::testing::ThrowsMessage<ConfigError>(HasSubstr("0 (the return to the episode")));
 }
 
 TEST(MagDqnPlanner, SavedAndLoadedModelsDecideAlike) {

@@ -73,6 +73,11 @@ struct TrainConfig {
   DiscountMode discount_mode = DiscountMode::kPerDecision;
   std::int64_t max_decisions = 100;  ///< the paper's cap of decisions per episode; 0 = none
   int updates_per_transition = 1;    ///< gradient steps per stored transition, >= 0
+  /// Transitions per stored return: 1 = one-step TD (the paper's); n > 1 = agent i's next n
+  /// transitions' rewards, each discounted by those before it, then the bootstrap from the
+  /// n-th's s' (n-step Q-learning); 0 = no bootstrap, the return to the episode's end (Monte
+  /// Carlo). Must be >= 0.
+  int n_step = 1;
   /// When set, Adam's learning rate falls linearly from dqn.adam.learning_rate at episode 0 to
   /// this at the last episode (as epsilon does), so late updates move the weights less; unset =
   /// constant. Must be > 0.
