@@ -31,8 +31,8 @@ struct ReproduceOptions {
 
 // The MAG-DQN training recipes (docs/learn.md): "paper" is Algorithm 2 as the paper gives it
 // (sequential decisions, per-agent distance reward); "team" trains a one-unit network on the
-// exact-distance features with the distance prior and the team-distance reward under the joint
-// rule, and lets the model act under the team rule (table (a3) of docs/learn.md).
+// exact-distance features with the distance prior, the team-distance reward and Monte Carlo
+// returns under the joint rule, and lets the model act under the team rule (docs/learn.md).
 void apply_recipe(const std::string& recipe, learn::TrainConfig& train, std::string& features,
                   double& distance_prior) {
   if (recipe == "paper") {
@@ -54,6 +54,7 @@ void apply_recipe(const std::string& recipe, learn::TrainConfig& train, std::str
   train.reward = learn::RewardKind::kTeamDistance;
   train.dqn.double_dqn = true;
   train.max_decisions = 0;  // the decision cap counts every assignment
+  train.n_step = 0;         // Monte Carlo returns (session 6 of docs/learn.md)
 }
 
 const char* const kPaperMaps[] = {"lab_f_scan.png", "lab_b_scan.png", "lab_intel.png"};
@@ -142,7 +143,8 @@ void add_reproduce_command(CLI::App& parent) {
   app->add_option("--recipe", o->recipe,
                   "MAG-DQN training recipe: paper (Algorithm 2: sequential decisions, each "
                   "agent's distance) or team (one-unit network, distance prior, team-distance "
-                  "reward, trained under the joint rule, acting under the team rule)")
+                  "reward, Monte Carlo returns, trained under the joint rule, acting under the "
+                  "team rule)")
       ->check(CLI::IsMember({"paper", "team"}))
       ->capture_default_str();
   app->add_option("--features", o->features,

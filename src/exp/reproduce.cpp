@@ -291,6 +291,10 @@ std::string write_report(const ReproduceConfig& config, const fs::path& dir,
                ? std::string()
                : " (trained under `" + config.train.train_decision + "`)") +
           ", reward `" + learn::to_string(config.train.reward) + "`" +
+          (config.train.n_step == 1   ? std::string()
+           : config.train.n_step == 0 ? std::string(", Monte Carlo returns")
+                                      : ", " + std::to_string(config.train.n_step) +
+                                            "-step returns") +
           ". Table I's `magdqn` row is " +
           (config.table_model.empty() ? std::string("the centralised model")
                                       : "`" + config.table_model + "`") +

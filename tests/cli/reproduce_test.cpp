@@ -87,12 +87,14 @@ TEST(Reproduce, TeamRecipeTrainsATeamActingModel) {
   ASSERT_EQ(o.code, 0) << o.output;
   const std::string report = read_file(dir / "REPORT.md");
   EXPECT_THAT(report, HasSubstr("features `paper+territory` with the distance prior, decision "
-                                "rule `team` (trained under `joint`), reward `team-distance`"));
+                                "rule `team` (trained under `joint`), reward `team-distance`, "
+                                "Monte Carlo returns"));
   const std::string model = read_file(dir / "train" / "centralised" / "model.json");
   EXPECT_THAT(model, HasSubstr("\"decision\":\"team\""));
   EXPECT_THAT(model, HasSubstr("\"layer_widths\":[1]"));
   const std::string train_config = read_file(dir / "reproduce_config.json");
   EXPECT_THAT(train_config, HasSubstr("\"train_decision\": \"joint\""));
+  EXPECT_THAT(train_config, HasSubstr("\"n_step\": 0"));
 }
 
 TEST(Reproduce, FullRunWithoutTheSharedMapsSaysWhatToDo) {
