@@ -179,8 +179,9 @@ void TrainConfig::validate() const {
                       "must be >= 0");
   }
   if (n_step < 0) {
-    throw ConfigError("n_step", std::to_string(n_step),
-                      "must be >= 1 (transitions per return) or 0 (the return to the episode's end)");
+    throw ConfigError(
+        "n_step", std::to_string(n_step),
+        "must be >= 1 (transitions per return) or 0 (the return to the episode's end)");
   }
   if (learning_rate_end && !(*learning_rate_end > 0.0 && std::isfinite(*learning_rate_end))) {
     throw ConfigError("learning_rate_end", std::to_string(*learning_rate_end),

@@ -198,10 +198,11 @@ TEST(Trainer, PerDecisionDiscountIsGamma) {
   EXPECT_DOUBLE_EQ(trainer.last_transitions()[1].discount, 0.0);
 }
 
-// n-step returns on the hand-made episode (transitions as in the test above, gamma 0.5 per
-// decision, reward "distance"): agent 0's two transitions (A: -3/d, then D: -10/d + 1, terminal)
-// and agent 1's one (C: -3/d + 1, terminal). With n = 2 or 0 agent 0's first carries both
-// rewards, r_A + 0.5 r_D, and is terminal; with n = 1 it bootstraps from the state at t = 3.
+// n-step returns on the hand-made episode of AsynchronousTransitionsOfAHandMadeEpisode (gamma
+// 0.5 per decision, reward "distance"): agent 0's two transitions (A: -3/d, then D: -10/d + 1,
+// terminal) and agent 1's one (C: -3/d + 1, terminal). With n = 2, 3 or 0 agent 0's first
+// carries both rewards, r_A + 0.5 r_D, and is terminal; with n = 1 it bootstraps from the state
+// at t = 3.
 TEST(Trainer, NStepReturnsFoldTheAgentsNextRewardsIn) {
   const Corridor corridor;
   const double d = 10.0 / 3.0;
@@ -244,9 +245,10 @@ TEST(Trainer, NStepReturnsFoldTheAgentsNextRewardsIn) {
   }
 }
 
-// A three-transition chain cut at n = 2: the first return bootstraps from the second's s' with
-// gamma^2, the second's from the third's, the third (terminal) is its own reward. Checked on the
-// team rule's replanning episode, where each agent takes several nodes in turn.
+// One agent walks the corridor from B: A, then C, then D (terminal). With n = 2 each return
+// folds in the next transition's reward: the first bootstraps from the second's s' with gamma^2,
+// the second ends with the terminal third, and the third is its own reward. Every field is
+// checked against the one-step transitions of the same episode.
 TEST(Trainer, NStepReturnsBootstrapFromTheNthState) {
   const Corridor corridor;
   TrainConfig c = hand_config(RewardKind::kTeamDistance);
