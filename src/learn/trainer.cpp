@@ -217,7 +217,7 @@ class Trainer::Session final : public DecisionHook {
         rng_(&rng),
         open_(static_cast<std::size_t>(agents)),
         own_cells_(static_cast<std::size_t>(agents), 0.0),
-        pending_(trainer.config_.n_step == 1 ? 0 : static_cast<std::size_t>(agents)),
+        pending_(static_cast<std::size_t>(agents)),
         last_distance_(static_cast<std::size_t>(agents), 0.0) {}
 
   std::optional<int> choose(const sim::World& world, int agent, const FeatureMatrix& state,
@@ -230,7 +230,7 @@ class Trainer::Session final : public DecisionHook {
         epsilon_ > 0.0 ? epsilon_greedy(q, valid, epsilon_, *rng_) : masked_argmax(q, valid);
     if (action)
       open(world, agent, state, *action);
-    else if (!pending_.empty())
+    else
       flush(agent);  // its next transition will not start from this s'
     return action;
   }
@@ -434,10 +434,6 @@ class Trainer::Session final : public DecisionHook {
   // found no node), sends every waiting one on with what it has.
   void queue(int agent, Transition t) {
     const int n = config().n_step;
-    if (n == 1) {
-      emit(agent, std::move(t));
-      return;
-    }
     std::deque<Transition>& q = pending_[static_cast<std::size_t>(agent)];
     const bool done = t.done;
     q.push_back(std::move(t));
@@ -459,23 +455,23 @@ class Trainer::Session final : public DecisionHook {
 
   // The first of q's transitions with the next count - 1 folded in: r_0 + g_0 r_1 + g_0 g_1 r_2
   // + ..., the discount g_0 ... g_{count-1} (0 when the last is terminal), the last's s'.
+  // The front is taken over (the caller pops it next); the last stays for the returns after it.
   static Transition n_step_transition(std::deque<Transition>& q, std::size_t count) {
-    const Transition& last = q[count - 1];
-    Transition t;
-    t.graph = q.front().graph;
-    t.action = q.front().action;
-    t.state = count == 1 ? std::move(q.front().state) : q.front().state;
     double reward = 0.0;
     double weight = 1.0;
     for (std::size_t j = 0; j < count; ++j) {
       reward += weight * q[j].reward;
       weight *= q[j].discount;
     }
+    Transition t = std::move(q.front());
     t.reward = static_cast<float>(reward);
     t.discount = static_cast<float>(weight);
-    t.done = last.done;
-    t.next_state = last.next_state;
-    t.next_valid = last.next_valid;
+    if (count > 1) {
+      const Transition& last = q[count - 1];
+      t.done = last.done;
+      t.next_state = last.next_state;
+      t.next_valid = last.next_valid;
+    }
     return t;
   }
 
@@ -496,7 +492,7 @@ class Trainer::Session final : public DecisionHook {
   Rng* rng_;
   std::vector<Open> open_;
   std::vector<double> own_cells_;
-  std::vector<std::deque<Transition>> pending_;  // per agent, n-step returns only
+  std::vector<std::deque<Transition>> pending_;  // per agent: closed, awaiting their return
   std::vector<double> last_distance_;
   std::vector<std::uint8_t> credited_;  // per cell: credited to an agent
   std::vector<Cell> positions_;         // per agent: position at the last event
