@@ -78,7 +78,8 @@ void add_learning_curves_command(CLI::App& parent) {
                   "the network corrects (with +frontier: the distance to the node's nearest "
                   "undetected cell); needs a paper+territory feature set; 0 = none")
       ->capture_default_str();
-  app->add_option("--reward", o->reward, "reward: team, agent, distance or team-distance")
+  app->add_option("--reward", o->reward,
+                  "reward: team, agent, distance, team-distance or team-mean-distance")
       ->capture_default_str();
   app->add_option("--max-decisions", o->config.max_decisions, "decision cap per episode")
       ->capture_default_str();

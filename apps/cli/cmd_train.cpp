@@ -143,7 +143,8 @@ void add_train_command(CLI::App& parent) {
       ->check(
           CLI::IsMember({learn::kSequentialDecision, learn::kJointDecision, learn::kTeamDecision}));
   app->add_option("--reward", o->reward,
-                  "reward: team, agent, distance or team-distance (docs/learn.md)")
+                  "reward: team, agent, distance, team-distance or team-mean-distance "
+                  "(docs/learn.md)")
       ->capture_default_str();
   app->add_option("--coverage-weight", o->config.coverage_weight, "beta of the reward")
       ->capture_default_str();

@@ -36,7 +36,8 @@ constexpr std::pair<const char*, RewardKind> kRewards[] = {
     {"team", RewardKind::kTeam},
     {"agent", RewardKind::kAgent},
     {"distance", RewardKind::kDistance},
-    {"team-distance", RewardKind::kTeamDistance}};
+    {"team-distance", RewardKind::kTeamDistance},
+    {"team-mean-distance", RewardKind::kTeamMeanDistance}};
 constexpr std::pair<const char*, DiscountMode> kDiscounts[] = {
     {"decision", DiscountMode::kPerDecision}, {"elapsed", DiscountMode::kElapsed}};
 constexpr std::pair<const char*, TrainMode> kModes[] = {
@@ -386,10 +387,14 @@ class Trainer::Session final : public DecisionHook {
     o.active = false;
     const double d_scale = trainer_->distance_scale_[map_];
     const double c_scale = trainer_->cell_scale_[map_];
-    const double walked =
-        config().reward == RewardKind::kTeamDistance
-            ? (sum_of(last_distance_) - o.team_distance) / d_scale
-            : (last_distance_[static_cast<std::size_t>(agent)] - o.distance) / d_scale;
+    const bool team_walk = config().reward == RewardKind::kTeamDistance ||
+                           config().reward == RewardKind::kTeamMeanDistance;
+    double walked =
+        team_walk ? (sum_of(last_distance_) - o.team_distance) / d_scale
+                  : (last_distance_[static_cast<std::size_t>(agent)] - o.distance) / d_scale;
+    if (config().reward == RewardKind::kTeamMeanDistance) {
+      walked /= static_cast<double>(last_distance_.size());
+    }
     double cells = 0.0;
     if (config().reward == RewardKind::kTeam)
       cells = last_detected_ - o.team_cells;

@@ -141,7 +141,7 @@ TEST(Trainer, AsynchronousTransitionsOfAHandMadeEpisode) {
     double team;   // reward under "team"
     double own;    // reward under "agent"
     double plain;  // reward under "distance"
-    double shared;  // reward under "team-distance"
+    double shared;  // reward under "team-distance"; "team-mean-distance" halves its walking
     double discount;
     bool done;
   };
@@ -154,8 +154,8 @@ TEST(Trainer, AsynchronousTransitionsOfAHandMadeEpisode) {
       {1, 2, 0.0, 13.0, -3 / d + 10 / cell + 1, -3 / d + 3 / cell + 1, -3 / d + 1, -16 / d + 1, 0.0,
        true},
   };
-  for (RewardKind kind :
-       {RewardKind::kTeam, RewardKind::kAgent, RewardKind::kDistance, RewardKind::kTeamDistance}) {
+  for (RewardKind kind : {RewardKind::kTeam, RewardKind::kAgent, RewardKind::kDistance,
+                          RewardKind::kTeamDistance, RewardKind::kTeamMeanDistance}) {
     SCOPED_TRACE(to_string(kind));
     Trainer trainer(hand_config(kind), corridor.maps());
     trainer.set_initial_network(nearest_network());
@@ -168,10 +168,13 @@ TEST(Trainer, AsynchronousTransitionsOfAHandMadeEpisode) {
     for (std::size_t i = 0; i < got.size(); ++i) {
       SCOPED_TRACE(i);
       const Expected& e = expected[i];
+      const double bonus = e.done ? 1.0 : 0.0;
       const double reward = kind == RewardKind::kTeam           ? e.team
                             : kind == RewardKind::kAgent        ? e.own
                             : kind == RewardKind::kTeamDistance ? e.shared
-                                                                : e.plain;
+                            : kind == RewardKind::kTeamMeanDistance
+                                ? (e.shared - bonus) / 2.0 + bonus  // two agents
+                                : e.plain;
       EXPECT_EQ(got[i].agent, e.agent);
       EXPECT_EQ(got[i].action, e.action);
       EXPECT_DOUBLE_EQ(got[i].start_time, e.start);
@@ -520,6 +523,8 @@ TEST(TrainConfig, RejectsBadValues) {
   EXPECT_EQ(parse_train_mode("decentralised"), TrainMode::kDecentralised);
   EXPECT_EQ(parse_reward("team-distance"), RewardKind::kTeamDistance);
   EXPECT_EQ(to_string(RewardKind::kTeamDistance), "team-distance");
+  EXPECT_EQ(parse_reward("team-mean-distance"), RewardKind::kTeamMeanDistance);
+  EXPECT_EQ(to_string(RewardKind::kTeamMeanDistance), "team-mean-distance");
   EXPECT_EQ(parse_discount_mode("elapsed"), DiscountMode::kElapsed);
   c = TrainConfig{};
   c.n_step = -1;

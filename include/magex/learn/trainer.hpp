@@ -35,8 +35,12 @@ enum class RewardKind {
   /// "team-distance": -D, D the distance the whole team walked in that interval (in mean edge
   /// lengths): every agent is charged for the team's walking, the objective of all of them.
   kTeamDistance,
+  /// "team-mean-distance": -D / n, the team's walking in that interval divided by the team size
+  /// n: the objective's own unit (distance per agent), so returns have one scale at every team
+  /// size.
+  kTeamMeanDistance,
 };
-/// "team", "agent", "distance" or "team-distance".
+/// "team", "agent", "distance", "team-distance" or "team-mean-distance".
 std::string to_string(RewardKind kind);
 /// Parses a reward name; throws ConfigError naming the key 'reward' and the known names.
 RewardKind parse_reward(const std::string& name);
