@@ -56,6 +56,8 @@ void write_manifest(const std::filesystem::path& dir, const Manifest& manifest) 
   j["finished_utc"] = manifest.finished_utc;
   j["wall_s"] = manifest.wall_s;
   j["stages"] = manifest.stages;
+  if (!manifest.warnings.empty())
+    j["warnings"] = manifest.warnings;
   j["build"] = build_info();
   write_file_atomic(dir / "manifest.json", j.dump(2) + "\n");
 }

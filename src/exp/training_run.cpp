@@ -230,8 +230,11 @@ void check_resumed_options(const fs::path& manifest_path, const nlohmann::json& 
 
 // Warns once per network whose ReLU units all died (Trainer::constant_networks): it can no
 // longer learn, and its greedy policy is the prior's alone. Session 4's seed-4 run was one.
-void warn_of_constant_networks(const learn::Trainer& trainer, std::int64_t done,
-                               std::vector<bool>& warned) {
+// The warning also goes into the manifest, where a run under -q still shows it. Returns
+// whether it gave a new one.
+bool warn_of_constant_networks(const learn::Trainer& trainer, std::int64_t done,
+                               std::vector<bool>& warned, Manifest& manifest) {
+  bool added = false;
   for (int i : trainer.constant_networks()) {
     const auto k = static_cast<std::size_t>(i);
     if (warned[k])
@@ -239,11 +242,15 @@ void warn_of_constant_networks(const learn::Trainer& trainer, std::int64_t done,
     warned[k] = true;
     const std::string which =
         trainer.num_networks() == 1 ? "the network" : "network " + std::to_string(i);
-    log_warning("after " + std::to_string(done) + " episodes " + which +
-                " adds only a constant to its prior on every replayed state: its ReLU units "
-                "died and it cannot learn further; train again with another --seed or a lower "
-                "--lr");
+    const std::string message =
+        "after " + std::to_string(done) + " episodes " + which +
+        " adds only a constant to its prior on every replayed state: its ReLU units died and it "
+        "cannot learn further; train again with another --seed or a lower --lr";
+    log_warning(message);
+    manifest.warnings.push_back(message);
+    added = true;
   }
+  return added;
 }
 
 }  // namespace
@@ -330,7 +337,8 @@ TrainingRunResult run_training(const TrainingRunConfig& config, const fs::path& 
     if (done % config.checkpoint_every == 0 || done == end) {
       save_models(trainer, dir);
       trainer.save_checkpoint(checkpoint);
-      warn_of_constant_networks(trainer, done, warned);
+      if (warn_of_constant_networks(trainer, done, warned, manifest))
+        write_manifest(dir, manifest);  // a crash later keeps the warning
     }
   }
   if (source != nullptr)

@@ -70,11 +70,17 @@ TEST(Train, WarnsOnceOfANetworkWhoseUnitsDied) {
   const std::string warning = "adds only a constant to its prior on every replayed state";
   EXPECT_THAT(dead.output, HasSubstr("warning: after 2 episodes the network " + warning));
   EXPECT_EQ(dead.output.find(warning), dead.output.rfind(warning)) << dead.output;
+  // The manifest keeps it, for runs under -q.
+  const auto dead_manifest = nlohmann::json::parse(read_file(dir / "b" / "manifest.json"));
+  ASSERT_TRUE(dead_manifest.contains("warnings")) << dead_manifest.dump();
+  ASSERT_EQ(dead_manifest["warnings"].size(), 1u);
+  EXPECT_THAT(dead_manifest["warnings"][0].get<std::string>(), HasSubstr(warning));
   const auto live = testing::run_cli(quiet_small + small_net + " --checkpoint-every 2 --model " +
                                      (dir / "a" / "model.json").string() + " --out " +
                                      (dir / "c").string());
   ASSERT_EQ(live.code, 0) << live.output;
   EXPECT_THAT(live.output, Not(HasSubstr(warning)));
+  EXPECT_FALSE(nlohmann::json::parse(read_file(dir / "c" / "manifest.json")).contains("warnings"));
 }
 
 TEST(Train, ModelForOtherFeaturesIsRefused) {

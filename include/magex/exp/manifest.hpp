@@ -4,6 +4,7 @@
 #include <chrono>
 #include <filesystem>
 #include <string>
+#include <vector>
 
 #include <nlohmann/json.hpp>
 
@@ -19,6 +20,9 @@ struct Manifest {
   std::string finished_utc;    ///< ISO 8601, empty while running
   double wall_s = 0.0;
   nlohmann::json stages = nlohmann::json::object();  ///< per-stage wall times, s
+  /// Warnings the run gave (also on stderr unless -q), kept so that a quiet run still shows
+  /// them afterwards; written only when there is one.
+  std::vector<std::string> warnings;
 };
 
 /// Build and machine facts: version, git commit, build type, compiler, host, library versions.
