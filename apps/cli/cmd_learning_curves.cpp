@@ -8,7 +8,6 @@
 
 #include "commands.hpp"
 #include "magex/exp/learning_curves.hpp"
-#include "magex/learn/node_features.hpp"
 #include "magex/learn/trainer.hpp"
 
 namespace magex::cli {
@@ -20,9 +19,7 @@ struct CurvesOptions {
   exp::SegmentationSettings segmentation;
   std::string agents = "1-10";
   std::string modes = "centralised,decentralised";
-  std::string features = "paper";
-  std::string reward = "distance";
-  double distance_prior = 0.0;
+  LearningOptions learning;
   std::int64_t last = 100;
   int threads = 1;
   std::string out;
@@ -32,11 +29,7 @@ void run(CurvesOptions& o) {
   exp::LearningCurvesConfig curves;
   learn::TrainConfig& c = o.config;
   const auto [lo, hi] = parse_agent_range(o.agents);
-  const learn::FeatureSet features = learn::parse_feature_set(o.features);
-  c.network.feature_set = learn::feature_set_name(features);
-  c.network.input_features = learn::feature_count(features);
-  c.network.input_prior = learn::distance_prior(features, o.distance_prior);
-  c.reward = learn::parse_reward(o.reward);
+  apply_learning_options(o.learning, c);
   curves.modes.clear();
   for (const std::string& m : split_list(o.modes))
     curves.modes.push_back(learn::parse_train_mode(m));
@@ -49,7 +42,7 @@ void run(CurvesOptions& o) {
   curves.threads = o.threads;
   curves.validate();
   const auto dir = prepare_out_dir(o.out, "learning-curves", /*allow_existing=*/true);
-  exp::run_learning_curves(curves, dir);
+  exp::run_learning_curves(curves, dir, command_line());
   std::printf("results in %s/{figure5.csv,figure5.png}\n", dir.string().c_str());
 }
 
@@ -70,20 +63,7 @@ void add_learning_curves_command(CLI::App& parent) {
   app->add_option("--agents", o->agents, "team sizes, N or MIN-MAX")->capture_default_str();
   app->add_option("--modes", o->modes, "comma-separated: centralised, decentralised")
       ->capture_default_str();
-  app->add_option("--features", o->features,
-                  std::string("node features: ") + learn::kFeatureSetNames)
-      ->capture_default_str();
-  app->add_option("--distance-prior", o->distance_prior,
-                  "add -W x (path distance in mean edge lengths) to every Q-value, a fixed prior "
-                  "the network corrects (with +frontier: the distance to the node's nearest "
-                  "undetected cell); needs a paper+territory feature set; 0 = none")
-      ->capture_default_str();
-  app->add_option("--reward", o->reward,
-                  "reward: team, agent, distance, team-distance or team-mean-distance")
-      ->capture_default_str();
-  app->add_option("--max-decisions", o->config.max_decisions, "decision cap per episode")
-      ->capture_default_str();
-  app->add_option("--seed", o->config.seed, "root seed")->capture_default_str();
+  add_learning_options(*app, o->config, o->learning);
   app->add_option("--threads", o->threads,
                   "trainings at once; 0 = all cores (the numbers do not depend on it)")
       ->capture_default_str();

@@ -25,12 +25,7 @@ struct TrainOptions {
   int generated = 0;
   std::string agents = "1-10";
   std::string mode = "centralised";
-  std::string features = "paper";
-  std::string reward = "distance";
-  double distance_prior = 0.0;
-  std::string discount = "decision";
-  std::string loss = "squared";
-  std::vector<int> widths{32, 32};
+  LearningOptions learning;
   std::int64_t checkpoint_every = 50;
   std::int64_t eval_every = 0;
   int eval_trials = 3;
@@ -48,20 +43,7 @@ void run(TrainOptions& o) {
   c.agents_min = lo;
   c.agents_max = hi;
   c.mode = learn::parse_train_mode(o.mode);
-  c.reward = learn::parse_reward(o.reward);
-  c.discount_mode = learn::parse_discount_mode(o.discount);
-  const learn::FeatureSet features = learn::parse_feature_set(o.features);
-  c.network.feature_set = learn::feature_set_name(features);
-  c.network.input_features = learn::feature_count(features);
-  c.network.input_prior = learn::distance_prior(features, o.distance_prior);
-  c.network.layer_widths = o.widths;
-  if (o.loss == "squared") {
-    c.dqn.loss = learn::TdLoss::kSquared;
-  } else if (o.loss == "huber") {
-    c.dqn.loss = learn::TdLoss::kHuber;
-  } else {
-    throw ConfigError("loss", o.loss, "must be one of squared, huber");
-  }
+  apply_learning_options(o.learning, c);
   run.eval_agents.clear();
   for (const std::string& s : split_list(o.eval_agents)) {
     const auto [a, b] = parse_agent_range(s);
@@ -82,7 +64,7 @@ void run(TrainOptions& o) {
   if (!c.planner.model_path.empty())
     run.initial_model = c.planner.model_path;
   run.manifest_config = exp::training_identity(c);
-  run.manifest_config["distance_prior"] = o.distance_prior;
+  run.manifest_config["distance_prior"] = o.learning.distance_prior;
   run.validate();
   if (o.sync_every < 1)
     throw ConfigError("sync_every", std::to_string(o.sync_every), "must be >= 1");
@@ -118,73 +100,7 @@ void add_train_command(CLI::App& parent) {
       ->capture_default_str();
   app->add_option("--mode", o->mode, "centralised (one shared network) or decentralised")
       ->capture_default_str();
-  app->add_option("--features", o->features,
-                  std::string("node features: ") + learn::kFeatureSetNames)
-      ->capture_default_str();
-  app->add_option("--widths", o->widths, "Chebyshev layer widths")->capture_default_str();
-  app->add_option("--chebyshev-order", o->config.network.chebyshev_order, "K")
-      ->capture_default_str();
-  app->add_option("--distance-prior", o->distance_prior,
-                  "add -W x (path distance in mean edge lengths) to every Q-value, a fixed prior "
-                  "the network corrects (with +frontier: the distance to the node's nearest "
-                  "undetected cell); needs a paper+territory feature set; 0 = none")
-      ->capture_default_str();
-  app->add_option("--decision", o->config.network.decision,
-                  "how Q-values become targets: sequential (the paper's: idle agents in index "
-                  "order), joint (the idle agents together, maximising their summed Q) or team "
-                  "(re-assign the whole team at every event, maximising the summed Q); recorded "
-                  "in the model file")
-      ->check(
-          CLI::IsMember({learn::kSequentialDecision, learn::kJointDecision, learn::kTeamDecision}))
-      ->capture_default_str();
-  app->add_option("--train-decision", o->config.train_decision,
-                  "decision rule of the training episodes, if not --decision's (the model "
-                  "acts with --decision)")
-      ->check(
-          CLI::IsMember({learn::kSequentialDecision, learn::kJointDecision, learn::kTeamDecision}));
-  app->add_option("--reward", o->reward,
-                  "reward: team, agent, distance, team-distance or team-mean-distance "
-                  "(docs/learn.md)")
-      ->capture_default_str();
-  app->add_option("--coverage-weight", o->config.coverage_weight, "beta of the reward")
-      ->capture_default_str();
-  app->add_option("--terminal-bonus", o->config.terminal_bonus,
-                  "reward added when every node is explored")
-      ->capture_default_str();
-  app->add_option("--discount", o->discount, "decision (gamma per decision) or elapsed")
-      ->capture_default_str();
-  app->add_option("--gamma", o->config.dqn.discount, "discount factor")->capture_default_str();
-  app->add_option("--lr", o->config.dqn.adam.learning_rate, "Adam learning rate")
-      ->capture_default_str();
-  app->add_option("--lr-end", o->config.learning_rate_end,
-                  "learning rate at the last episode, falling linearly from --lr (default: "
-                  "constant --lr)");
-  app->add_option("--batch", o->config.dqn.batch_size, "batch size")->capture_default_str();
-  app->add_option("--target-sync", o->config.dqn.target_sync_updates,
-                  "updates between target-network copies")
-      ->capture_default_str();
-  app->add_option("--replay", o->config.dqn.replay_capacity, "replay memory, transitions")
-      ->capture_default_str();
-  app->add_option("--loss", o->loss, "squared or huber")->capture_default_str();
-  app->add_flag("--double-dqn", o->config.dqn.double_dqn, "Double DQN targets");
-  app->add_flag_function(
-      "--no-mask", [o](std::int64_t) { o->config.dqn.mask_invalid_actions = false; },
-      "take max over every node of s' in the TD target, not only the valid ones");
-  app->add_option("--epsilon-start", o->config.epsilon_start, "exploration at episode 0")
-      ->capture_default_str();
-  app->add_option("--epsilon-end", o->config.epsilon_end, "exploration at the last episode")
-      ->capture_default_str();
-  app->add_option("--max-decisions", o->config.max_decisions,
-                  "decision cap per episode (the paper's 100); 0 = none")
-      ->capture_default_str();
-  app->add_option("--updates-per-transition", o->config.updates_per_transition,
-                  "gradient steps per stored transition")
-      ->capture_default_str();
-  app->add_option("--n-step", o->config.n_step,
-                  "transitions per stored return: 1 = one-step TD, n = n-step returns, 0 = the "
-                  "return to the episode's end (Monte Carlo)")
-      ->capture_default_str();
-  app->add_option("--seed", o->config.seed, "root seed")->capture_default_str();
+  add_learning_options(*app, o->config, o->learning);
   app->add_option("--checkpoint-every", o->checkpoint_every, "episodes between checkpoints")
       ->capture_default_str();
   app->add_option("--eval-every", o->eval_every,

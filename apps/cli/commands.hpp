@@ -9,6 +9,7 @@
 
 #include "magex/exp/map_source.hpp"
 #include "magex/exp/segmentation_settings.hpp"
+#include "magex/learn/trainer.hpp"
 #include "magex/plan/planner.hpp"
 #include "magex/sim/sim_config.hpp"
 
@@ -47,6 +48,28 @@ void add_segmentation_options(CLI::App& app, exp::SegmentationSettings& settings
 /// Adds the planner options (--explored-rule, --explored-fraction, --frontier-*, --mtsp-*,
 /// --model).
 void add_planner_options(CLI::App& app, plan::PlannerConfig& config);
+
+/// The learning options whose names the CLI parses before they reach a learn::TrainConfig.
+struct LearningOptions {
+  std::string features = "paper";
+  std::string reward = "distance";
+  double distance_prior = 0.0;
+  std::string discount = "decision";
+  std::string loss = "squared";
+  std::vector<int> widths{32, 32};
+};
+
+/// Adds the options of one MAG-DQN training, shared by `train` and `learning-curves`: the
+/// network (--features, --widths, --chebyshev-order, --distance-prior, --decision,
+/// --train-decision), the reward and discount, the DQN (--lr, --lr-end, --batch, --target-sync,
+/// --replay, --loss, --double-dqn, --no-mask, --n-step, --updates-per-transition), exploration
+/// (--epsilon-*), --max-decisions and --seed. Fills `config` directly and `names` for
+/// apply_learning_options.
+void add_learning_options(CLI::App& app, learn::TrainConfig& config, LearningOptions& names);
+
+/// Parses `names` into `config`: feature set (with its input count and prior), reward, discount
+/// mode, loss and layer widths. Throws ConfigError naming the option on a bad name.
+void apply_learning_options(const LearningOptions& names, learn::TrainConfig& config);
 
 /// Parses a team-size range "N" or "MIN-MAX"; throws ConfigError otherwise.
 std::pair<int, int> parse_agent_range(const std::string& text);

@@ -15,6 +15,8 @@
 #include "magex/core/error.hpp"
 #include "magex/core/files.hpp"
 #include "magex/core/log.hpp"
+#include "magex/exp/manifest.hpp"
+#include "magex/exp/training_run.hpp"
 #include "magex/exp/trial.hpp"
 #include "magex/viz/plot.hpp"
 
@@ -102,15 +104,33 @@ void LearningCurvesConfig::validate() const {
 }
 
 std::vector<CurvePoint> run_learning_curves(const LearningCurvesConfig& config,
-                                            const fs::path& dir) {
+                                            const fs::path& dir, const std::string& command_line) {
   config.validate();
+  const auto started = std::chrono::steady_clock::now();
   const PreparedMap prepared =
       prepare(config.map, config.segmentation, config.train.sim.sensor_range_cells);
   const std::vector<learn::TrainingMap> maps = {{prepared.name, &prepared.map, &prepared.graph}};
 
+  Manifest manifest;
+  manifest.command = "learning-curves";
+  manifest.command_line = command_line;
+  manifest.config = training_identity(config.train);
+  manifest.config["agents"] =
+      std::to_string(config.agents_min) + "-" + std::to_string(config.agents_max);
+  manifest.config["mode"] = nlohmann::json::array();
+  for (learn::TrainMode mode : config.modes)
+    manifest.config["mode"].push_back(learn::to_string(mode));
+  manifest.config["last"] = config.last;
+  manifest.config["map"] = prepared.name;
+  manifest.config["segmentation"] = config.segmentation.to_json();
+  manifest.started_utc = utc_now_iso8601();
+
   const fs::path csv = dir / "figure5.csv";
   std::map<Key, CurvePoint> done;
   if (fs::exists(csv)) {
+    // The rows kept must come from the same settings; a row is per mode and team size, so those
+    // two may change.
+    check_resumed_config(dir / "manifest.json", manifest.config, {"agents", "mode"});
     done = read_finished(csv, config);
     // Rewritten without a torn tail, so the rows appended next start on a line of their own.
     std::string text = std::string(kFigure5CsvHeader) + "\n";
@@ -120,6 +140,7 @@ std::vector<CurvePoint> run_learning_curves(const LearningCurvesConfig& config,
   } else {
     write_file_atomic(csv, std::string(kFigure5CsvHeader) + "\n");
   }
+  write_manifest(dir, manifest);
   std::vector<std::pair<learn::TrainMode, int>> pending;
   for (learn::TrainMode mode : config.modes) {
     for (int n = config.agents_min; n <= config.agents_max; ++n) {
@@ -221,6 +242,10 @@ std::vector<CurvePoint> run_learning_curves(const LearningCurvesConfig& config,
     plot.series.push_back(std::move(s));
   }
   viz::render_line_plot(dir / "figure5.png", plot);
+  manifest.finished_utc = utc_now_iso8601();
+  manifest.wall_s =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
+  write_manifest(dir, manifest);
   return points;
 }
 

@@ -2,9 +2,13 @@
 #include "magex/exp/manifest.hpp"
 
 #include <Eigen/Core>
-#include <ctime>
 #include <png.h>
 
+#include <algorithm>
+#include <ctime>
+#include <vector>
+
+#include "magex/core/error.hpp"
 #include "magex/core/files.hpp"
 #include "magex/core/version.hpp"
 
@@ -60,6 +64,41 @@ void write_manifest(const std::filesystem::path& dir, const Manifest& manifest) 
     j["warnings"] = manifest.warnings;
   j["build"] = build_info();
   write_file_atomic(dir / "manifest.json", j.dump(2) + "\n");
+}
+
+void check_resumed_config(const std::filesystem::path& manifest_path, const nlohmann::json& now,
+                          std::initializer_list<std::string_view> ignored) {
+  if (!std::filesystem::exists(manifest_path))
+    return;  // e.g. a checkpoint without a manifest: nothing to compare
+  nlohmann::json before;
+  try {
+    before = nlohmann::json::parse(read_file(manifest_path)).at("config");
+  } catch (const nlohmann::json::exception& e) {
+    throw InputError(manifest_path.string(), std::string("not a readable manifest (") + e.what() +
+                                                 "), expected the run's own with its \"config\"");
+  }
+  if (!before.is_object())
+    throw InputError(manifest_path.string(), "\"config\" is not an object, expected the options");
+  const auto shown = [](const nlohmann::json& j, const std::string& key) {
+    return j.contains(key) ? j.at(key).dump() : std::string("(unset)");
+  };
+  std::vector<std::string> keys;
+  for (const auto& [key, value] : now.items())
+    keys.push_back(key);
+  for (const auto& [key, value] : before.items()) {
+    if (!now.contains(key))
+      keys.push_back(key);
+  }
+  for (const std::string& key : keys) {
+    if (std::find(ignored.begin(), ignored.end(), key) != ignored.end())
+      continue;
+    if (!before.contains(key) || !now.contains(key) || before.at(key) != now.at(key)) {
+      throw InputError(manifest_path.string(),
+                       "the run was started with " + key + " = " + shown(before, key) +
+                           ", the options give " + shown(now, key) +
+                           "; resume with the options it started with");
+    }
+  }
 }
 
 }  // namespace magex::exp

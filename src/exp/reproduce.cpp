@@ -140,7 +140,7 @@ StageRecord train_models(const ReproduceConfig& config, const fs::path& dir,
 /// Stage 3: Figure 5, centralised against decentralised learning on one map per team size.
 StageRecord figure5(const ReproduceConfig& config, const fs::path& dir,
                     const std::vector<std::string>& names, std::vector<CurvePoint>& points,
-                    std::string& figure_map) {
+                    std::string& figure_map, const std::string& command_line) {
   StageRecord record{"figure5", 0.0, false};
   const std::size_t index = figure_map_index(names, config.figure5_map);
   figure_map = names[index];
@@ -157,7 +157,7 @@ StageRecord figure5(const ReproduceConfig& config, const fs::path& dir,
   const fs::path out = dir / "figure5";
   ensure_directory(out);
   record.reused = fs::exists(out / "figure5.png");
-  points = run_learning_curves(curves, out);
+  points = run_learning_curves(curves, out, command_line);
   record.wall_s = seconds_since(t0);
   return record;
 }
@@ -463,7 +463,7 @@ std::vector<StageRecord> run_reproduce(const ReproduceConfig& config, const fs::
     stages.push_back(train_models(config, out_dir, command_line));
     announce("Figure 5, " + std::to_string(config.figure5_episodes) +
              " episodes per team size and mode");
-    stages.push_back(figure5(config, out_dir, names, curves, curves_map));
+    stages.push_back(figure5(config, out_dir, names, curves, curves_map, command_line));
     run.eval.planners.push_back("magdqn");
     run.eval.planner.model_path =
         config.table_model.empty()

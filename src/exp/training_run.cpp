@@ -190,44 +190,6 @@ PreparedTraining prepare_training(const TrainingRunConfig& config, bool quiet) {
 
 namespace {
 
-// A resumed run must continue with the options it started with (the checkpoint checks the seed,
-// features, mode and maps; the rest, such as the learning rate or the segmentation, only the
-// manifest records). An option set on one side only counts as a difference; how the run is
-// spread over processes ("dispatch", with what a distributed run adds at its end) does not.
-void check_resumed_options(const fs::path& manifest_path, const nlohmann::json& now) {
-  if (!fs::exists(manifest_path))
-    return;  // a checkpoint without a manifest: nothing to compare
-  nlohmann::json before;
-  try {
-    before = nlohmann::json::parse(read_file(manifest_path)).at("config");
-  } catch (const nlohmann::json::exception& e) {
-    throw InputError(manifest_path.string(), std::string("not a readable manifest (") + e.what() +
-                                                 "), expected the run's own with its \"config\"");
-  }
-  if (!before.is_object())
-    throw InputError(manifest_path.string(), "\"config\" is not an object, expected the options");
-  const auto shown = [](const nlohmann::json& j, const std::string& key) {
-    return j.contains(key) ? j.at(key).dump() : std::string("(unset)");
-  };
-  std::vector<std::string> keys;
-  for (const auto& [key, value] : now.items())
-    keys.push_back(key);
-  for (const auto& [key, value] : before.items()) {
-    if (!now.contains(key))
-      keys.push_back(key);
-  }
-  for (const std::string& key : keys) {
-    if (key == "dispatch" || key == "maps")
-      continue;  // the maps: the checkpoint checks them, by name
-    if (!before.contains(key) || !now.contains(key) || before.at(key) != now.at(key)) {
-      throw InputError(manifest_path.string(),
-                       "the run was started with " + key + " = " + shown(before, key) +
-                           ", the options give " + shown(now, key) +
-                           "; resume with the options it started with");
-    }
-  }
-}
-
 // Warns once per network whose ReLU units all died (Trainer::constant_networks): it can no
 // longer learn, and its greedy policy is the prior's alone. Session 4's seed-4 run was one.
 // The warning also goes into the manifest, where a run under -q still shows it. Returns
@@ -271,7 +233,10 @@ TrainingRunResult run_training(const TrainingRunConfig& config, const fs::path& 
   options["segmentation"] = config.segmentation.to_json();
   if (config.resume && fs::exists(checkpoint)) {
     trainer.load_checkpoint(checkpoint);
-    check_resumed_options(dir / "manifest.json", options);
+    // The checkpoint checks the seed, features, mode and maps (by name); the manifest the rest,
+    // such as the learning rate or the segmentation. How the run is spread over processes
+    // ("dispatch", with what a distributed run adds at its end) may change.
+    check_resumed_config(dir / "manifest.json", options, {"dispatch", "maps"});
     log_info("resuming at episode " + std::to_string(trainer.episode()));
   }
   truncate_training_log(train_csv, kTrainCsvHeader, trainer.episode());

@@ -176,10 +176,12 @@ TEST_P(BadInputCorpus, GivesItsExitCodeAndOneErrorLine) {
       write_file_atomic(out / "figure5.csv",
                         "mode,agents,episodes,last,mean_distance,std_distance,coverage\n"
                         "centralised,x,2,1,1,2,3\n");
-    } else if (step == "curves_done") {
+    } else if (step == "curves_done" || step == "curves_done_without_manifest") {
       run_setup_command(
           "learning-curves --map-size 40x40 --episodes 2 --last 1 --agents 1 --modes centralised "
           "-q --out " + out.string());
+      if (step == "curves_done_without_manifest")
+        fs::remove(out / "manifest.json");  // as written before learning-curves had one
     } else {
       FAIL() << "unknown setup step '" << step << "'";
     }

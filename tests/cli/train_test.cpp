@@ -181,5 +181,42 @@ TEST(LearningCurves, ThreadCountDoesNotChangeTheResults) {
   EXPECT_TRUE(std::filesystem::exists(two / "figure5.png"));
 }
 
+// learning-curves takes the training options of `train` (the team recipe here) and records
+// them in its manifest; a rerun into the same folder with another learning rate is refused with
+// one line, while a rerun that only adds team sizes reuses the rows already there.
+TEST(LearningCurves, RecordsItsTrainingOptionsAndRefusesOthersOnARerun) {
+  const std::string args =
+      "learning-curves --map-size 50x40 --map-seed 2 --episodes 4 --last 2 --modes centralised "
+      "--features paper+territory --distance-prior 1 --widths 1 --chebyshev-order 1 "
+      "--decision team --train-decision joint --reward team-distance --n-step 0 "
+      "--max-decisions 0 --seed 4 -q";
+  const auto dir = testing::make_temp_dir("curves") / "team";
+  const auto first = testing::run_cli(args + " --agents 1 --out " + dir.string());
+  ASSERT_EQ(first.code, 0) << first.output;
+  const auto manifest = nlohmann::json::parse(read_file(dir / "manifest.json"));
+  EXPECT_EQ(manifest.at("command"), "learning-curves");
+  const nlohmann::json& config = manifest.at("config");
+  EXPECT_EQ(config.at("decision"), "team");
+  EXPECT_EQ(config.at("train_decision"), "joint");
+  EXPECT_EQ(config.at("reward"), "team-distance");
+  EXPECT_EQ(config.at("n_step"), 0);
+  EXPECT_EQ(config.at("layer_widths"), nlohmann::json::array({1}));
+  EXPECT_EQ(config.at("mode"), nlohmann::json::array({"centralised"}));
+  EXPECT_FALSE(manifest.at("finished_utc").get<std::string>().empty());
+
+  const auto other = testing::run_cli(args + " --agents 1 --lr 0.001 --out " + dir.string());
+  EXPECT_EQ(other.code, 3) << other.output;
+  EXPECT_THAT(other.output, HasSubstr("manifest.json: the run was started with lr = 0.01, the "
+                                      "options give 0.001"));
+  EXPECT_EQ(std::count(other.output.begin(), other.output.end(), '\n'), 1) << other.output;
+
+  const std::string rows = read_file(dir / "figure5.csv");
+  const auto wider = testing::run_cli(args + " --agents 1-2 --out " + dir.string());
+  ASSERT_EQ(wider.code, 0) << wider.output;
+  const std::string csv = read_file(dir / "figure5.csv");
+  EXPECT_EQ(std::count(csv.begin(), csv.end(), '\n'), 3);  // header + 1 and 2 agents
+  EXPECT_EQ(csv.substr(0, rows.size()), rows);             // the one-agent row, reused
+}
+
 }  // namespace
 }  // namespace magex

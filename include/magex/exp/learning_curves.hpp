@@ -44,8 +44,12 @@ inline constexpr const char* kFigure5CsvHeader =
 /// (rows already there are kept, so a rerun resumes), up to `threads` trainings at once, then
 /// rewrites the file in mode, then team-size order and plots `dir`/figure5.png. Returns the
 /// points in that order. Each training depends only on the seed, so neither the thread count
-/// nor an interruption changes a number. Progress on stderr.
+/// nor an interruption changes a number. Progress on stderr. `dir`/manifest.json records the
+/// settings (training_identity, the map's name, the segmentation and `last`); a rerun into a
+/// folder that holds rows refuses other settings (the modes and team sizes may change: rows are
+/// per mode and team size) with one line naming the option and both values.
 std::vector<CurvePoint> run_learning_curves(const LearningCurvesConfig& config,
-                                            const std::filesystem::path& dir);
+                                            const std::filesystem::path& dir,
+                                            const std::string& command_line = "");
 
 }  // namespace magex::exp

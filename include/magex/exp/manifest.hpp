@@ -3,7 +3,9 @@
 
 #include <chrono>
 #include <filesystem>
+#include <initializer_list>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include <nlohmann/json.hpp>
@@ -33,5 +35,12 @@ std::string utc_now_iso8601();
 std::string utc_now_stamp();
 /// Writes DIR/manifest.json atomically.
 void write_manifest(const std::filesystem::path& dir, const Manifest& manifest);
+
+/// A resumed run must continue with the options it started with: throws InputError naming
+/// `manifest_path`, the first option whose value differs between the manifest's "config" and
+/// `now`, and both values. An option set on one side only counts as a difference; the keys in
+/// `ignored` do not count. Nothing to compare when the manifest does not exist.
+void check_resumed_config(const std::filesystem::path& manifest_path, const nlohmann::json& now,
+                          std::initializer_list<std::string_view> ignored);
 
 }  // namespace magex::exp
