@@ -11,7 +11,6 @@
 #include "magex/dist/communicator.hpp"
 #include "magex/dist/train.hpp"
 #include "magex/exp/training_run.hpp"
-#include "magex/learn/node_features.hpp"
 #include "magex/learn/register.hpp"
 
 namespace magex::cli {

@@ -4,9 +4,9 @@
 #include <string>
 
 #include "commands.hpp"
-#include "magex/core/error.hpp"
 #include "magex/learn/cheb_gcn.hpp"
 #include "magex/learn/node_features.hpp"
+#include "magex/learn/td_loss.hpp"
 
 namespace magex::cli {
 
@@ -87,13 +87,7 @@ void apply_learning_options(const LearningOptions& names, learn::TrainConfig& co
   config.network.input_features = learn::feature_count(features);
   config.network.input_prior = learn::distance_prior(features, names.distance_prior);
   config.network.layer_widths = names.widths;
-  if (names.loss == "squared") {
-    config.dqn.loss = learn::TdLoss::kSquared;
-  } else if (names.loss == "huber") {
-    config.dqn.loss = learn::TdLoss::kHuber;
-  } else {
-    throw ConfigError("loss", names.loss, "must be one of squared, huber");
-  }
+  config.dqn.loss = learn::parse_td_loss(names.loss);
 }
 
 }  // namespace magex::cli

@@ -16,6 +16,7 @@
 #include "magex/exp/manifest.hpp"
 #include "magex/exp/trial.hpp"
 #include "magex/learn/model_file.hpp"
+#include "magex/learn/td_loss.hpp"
 #include "magex/map/floorplan.hpp"
 
 namespace magex::exp {
@@ -86,7 +87,7 @@ nlohmann::json training_identity(const learn::TrainConfig& c) {
       {"batch", c.dqn.batch_size},
       {"replay", c.dqn.replay_capacity},
       {"target_sync_updates", c.dqn.target_sync_updates},
-      {"loss", c.dqn.loss == learn::TdLoss::kHuber ? "huber" : "squared"},
+      {"loss", learn::td_loss_name(c.dqn.loss)},
       {"double_dqn", c.dqn.double_dqn},
       {"mask", c.dqn.mask_invalid_actions},
       {"epsilon_start", c.epsilon_start},

@@ -13,7 +13,7 @@ std::string td_loss_name(TdLoss loss) { return loss == TdLoss::kSquared ? "squar
 TdLoss parse_td_loss(const std::string& name) {
   if (name == "squared") return TdLoss::kSquared;
   if (name == "huber") return TdLoss::kHuber;
-  throw ConfigError("loss", name, "must be one of: squared, huber");
+  throw ConfigError("loss", name, "must be one of squared, huber");
 }
 
 double td_loss(TdLoss loss, std::span<const float> q, std::span<const float> targets,
