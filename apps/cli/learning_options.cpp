@@ -21,6 +21,9 @@ void add_learning_options(CLI::App& app, learn::TrainConfig& config, LearningOpt
                  "the network corrects (with +frontier: the distance to the node's nearest "
                  "undetected cell); needs a paper+territory feature set; 0 = none")
       ->capture_default_str();
+  app.add_flag("--state-value", config.network.state_value,
+               "learn a state value V(s) from the mean node features beside the per-node "
+               "advantages (dueling); decisions use the advantages, recorded in the model file");
   app.add_option("--decision", config.network.decision,
                  "how Q-values become targets: sequential (the paper's: idle agents in index "
                  "order), joint (the idle agents together, maximising their summed Q) or team "

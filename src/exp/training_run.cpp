@@ -106,6 +106,8 @@ nlohmann::json training_identity(const learn::TrainConfig& c) {
     identity["lr_end"] = *c.learning_rate_end;
   if (c.n_step != 1)
     identity["n_step"] = c.n_step;
+  if (c.network.state_value)
+    identity["state_value"] = true;
   return identity;
 }
 
@@ -233,11 +235,12 @@ TrainingRunResult run_training(const TrainingRunConfig& config, const fs::path& 
   nlohmann::json options = config.manifest_config;
   options["segmentation"] = config.segmentation.to_json();
   if (config.resume && fs::exists(checkpoint)) {
-    trainer.load_checkpoint(checkpoint);
-    // The checkpoint checks the seed, features, mode and maps (by name); the manifest the rest,
-    // such as the learning rate or the segmentation. How the run is spread over processes
-    // ("dispatch", with what a distributed run adds at its end) may change.
+    // The manifest first, so that options other than the run's get the line that names the
+    // option (a network of another shape would otherwise fail on the checkpoint's sizes). The
+    // checkpoint then checks the seed, features, mode and maps (by name). How the run is spread
+    // over processes ("dispatch", with what a distributed run adds at its end) may change.
     check_resumed_config(dir / "manifest.json", options, {"dispatch", "maps"});
+    trainer.load_checkpoint(checkpoint);
     log_info("resuming at episode " + std::to_string(trainer.episode()));
   }
   truncate_training_log(train_csv, kTrainCsvHeader, trainer.episode());

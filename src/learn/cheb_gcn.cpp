@@ -60,7 +60,8 @@ std::size_t ChebGcnConfig::parameter_count() const {
     count += static_cast<std::size_t>(chebyshev_order) * in * out + out;
     in = out;
   }
-  return count + static_cast<std::size_t>(in) + 1;
+  return count + static_cast<std::size_t>(in) + 1 +
+         (state_value ? static_cast<std::size_t>(input_features) : 0);
 }
 
 namespace {
@@ -184,7 +185,15 @@ BasicChebGcn<Scalar>::BasicChebGcn(const ChebGcnConfig& config, std::uint64_t se
   head_ = offset;
   glorot(head_, static_cast<std::size_t>(in), in, 1.0);
   prior_.assign(config_.input_prior.begin(), config_.input_prior.end());
-  MAGEX_CHECK_EQ(head_ + in + 1, parameters_.size());
+  value_ = head_ + static_cast<std::size_t>(in) + 1;  // u starts at zero: V(s) = 0
+  MAGEX_CHECK_EQ(value_ + (config_.state_value ? config_.input_features : 0), parameters_.size());
+}
+
+template <typename Scalar>
+Scalar BasicChebGcn<Scalar>::state_value(const Matrix& features) const {
+  if (!config_.state_value || features.rows() == 0) return Scalar(0);
+  const Eigen::Map<const Vector> u(parameters_.data() + value_, config_.input_features);
+  return features.colwise().mean().dot(u.transpose());
 }
 
 template <typename Scalar>
@@ -422,6 +431,14 @@ void BasicChebGcn<Scalar>::forward_chosen(const Laplacian& graph,
   if (!prior_.empty()) {
     for (int b = 0; b < batch; ++b) q(b) += states[b]->row(actions[b]).dot(prior_vector());
   }
+  if (config_.state_value) {
+    const Eigen::Map<const Vector> u(parameters_.data() + value_, config_.input_features);
+    ws.state_means.resize(batch, config_.input_features);
+    for (int b = 0; b < batch; ++b) {
+      ws.state_means.row(b) = states[b]->colwise().mean();
+      q(b) += ws.state_means.row(b).dot(u.transpose());
+    }
+  }
 }
 
 template <typename Scalar>
@@ -446,6 +463,13 @@ void BasicChebGcn<Scalar>::backward_chosen(const Laplacian& graph, std::span<con
     Eigen::Map<Vector>(gradient.data() + layer.bias, layer.out) +=
         grad_pre.colwise().sum().transpose();
   };
+
+  // State value: q_b += mean row of s_b . u.
+  if (config_.state_value) {
+    MAGEX_CHECK_EQ(ws.state_means.rows(), batch);
+    Eigen::Map<Vector>(gradient.data() + value_, config_.input_features).noalias() +=
+        ws.state_means.transpose() * dq;
+  }
 
   // Head: q_b = h_b . w + c.
   const LayerView& top = layers_[last];

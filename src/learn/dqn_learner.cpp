@@ -126,6 +126,8 @@ void DqnLearner::td_targets(std::span<const Transition* const> batch, std::span<
       } else {
         value = masked_max(q_target, valid);
       }
+      // With a state value the Q-values above are advantages; the target's V(s') completes them.
+      if (value) *value += target_.state_value(t.next_state);
       targets[members_[j]] += t.discount * value.value_or(0.0f);
     }
   }

@@ -88,6 +88,7 @@ void save_model(const std::filesystem::path& path, const ChebGcn& network) {
   if (!config.input_prior.empty()) doc["input_prior"] = config.input_prior;
   if (config.decision != kSequentialDecision)
     doc["decision"] = config.decision;
+  if (config.state_value) doc["state_value"] = true;
   doc["parameter_count"] = network.parameter_count();
   nlohmann::json params = nlohmann::json::array();
   for (float p : network.parameters()) params.push_back(p);
@@ -124,6 +125,13 @@ ChebGcn load_model(const std::filesystem::path& path,
     config.input_prior = field<std::vector<float>>(doc, where, "input_prior");
   if (doc.contains("decision"))
     config.decision = field<std::string>(doc, where, "decision");
+  if (const auto it = doc.find("state_value"); it != doc.end()) {
+    if (!it->is_boolean()) {
+      throw InputError(where, "field 'state_value' has the wrong type: " + it->dump() +
+                                  ", expected true or false");
+    }
+    config.state_value = it->get<bool>();
+  }
   try {
     config.validate();
   } catch (const ConfigError& e) {
@@ -155,6 +163,12 @@ ChebGcn load_model(const std::filesystem::path& path,
       throw InputError(where, "built with input prior " + prior_text(config.input_prior) +
                                   ", the options ask for " + prior_text(expected->input_prior) +
                                   " (--distance-prior)");
+    }
+    if (config.state_value != expected->state_value) {
+      const auto with = [](bool on) { return on ? std::string("with") : std::string("without"); };
+      throw InputError(where, "built " + with(config.state_value) +
+                                  " a state value, the options ask for a network " +
+                                  with(expected->state_value) + " one (--state-value)");
     }
     if (config.decision != expected->decision) {
       throw InputError(where, "built for decision rule '" + config.decision +

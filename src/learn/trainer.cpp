@@ -792,12 +792,16 @@ void Trainer::load_checkpoint(const std::filesystem::path& path) {
   if (r.get<std::uint64_t>() != learners_.size())
     r.fail("written for another number of networks");
   const std::size_t params = learners_.front()->online().parameter_count();
+  // Any count the file can hold is read, so that a network of another shape is named as such.
+  constexpr std::uint64_t kAnyCount = std::uint64_t{1} << 32;
   for (std::size_t k = 0; k < learners_.size(); ++k) {
     DqnLearner& l = *learners_[k];
-    const auto online = r.get_vector<float>(params);
-    const auto target = r.get_vector<float>(params);
-    if (online.size() != params || target.size() != params)
-      r.fail("written for another network");
+    const auto online = r.get_vector<float>(kAnyCount);
+    const auto target = r.get_vector<float>(kAnyCount);
+    if (online.size() != params || target.size() != params) {
+      r.fail("written for another network (" + std::to_string(online.size()) +
+             " parameters, this one has " + std::to_string(params) + ")");
+    }
     const auto updates = r.get<std::int64_t>();
     const auto steps = r.get<std::int64_t>();
     const auto first = r.get_vector<float>(params);

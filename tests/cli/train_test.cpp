@@ -95,6 +95,32 @@ TEST(Train, ModelForOtherFeaturesIsRefused) {
   EXPECT_EQ(std::count(o.output.begin(), o.output.end(), '\n'), 1) << o.output;
 }
 
+// --state-value: recorded in the model file and the manifest; the model then serves `eval`, is
+// refused as a starting point by options without the flag, and a resume must keep it.
+TEST(Train, StateValueIsRecordedAndKeptAcrossModelAndResume) {
+  const auto dir = testing::make_temp_dir("train");
+  const auto valued = dir / "valued";
+  const auto o = testing::run_cli(kSmall + " --state-value --stop-after 3 --out " + valued.string());
+  ASSERT_EQ(o.code, 0) << o.output;
+  const auto model = nlohmann::json::parse(read_file(valued / "model.json"));
+  EXPECT_EQ(model.at("state_value"), true);
+  const auto manifest = nlohmann::json::parse(read_file(valued / "manifest.json"));
+  EXPECT_EQ(manifest.at("config").at("state_value"), true);
+  const auto eval = testing::run_cli(
+      "eval --map-size 60x50 --map-seed 3 --planners magdqn --agents 2 --trials 1 -q --model " +
+      (valued / "model.json").string() + " --out " + (dir / "eval").string());
+  EXPECT_EQ(eval.code, 0) << eval.output;
+  const auto refused = testing::run_cli(kSmall + " --model " + (valued / "model.json").string() +
+                                        " --out " + (dir / "b").string());
+  EXPECT_EQ(refused.code, 3) << refused.output;
+  EXPECT_THAT(refused.output, HasSubstr("built with a state value, the options ask for a network "
+                                        "without one (--state-value)"));
+  const auto dropped = testing::run_cli(kSmall + " --resume --out " + valued.string());
+  EXPECT_EQ(dropped.code, 3) << dropped.output;
+  EXPECT_THAT(dropped.output, HasSubstr("state_value = true, the options give (unset)"));
+  EXPECT_EQ(testing::run_cli(kSmall + " --state-value --resume --out " + valued.string()).code, 0);
+}
+
 TEST(Train, SameSeedGivesIdenticalLogAndModel) {
   const auto dir = testing::make_temp_dir("train");
   for (const char* run : {"a", "b"}) {

@@ -225,6 +225,51 @@ TEST(ChebGcn, GradientMatchesFiniteDifferencesOneLayerAndOrderOne) {
   check_gradient(custom_config(3, 2, {4, 3}), 6, 3, 61);
 }
 
+ChebGcnConfig with_state_value(ChebGcnConfig c) {
+  c.state_value = true;
+  return c;
+}
+
+TEST(ChebGcn, GradientMatchesFiniteDifferencesWithAStateValue) {
+  check_gradient(with_state_value(custom_config(4, 3, {6, 5})), 8, 4, 71);
+  check_gradient(with_state_value(custom_config(3, 1, {1})), 6, 3, 81);
+}
+
+// V(s) = u . (mean row of X): in the loss path, never in the decision path, and zero at start.
+TEST(ChebGcn, StateValueEntersTheChosenQValuesOnly) {
+  const ChebGcnConfig plain = custom_config(3, 2, {4});
+  const ChebGcnConfig valued = with_state_value(plain);
+  EXPECT_EQ(valued.parameter_count(), plain.parameter_count() + 3);
+  ChebGcn net(valued, 9);
+  EXPECT_EQ(net.parameter_count(), valued.parameter_count());
+  const ScaledLaplacian graph = testing::random_laplacian(7, 0.4, 3);
+  FeatureMatrix x(7, 3);
+  for (int v = 0; v < 7; ++v) x.row(v) << 1.0f * v, 2.0f, v % 2 == 0 ? 1.0f : 0.0f;
+  // Column means: 3, 2, 4/7.
+  EXPECT_FLOAT_EQ(net.state_value(x), 0.0f);  // u starts at zero
+  const std::size_t u = net.parameter_count() - 3;
+  net.parameters()[u] = 0.5f;
+  net.parameters()[u + 1] = -1.0f;
+  net.parameters()[u + 2] = 7.0f;
+  EXPECT_FLOAT_EQ(net.state_value(x), 0.5f * 3 - 2.0f + 4.0f);
+  // The same network without the readout gives the advantages.
+  ChebGcn advantages(plain, 9);
+  std::copy_n(net.parameters().begin(), plain.parameter_count(), advantages.parameters().begin());
+  ChebGcn::Workspace ws;
+  ChebGcn::Vector q, a;
+  net.q_values(graph, x, ws, q);
+  advantages.q_values(graph, x, ws, a);
+  const std::vector<const FeatureMatrix*> ptrs{&x, &x};
+  const std::vector<int> actions{2, 5};
+  ChebGcn::Vector chosen;
+  net.forward_chosen(graph, ptrs, actions, ws, chosen);
+  for (int v = 0; v < 7; ++v) EXPECT_FLOAT_EQ(q(v), a(v)) << v;
+  EXPECT_NEAR(chosen(0), a(2) + 3.5f, 1e-5f);
+  EXPECT_NEAR(chosen(1), a(5) + 3.5f, 1e-5f);
+  net.zero_head();
+  EXPECT_FLOAT_EQ(net.state_value(x), 0.0f);
+}
+
 TEST(ChebGcn, GradientAccumulatesIntoTheGivenVector) {
   ChebGcn net(ChebGcnConfig{}, 5);
   const ScaledLaplacian graph = random_laplacian(12, 0.2, 2);

@@ -88,6 +88,31 @@ TEST(DqnLearner, DoubleDqnTakesTheArgmaxFromTheOnlineNet) {
   EXPECT_FLOAT_EQ(y[0], 1.0f + 0.7f * 0.2f);  // online argmax is node 0 (0.8 > 0.5)
 }
 
+// With a state value the bootstrap is A(s', a*) + V(s'), V from the target network; the online
+// network's V plays no part (Double DQN takes only the argmax from it, and V moves no argmax).
+TEST(DqnLearner, BootstrappedTargetsAddTheTargetNetworksStateValue) {
+  ChebGcnConfig shape = custom_config(2, 1, {1});
+  shape.state_value = true;
+  ChebGcn net(shape, 0);
+  const std::vector<float> p{1, 0, 0, 1, 0, 2.0f, -1.0f};  // A = next feature; V = 2 mean col 0
+  std::copy(p.begin(), p.end(), net.parameters().begin());
+  for (bool double_dqn : {false, true}) {
+    DqnConfig config;
+    config.double_dqn = double_dqn;
+    DqnLearner learner(net, config);
+    learner.online().parameters()[5] = 100.0f;  // the online V must not enter the target
+    auto g3 = path_graph(3);
+    const std::vector<Transition> batch{
+        transition(g3, {0.2f, 0.9f, 0.5f}, 1.0f, 0.7f, false, {1, 0, 1}),  // A 0.5, V 2 x 1.6 / 3
+        transition(g3, {0.2f, 0.9f, 0.5f}, 3.0f, 0.7f, true, {1, 1, 1})};  // terminal: r
+    const std::vector<const Transition*> ptrs{&batch[0], &batch[1]};
+    std::vector<float> y(2);
+    learner.td_targets(ptrs, y);
+    EXPECT_NEAR(y[0], 1.0f + 0.7f * (0.5f + 2.0f * 1.6f / 3.0f), 1e-6f) << double_dqn;
+    EXPECT_FLOAT_EQ(y[1], 3.0f) << double_dqn;
+  }
+}
+
 TEST(DqnLearner, TargetSyncsEveryNUpdates) {
   DqnConfig config;
   config.target_sync_updates = 3;

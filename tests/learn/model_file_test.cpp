@@ -163,5 +163,35 @@ TEST(ModelFile, DecisionRuleRoundTripsAndAMismatchIsOneClearError) {
               ::testing::ThrowsMessage<InputError>(HasSubstr("'sequential', 'joint' or 'team'")));
 }
 
+TEST(ModelFile, StateValueRoundTripsAndAMismatchIsOneClearError) {
+  const auto dir = magex::testing::make_temp_dir("learn_model_value");
+  ChebGcnConfig plain;
+  save_model(dir / "plain.json", ChebGcn(plain, 3));
+  // Off by default and then not written, so older files read the same.
+  EXPECT_EQ(read_file(dir / "plain.json").find("state_value"), std::string::npos);
+  ChebGcnConfig valued = plain;
+  valued.state_value = true;
+  ChebGcn net(valued, 3);
+  for (std::size_t i = net.parameter_count() - 4; i < net.parameter_count(); ++i)
+    net.parameters()[i] = 0.25f * static_cast<float>(i % 7);
+  save_model(dir / "valued.json", net);
+  const ChebGcn loaded = load_model(dir / "valued.json", valued);
+  EXPECT_EQ(loaded.config(), valued);
+  const FeatureMatrix x = testing::random_features(5, 4, 8);
+  EXPECT_FLOAT_EQ(loaded.state_value(x), net.state_value(x));
+  EXPECT_NE(net.state_value(x), 0.0f);
+  EXPECT_THAT([&] { load_model(dir / "valued.json", plain); },
+              ::testing::ThrowsMessage<InputError>(::testing::AllOf(
+                  HasSubstr("valued.json"), HasSubstr("built with a state value"),
+                  HasSubstr("without one (--state-value)"))));
+  EXPECT_THAT([&] { load_model(dir / "plain.json", valued); },
+              ::testing::ThrowsMessage<InputError>(HasSubstr("built without a state value")));
+  std::string text = read_file(dir / "valued.json");
+  text.replace(text.find("\"state_value\":true"), 18, "\"state_value\":1");
+  write_file_atomic(dir / "odd.json", text);
+  EXPECT_THAT([&] { load_model(dir / "odd.json"); },
+              ::testing::ThrowsMessage<InputError>(HasSubstr("'state_value' has the wrong type")));
+}
+
 }  // namespace
 }  // namespace magex::learn

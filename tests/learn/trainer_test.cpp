@@ -501,6 +501,14 @@ TEST(Trainer, RefusesTruncatedAndForeignCheckpoints) {
   Trainer foreign(other, corridor.maps());
   EXPECT_THAT([&] { foreign.load_checkpoint(path); },
               ::testing::ThrowsMessage<InputError>(HasSubstr("another --seed")));
+  TrainConfig valued = learning_config(TrainMode::kCentralised);
+  valued.network.state_value = true;  // 4 parameters more
+  Trainer other_shape(valued, corridor.maps());
+  const std::size_t params = t.network(0).parameter_count();
+  EXPECT_THAT([&] { other_shape.load_checkpoint(path); },
+              ::testing::ThrowsMessage<InputError>(HasSubstr(
+                  "written for another network (" + std::to_string(params) +
+                  " parameters, this one has " + std::to_string(params + 4) + ")")));
   std::filesystem::resize_file(path, std::filesystem::file_size(path) / 2);
   Trainer same(learning_config(TrainMode::kCentralised), corridor.maps());
   EXPECT_THAT([&] { same.load_checkpoint(path); },

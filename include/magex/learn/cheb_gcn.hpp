@@ -42,11 +42,22 @@ struct ChebGcnConfig {
   /// decision event the whole team is re-assigned, maximising the sum of Q(s_i, v_i) over
   /// distinct unexplored nodes, as the Hungarian baseline minimises the sum of distances).
   std::string decision = "sequential";
+  /// A learned state value V(s) = u . (the mean row of X), one weight per input feature, added to
+  /// the Q-values the loss sees (Q = A + V, the dueling split of Wang et al. 2016, "Dueling
+  /// network architectures for deep reinforcement learning", ICML). The mean row holds what the
+  /// whole state shares (the fractions of unexplored and explored nodes, the mean distances), so
+  /// V can absorb the part of a return that belongs to the state and not to the node, which the
+  /// per-node layers could otherwise only fit through their node-wise inputs. V is the same for
+  /// every node of one agent's state, so decisions use A alone (q_values, q_values_batch): it
+  /// cannot change an agent's argmax, nor, under the joint and team rules, which agents wait.
+  /// Bootstrapped TD targets add the target network's V(s') (DqnLearner). Off by default.
+  bool state_value = false;
   /// Throws ConfigError for a count below 1 or unlike the named feature set's, an unknown set, an
   /// order below 1, an empty or non-positive width, a prior of the wrong size or an unknown
   /// decision rule.
   void validate() const;
-  /// Number of parameters: sum over layers of K F_in F_out + F_out, plus F_last + 1 for the head.
+  /// Number of parameters: sum over layers of K F_in F_out + F_out, plus F_last + 1 for the head,
+  /// plus F_0 for the state value when state_value is set.
   std::size_t parameter_count() const;
   bool operator==(const ChebGcnConfig&) const = default;
 };
@@ -76,6 +87,7 @@ struct ChebGcnWorkspace {
   RowMatrix<Scalar> grad_support_in;       ///< d loss / d support_in
   RowMatrix<Scalar> head_in;               ///< activations entering the head
   RowMatrix<Scalar> q_rows;                ///< masked single-state output
+  RowMatrix<Scalar> state_means;           ///< per state of the last forward_chosen: its mean row
   Eigen::Matrix<Scalar, Eigen::Dynamic, 1> q;  ///< head output
   int nodes = 0;
   int batch = 0;
@@ -93,8 +105,8 @@ struct ChebGcnWorkspace {
 /// the last Chebyshev layer only at the chosen node of each sample, through row a of T_k(L~).
 ///
 /// Parameters live in one flat vector: per layer Theta (K F_in x F_out, row-major, row k F_in + f)
-/// then the bias; then the head weights w (F_last) and offset c. Const methods are thread-safe
-/// given distinct workspaces.
+/// then the bias; then the head weights w (F_last) and offset c; then, with a state value, its
+/// weights u (F_0). Const methods are thread-safe given distinct workspaces.
 template <typename Scalar>
 class BasicChebGcn {
  public:
@@ -110,7 +122,8 @@ class BasicChebGcn {
   std::span<Scalar> parameters() { return parameters_; }
   std::span<const Scalar> parameters() const { return parameters_; }
   std::size_t parameter_count() const { return parameters_.size(); }
-  /// Sets the head's weights and offset to zero, so every output is the input prior alone.
+  /// Sets the head's weights and offset (and the state value's weights) to zero, so every output
+  /// is the input prior alone.
   void zero_head() {
     std::fill(parameters_.begin() + static_cast<std::ptrdiff_t>(head_), parameters_.end(),
               Scalar(0));
@@ -118,7 +131,8 @@ class BasicChebGcn {
 
   /// Q(s, v) for every node v of one state: `features` is n x F_0; q becomes size n. With a
   /// non-empty `valid` mask (size n, 1 = valid) only valid nodes are evaluated; the others are
-  /// -infinity.
+  /// -infinity. With ChebGcnConfig::state_value these are the advantages A (Q without V(s)).
+  /// The same holds for q_values_batch.
   void q_values(const Laplacian& graph, const Matrix& features, Workspace& ws, Vector& q,
                 std::span<const std::uint8_t> valid = {}) const;
 
@@ -130,8 +144,12 @@ class BasicChebGcn {
                       Workspace& ws, Matrix& q,
                       std::span<const std::span<const std::uint8_t>> valid = {}) const;
 
+  /// The state value V(s) of one state (0 without ChebGcnConfig::state_value).
+  Scalar state_value(const Matrix& features) const;
+
   /// Q(s_b, a_b) for B states sharing one graph, keeping in `ws` what backward_chosen needs.
-  /// Precondition: 0 <= actions[b] < n. q becomes size B.
+  /// Precondition: 0 <= actions[b] < n. q becomes size B. With a state value, q_b includes
+  /// V(s_b).
   void forward_chosen(const Laplacian& graph, std::span<const Matrix* const> states,
                       std::span<const int> actions, Workspace& ws, Vector& q) const;
 
@@ -155,6 +173,7 @@ class BasicChebGcn {
   ChebGcnConfig config_;
   std::vector<LayerView> layers_;
   std::size_t head_ = 0;  ///< offset of the head weights; the offset c follows them
+  std::size_t value_ = 0;  ///< offset of the state value's weights u (with state_value)
   std::vector<Scalar> parameters_;
   std::vector<Scalar> prior_;  ///< config_.input_prior in Scalar
   Eigen::Map<const Vector> prior_vector() const {
