@@ -6,5 +6,6 @@ foreach(src ${bench_sources})
   get_filename_component(name ${src} NAME_WE)
   add_executable(magex_${name} ${src})
   target_link_libraries(magex_${name} PRIVATE magex::exp benchmark::benchmark magex_options)
-  target_compile_definitions(magex_${name} PRIVATE MAGEX_SHARED_DIR="${MAGEX_SHARED_DIR_DEFAULT}")
+  target_compile_definitions(magex_${name} PRIVATE MAGEX_SHARED_DIR="${MAGEX_SHARED_DIR_DEFAULT}"
+                                                   MAGEX_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 endforeach()

@@ -2,15 +2,18 @@
 // Plan module: one planner decision for each planner at 10 agents on a map of about 145 x 120
 // cells (lab_f_scan cropped and min-pooled by 6 when the shared dataset is present, else a
 // generated floor plan of that size), the Hungarian solver on 10 x 60 matrices, and the makespan
-// lower bound on the same map.
+// lower bound on the same map. MAG-DQN decides with the committed model and with the hand-set
+// frontier probe (models/), so the frontier features' distance fields are measured too.
 #include <benchmark/benchmark.h>
 
 #include <filesystem>
 #include <memory>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "magex/core/rng.hpp"
+#include "magex/exp/trial.hpp"
 #include "magex/map/floorplan.hpp"
 #include "magex/map/map_io.hpp"
 #include "magex/map/map_ops.hpp"
@@ -82,7 +85,8 @@ const Fixture& fixture() {
 
 // One decision for 10 idle agents from a fresh World (distance fields not cached), as at a
 // decision event; building the World and resetting the planner are not timed.
-void BM_PlanDecision(benchmark::State& state, const std::string& name) {
+void BM_PlanDecision(benchmark::State& state, const std::string& name,
+                     const plan::PlannerConfig& config) {
   const Fixture& f = fixture();
   const sim::Lidar lidar(kRangeCells);
   std::vector<int> idle;
@@ -97,7 +101,7 @@ void BM_PlanDecision(benchmark::State& state, const std::string& name) {
   for (auto _ : state) {
     state.PauseTiming();
     auto world = f.make_world(lidar);
-    auto planner = plan::PlannerRegistry::instance().create(name, plan::PlannerConfig{});
+    auto planner = plan::PlannerRegistry::instance().create(name, config);
     planner->reset(problem);
     state.ResumeTiming();
     plan::PlanResult result = planner->plan(*world, idle);
@@ -143,8 +147,22 @@ void BM_MakespanLowerBound(benchmark::State& state) {
 BENCHMARK(BM_MakespanLowerBound)->Unit(benchmark::kMillisecond);
 
 const bool kRegistered = [] {
-  for (const std::string& name : plan::PlannerRegistry::instance().names()) {
-    benchmark::RegisterBenchmark(("BM_PlanDecision/" + name).c_str(), BM_PlanDecision, name)
+  for (const std::string& name : exp::planner_registry().names()) {
+    if (name == "magdqn") continue;  // below, with its models
+    benchmark::RegisterBenchmark(("BM_PlanDecision/" + name).c_str(), BM_PlanDecision, name,
+                                 plan::PlannerConfig{})
+        ->Unit(benchmark::kMillisecond);
+  }
+  // MAG-DQN under the team rule: the committed model (paper+territory: the centre fields
+  // Hungarian's costs use) and the hand-set frontier probe (paper+territory+frontier: one more
+  // distance field per agent and event), so the cost of the frontier columns is measured.
+  for (const auto& [label, model] :
+       {std::pair<std::string, std::string>{"magdqn", "models/magdqn.json"},
+        {"magdqn-frontier", "models/probes/frontier_territory_team.json"}}) {
+    plan::PlannerConfig config;
+    config.model_path = std::string(MAGEX_SOURCE_DIR) + "/" + model;
+    benchmark::RegisterBenchmark(("BM_PlanDecision/" + label).c_str(), BM_PlanDecision,
+                                 std::string("magdqn"), config)
         ->Unit(benchmark::kMillisecond);
   }
   return true;
