@@ -192,8 +192,7 @@ BasicChebGcn<Scalar>::BasicChebGcn(const ChebGcnConfig& config, std::uint64_t se
 template <typename Scalar>
 Scalar BasicChebGcn<Scalar>::state_value(const Matrix& features) const {
   if (!config_.state_value || features.rows() == 0) return Scalar(0);
-  const Eigen::Map<const Vector> u(parameters_.data() + value_, config_.input_features);
-  return features.colwise().mean().dot(u.transpose());
+  return features.colwise().mean().dot(value_vector().transpose());
 }
 
 template <typename Scalar>
@@ -432,11 +431,10 @@ void BasicChebGcn<Scalar>::forward_chosen(const Laplacian& graph,
     for (int b = 0; b < batch; ++b) q(b) += states[b]->row(actions[b]).dot(prior_vector());
   }
   if (config_.state_value) {
-    const Eigen::Map<const Vector> u(parameters_.data() + value_, config_.input_features);
     ws.state_means.resize(batch, config_.input_features);
     for (int b = 0; b < batch; ++b) {
       ws.state_means.row(b) = states[b]->colwise().mean();
-      q(b) += ws.state_means.row(b).dot(u.transpose());
+      q(b) += ws.state_means.row(b).dot(value_vector().transpose());
     }
   }
 }

@@ -179,6 +179,10 @@ class BasicChebGcn {
   Eigen::Map<const Vector> prior_vector() const {
     return Eigen::Map<const Vector>(prior_.data(), static_cast<Eigen::Index>(prior_.size()));
   }
+  /// The state value's weights u (only with ChebGcnConfig::state_value).
+  Eigen::Map<const Vector> value_vector() const {
+    return Eigen::Map<const Vector>(parameters_.data() + value_, config_.input_features);
+  }
 };
 
 /// The float network used for learning and decisions.
