@@ -27,6 +27,7 @@ struct TrainOptions {
   LearningOptions learning;
   std::int64_t checkpoint_every = 50;
   std::int64_t eval_every = 0;
+  std::int64_t snapshot_every = 0;
   int eval_trials = 3;
   std::string eval_agents = "2,5";
   std::int64_t stop_after = 0;
@@ -57,6 +58,7 @@ void run(TrainOptions& o) {
   run.segmentation = o.segmentation;
   run.checkpoint_every = o.checkpoint_every;
   run.eval_every = o.eval_every;
+  run.snapshot_every = o.snapshot_every;
   run.eval_trials = o.eval_trials;
   run.stop_after = o.stop_after;
   run.resume = o.resume;
@@ -104,6 +106,10 @@ void add_train_command(CLI::App& parent) {
       ->capture_default_str();
   app->add_option("--eval-every", o->eval_every,
                   "episodes between greedy evaluations against hungarian (eval.csv); 0 = none")
+      ->capture_default_str();
+  app->add_option("--snapshot-every", o->snapshot_every,
+                  "episodes between kept copies of the model, DIR/snapshots/model-<episode>.json; "
+                  "0 = none")
       ->capture_default_str();
   app->add_option("--eval-trials", o->eval_trials, "held-out starts per map and team size")
       ->capture_default_str();

@@ -47,6 +47,8 @@ void TrainingRunConfig::validate() const {
     throw ConfigError("stop_after", std::to_string(stop_after), "must be >= 0");
   if (eval_every < 0)
     throw ConfigError("eval_every", std::to_string(eval_every), "must be >= 0");
+  if (snapshot_every < 0)
+    throw ConfigError("snapshot_every", std::to_string(snapshot_every), "must be >= 0");
   if (eval_trials < 1) {
     throw ConfigError("eval_trials", std::to_string(eval_trials), "must be >= 1");
   }
@@ -158,10 +160,11 @@ void truncate_training_log(const fs::path& path, const char* header, std::int64_
   write_file_atomic(path, kept);
 }
 
-void save_models(const learn::Trainer& trainer, const fs::path& dir) {
-  learn::save_model(dir / "model.json", trainer.network(0));
+void save_models(const learn::Trainer& trainer, const fs::path& dir, const std::string& suffix) {
+  learn::save_model(dir / ("model" + suffix + ".json"), trainer.network(0));
   for (int k = 1; k < trainer.num_networks(); ++k) {
-    learn::save_model(dir / ("model-agent" + std::to_string(k) + ".json"), trainer.network(k));
+    learn::save_model(dir / ("model-agent" + std::to_string(k) + suffix + ".json"),
+                      trainer.network(k));
   }
 }
 
@@ -308,6 +311,10 @@ TrainingRunResult run_training(const TrainingRunConfig& config, const fs::path& 
       trainer.save_checkpoint(checkpoint);
       if (warn_of_constant_networks(trainer, done, warned, manifest))
         write_manifest(dir, manifest);  // a crash later keeps the warning
+    }
+    if (config.snapshot_every > 0 && done % config.snapshot_every == 0) {
+      fs::create_directories(dir / "snapshots");
+      save_models(trainer, dir / "snapshots", "-" + std::to_string(done));
     }
   }
   if (source != nullptr)

@@ -121,6 +121,28 @@ TEST(Train, StateValueIsRecordedAndKeptAcrossModelAndResume) {
   EXPECT_EQ(testing::run_cli(kSmall + " --state-value --resume --out " + valued.string()).code, 0);
 }
 
+// --snapshot-every 2 keeps the models of episodes 2, 4 and 6 beside the final one: the last is the
+// final model, and learning between snapshots changed the weights.
+TEST(Train, SnapshotsKeepTheModelOfEveryNthEpisode) {
+  const auto dir = testing::make_temp_dir("train");
+  const auto o = testing::run_cli(kSmall + " --mode decentralised --snapshot-every 2 --out " +
+                                  (dir / "a").string());
+  ASSERT_EQ(o.code, 0) << o.output;
+  const auto snapshots = dir / "a" / "snapshots";
+  for (const char* name : {"model-2.json", "model-4.json", "model-6.json", "model-agent2-4.json"})
+    EXPECT_TRUE(std::filesystem::exists(snapshots / name)) << name;
+  EXPECT_FALSE(std::filesystem::exists(snapshots / "model-3.json"));
+  EXPECT_EQ(read_file(snapshots / "model-6.json"), read_file(dir / "a" / "model.json"));
+  EXPECT_EQ(read_file(snapshots / "model-agent2-6.json"),
+            read_file(dir / "a" / "model-agent2.json"));
+  EXPECT_NE(read_file(snapshots / "model-2.json"), read_file(snapshots / "model-6.json"));
+  // A snapshot is a model like any other.
+  const auto eval = testing::run_cli(
+      "eval --map-size 60x50 --map-seed 3 --planners magdqn --agents 2 --trials 1 -q --model " +
+      (snapshots / "model-2.json").string() + " --out " + (dir / "eval").string());
+  EXPECT_EQ(eval.code, 0) << eval.output;
+}
+
 TEST(Train, SameSeedGivesIdenticalLogAndModel) {
   const auto dir = testing::make_temp_dir("train");
   for (const char* run : {"a", "b"}) {

@@ -26,6 +26,9 @@ struct TrainingRunConfig {
   SegmentationSettings segmentation;
   std::int64_t checkpoint_every = 50;  ///< episodes between checkpoints (>= 1)
   std::int64_t eval_every = 0;         ///< episodes between greedy evaluations; 0 = none
+  /// Episodes between kept copies of the models, DIR/snapshots/model-<episode>.json (and
+  /// model-agent<k>-<episode>.json when decentralised), for choosing among them later; 0 = none.
+  std::int64_t snapshot_every = 0;
   int eval_trials = 3;                 ///< held-out starts per map and team size (>= 1)
   std::vector<int> eval_agents = {2, 5};
   std::int64_t stop_after = 0;  ///< stop (with a checkpoint) after N episodes; 0 = to the end
@@ -64,8 +67,10 @@ std::string train_csv_row(const learn::EpisodeLog& log);
 void truncate_training_log(const std::filesystem::path& path, const char* header,
                            std::int64_t episode);
 
-/// Writes model.json (network 0) and model-agent<k>.json (decentralised networks 1..).
-void save_models(const learn::Trainer& trainer, const std::filesystem::path& dir);
+/// Writes model<suffix>.json (network 0) and model-agent<k><suffix>.json (decentralised
+/// networks 1..).
+void save_models(const learn::Trainer& trainer, const std::filesystem::path& dir,
+                 const std::string& suffix = "");
 
 /// The maps of a run, prepared (loaded, segmented), and a trainer on them, started from
 /// config.initial_model when given. Validates the config; logs each map unless `quiet`.
