@@ -23,6 +23,8 @@ std::string feature_set_name(FeatureSet set) {
       return "paper+territory+team";
     case FeatureSet::kPaperTerritoryFrontier:
       return "paper+territory+frontier";
+    case FeatureSet::kPaperTerritoryScaled:
+      return "paper+territory+scaled";
   }
   return "paper";
 }
@@ -30,7 +32,7 @@ std::string feature_set_name(FeatureSet set) {
 FeatureSet parse_feature_set(const std::string& name) {
   for (FeatureSet set : {FeatureSet::kPaper, FeatureSet::kPaperDistance, FeatureSet::kExtended,
                          FeatureSet::kPaperTerritory, FeatureSet::kPaperTerritoryTeam,
-                         FeatureSet::kPaperTerritoryFrontier}) {
+                         FeatureSet::kPaperTerritoryFrontier, FeatureSet::kPaperTerritoryScaled}) {
     if (feature_set_name(set) == name) return set;
   }
   throw ConfigError("feature_set", name, "must be one of: " + std::string(kFeatureSetNames));
@@ -38,7 +40,7 @@ FeatureSet parse_feature_set(const std::string& name) {
 
 bool has_territory_columns(FeatureSet set) {
   return set == FeatureSet::kPaperTerritory || set == FeatureSet::kPaperTerritoryTeam ||
-         set == FeatureSet::kPaperTerritoryFrontier;
+         set == FeatureSet::kPaperTerritoryFrontier || set == FeatureSet::kPaperTerritoryScaled;
 }
 
 int distance_prior_column(FeatureSet set) {
@@ -58,6 +60,7 @@ int feature_count(FeatureSet set) {
       return 6;
     case FeatureSet::kPaperTerritoryTeam:
     case FeatureSet::kPaperTerritoryFrontier:
+    case FeatureSet::kPaperTerritoryScaled:
       return 8;
   }
   return 4;
@@ -107,12 +110,20 @@ void fill_node_features(FeatureSet set, const NodeStateView& state, FeatureMatri
       out(v, 4) = column(state.path_distance[static_cast<std::size_t>(v)]);
       out(v, 5) = column(state.other_distance[static_cast<std::size_t>(v)]);
     }
-    if (set == FeatureSet::kPaperTerritoryTeam) {
+    const auto team_column = [&] {
       MAGEX_CHECK(state.team_size >= 1);
+      return static_cast<float>(
+          std::min(static_cast<double>(state.team_size) / kTeamSizeScale, kTeamColumnCap));
+    };
+    if (set == FeatureSet::kPaperTerritoryScaled) {
+      const float t = team_column();
+      out.col(6) = t * out.col(4);
+      out.col(7) = t * out.col(5);
+    }
+    if (set == FeatureSet::kPaperTerritoryTeam) {
       const auto unexplored = static_cast<int>(
           std::count(state.explored.begin(), state.explored.end(), std::uint8_t{0}));
-      out.col(6).setConstant(static_cast<float>(
-          std::min(static_cast<double>(state.team_size) / kTeamSizeScale, kTeamColumnCap)));
+      out.col(6).setConstant(team_column());
       out.col(7).setConstant(n > 0 ? static_cast<float>(unexplored) / static_cast<float>(n)
                                    : 0.0f);
     }

@@ -263,6 +263,38 @@ TEST(NodeFeatures, TeamColumnsAreTheTeamSizeAndTheUnexploredFractionInEveryRow) 
   EXPECT_FLOAT_EQ(distance_prior(FeatureSet::kPaperTerritoryTeam, 1.0)[4], -10.0f);
 }
 
+TEST(NodeFeatures, ScaledColumnsAreTheTerritoryDistancesTimesTheTeamColumn) {
+  const std::vector<std::uint8_t> explored{0, 1, 0};
+  const std::vector<double> mine{0.0, 25.0, 10.0};
+  const std::vector<double> theirs{50.0, 5.0, 500.0};
+  NodeStateView state;
+  state.explored = explored;
+  state.own_node = 0;
+  state.path_distance = mine;
+  state.other_distance = theirs;
+  state.distance_unit = 5.0;
+  state.team_size = 4;
+  FeatureMatrix scaled;
+  fill_node_features(parse_feature_set("paper+territory+scaled"), state, scaled);
+  ASSERT_EQ(scaled.cols(), 8);
+  FeatureMatrix territory;
+  fill_node_features(FeatureSet::kPaperTerritory, state, territory);
+  EXPECT_EQ(scaled.leftCols(6), territory);
+  // 4 agents: 0.4 x (0, 0.5, 0.2) and 0.4 x (1, 0.1, 5 = the cap).
+  const float own[] = {0.0f, 0.2f, 0.08f};
+  const float other[] = {0.4f, 0.04f, 2.0f};
+  for (int v = 0; v < 3; ++v) {
+    EXPECT_FLOAT_EQ(scaled(v, 6), own[v]) << v;
+    EXPECT_FLOAT_EQ(scaled(v, 7), other[v]) << v;
+  }
+  // The team factor is capped as paper+territory+team's column.
+  state.team_size = 500;
+  fill_node_features(FeatureSet::kPaperTerritoryScaled, state, scaled);
+  EXPECT_FLOAT_EQ(scaled(1, 6), static_cast<float>(kTeamColumnCap) * 0.5f);
+  EXPECT_FLOAT_EQ(distance_prior(FeatureSet::kPaperTerritoryScaled, 1.0)[4], -10.0f);
+  EXPECT_EQ(feature_set_name(FeatureSet::kPaperTerritoryScaled), "paper+territory+scaled");
+}
+
 TEST(NodeFeatures, FrontierColumnsAreScaledAndCappedAsTheTerritoryOnes) {
   constexpr double kInf = std::numeric_limits<double>::infinity();
   const std::vector<std::uint8_t> explored{0, 1, 0};

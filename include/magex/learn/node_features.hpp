@@ -27,26 +27,31 @@ enum class FeatureSet {
   /// agent, in the territory unit and cap: what a node costs until it is seen, rather than until
   /// its centre is reached (8)
   kPaperTerritoryFrontier,
+  /// "paper+territory+scaled": paper+territory plus its two distance columns times the team
+  /// column of paper+territory+team (team size / kTeamSizeScale, capped), so that a network's
+  /// use of the distances, its own node's and, with K >= 2, its neighbours', can grow or shrink
+  /// with the team instead of only shifting with it (8)
+  kPaperTerritoryScaled,
 };
 
 /// The feature-set names, for error messages and option help.
 inline constexpr const char* kFeatureSetNames =
     "paper, paper+distance, extended, paper+territory, paper+territory+team, "
-    "paper+territory+frontier";
+    "paper+territory+frontier, paper+territory+scaled";
 
 /// The name recorded in model files ("paper", "paper+distance", "extended", "paper+territory",
-/// "paper+territory+team", "paper+territory+frontier").
+/// "paper+territory+team", "paper+territory+frontier", "paper+territory+scaled").
 std::string feature_set_name(FeatureSet set);
 /// Parses a name; throws ConfigError naming the key 'feature_set' and the known names.
 FeatureSet parse_feature_set(const std::string& name);
-/// Features per node: paper 4, paper+distance 5, extended 7, paper+territory 6, the two sets
+/// Features per node: paper 4, paper+distance 5, extended 7, paper+territory 6, the three sets
 /// built on it 8.
 int feature_count(FeatureSet set);
-/// Whether the set has the territory distance columns 4 and 5 (paper+territory and the two sets
+/// Whether the set has the territory distance columns 4 and 5 (paper+territory and the three sets
 /// built on it), which need the grid path distances and allow a distance prior.
 bool has_territory_columns(FeatureSet set);
 /// The column the distance prior weighs: 4 (this agent's distance to the centre) for
-/// paper+territory and paper+territory+team, 6 (its distance to the nearest undetected cell of
+/// paper+territory, paper+territory+team and paper+territory+scaled, 6 (its distance to the nearest undetected cell of
 /// the segment) for paper+territory+frontier, -1 for sets without a distance in the territory
 /// unit.
 int distance_prior_column(FeatureSet set);
@@ -66,7 +71,7 @@ struct NodeStateView {
   std::span<const double> other_distance;
   /// The map's distance unit (mean region-graph edge length, > 0); needed by paper+territory.
   double distance_unit = 0.0;
-  /// The number of agents in the team (>= 1); needed by paper+territory+team.
+  /// The number of agents in the team (>= 1); needed by paper+territory+team and +scaled.
   int team_size = 0;
   /// Path distance from this agent to the nearest undetected cell of each node's segment, and
   /// the least of the same from the other agents (+inf = none), in the unit of path_distance;
@@ -98,7 +103,9 @@ std::vector<float> distance_prior(FeatureSet set, double weight);
 /// other_distance. paper+territory+team: those six, then in every row column 6 =
 /// min(team_size / kTeamSizeScale, kTeamColumnCap) and column 7 = unexplored nodes / n.
 /// paper+territory+frontier: the six, then columns 6 and 7 = frontier_distance and
-/// other_frontier_distance scaled and capped as columns 4 and 5.
+/// other_frontier_distance scaled and capped as columns 4 and 5. paper+territory+scaled: the six,
+/// then column 6 = t x column 4 and column 7 = t x column 5, t = min(team_size / kTeamSizeScale,
+/// kTeamColumnCap).
 /// Preconditions (checked): array sizes n, node ids in range.
 void fill_node_features(FeatureSet set, const NodeStateView& state, FeatureMatrix& out);
 
