@@ -17,12 +17,23 @@
 namespace magex::learn {
 namespace {
 
-ChebGcn load_for_planner(const plan::PlannerConfig& config,
-                         const std::optional<ChebGcnConfig>& expected) {
+// The model file's network, or both halves of a switched model (model_file.hpp).
+SwitchedModel load_for_planner(const plan::PlannerConfig& config,
+                               const std::optional<ChebGcnConfig>& expected) {
   if (config.model_path.empty()) {
     throw ConfigError("model_path", "", "planner 'magdqn' needs a model file (--model PATH)");
   }
-  return load_model(config.model_path, expected);
+  if (is_switched_model_file(config.model_path)) {
+    SwitchedModel model = load_switched_model(config.model_path);
+    if (expected) {
+      throw InputError(config.model_path, "a switched model (two networks), expected one network "
+                                          "of the options' shape");
+    }
+    return model;
+  }
+  ChebGcn network = load_model(config.model_path, expected);
+  ChebGcn unused = network;  // threshold 0: the sparse half alone decides
+  return {std::move(network), std::move(unused), 0.0};
 }
 
 FeatureSet feature_set_of(const ChebGcn& network, const std::string& where) {
@@ -81,7 +92,15 @@ std::shared_ptr<const ScaledLaplacian> region_graph_operator(const seg::RegionGr
 
 MagDqnPlanner::MagDqnPlanner(const plan::PlannerConfig& config,
                              const std::optional<ChebGcnConfig>& expected)
-    : MagDqnPlanner(config, load_for_planner(config, expected)) {
+    : MagDqnPlanner(config, load_for_planner(config, expected)) {}
+
+MagDqnPlanner::MagDqnPlanner(const plan::PlannerConfig& config, SwitchedModel model)
+    : MagDqnPlanner(config, std::move(model.sparse)) {
+  if (model.threshold > 0.0) {  // a switched model: no per-agent networks beside it
+    crowded_network_ = std::move(model.crowded);
+    crowding_threshold_ = model.threshold;
+    return;
+  }
   // A decentralised model: model-agent<k>.json beside model.json holds agent k's network (as
   // `magex train --mode decentralised` writes them), the same shape as agent 0's.
   const std::filesystem::path path(config.model_path);
@@ -96,6 +115,8 @@ MagDqnPlanner::MagDqnPlanner(const plan::PlannerConfig& config,
 }
 
 const ChebGcn& MagDqnPlanner::network_for(int agent) const {
+  if (crowded_)
+    return *crowded_network_;
   if (agent >= 1 && agent <= static_cast<int>(agent_networks_.size()))
     return agent_networks_[static_cast<std::size_t>(agent - 1)];
   return network_;
@@ -138,6 +159,9 @@ void MagDqnPlanner::reset(const plan::Problem& problem) {
     operator_graph_ = problem.graph;
   }
   all_explored_reported_ = false;
+  crowded_ = crowded_network_.has_value() &&
+             static_cast<double>(problem.num_agents) >=
+                 crowding_threshold_ * static_cast<double>(problem.graph->num_nodes());
   distance_unit_ = mean_edge_length(*problem.graph);
   frontier_stamp_.reset();
 }

@@ -18,6 +18,7 @@ namespace magex::learn {
 namespace {
 
 constexpr const char* kFormatName = "magex-chebgcn";
+constexpr const char* kSwitchFormatName = "magex-chebgcn-switch";
 
 std::string widths_text(const std::vector<int>& widths) {
   std::ostringstream out;
@@ -74,9 +75,20 @@ T field(const nlohmann::json& doc, const std::string& path, const char* key) {
   }
 }
 
-}  // namespace
+nlohmann::json read_model_json(const std::filesystem::path& path) {
+  const std::string where = path.string();
+  const std::string text = read_file(path);
+  nlohmann::json doc;
+  try {
+    doc = nlohmann::json::parse(text);
+  } catch (const nlohmann::json::exception& e) {  // parse_error, or out_of_range for 1e999
+    throw InputError(where, std::string("truncated or malformed model file (") + e.what() + ")");
+  }
+  if (!doc.is_object()) throw InputError(where, "expected a JSON object, found " + std::string(doc.type_name()));
+  return doc;
+}
 
-void save_model(const std::filesystem::path& path, const ChebGcn& network) {
+nlohmann::json network_json(const ChebGcn& network) {
   const ChebGcnConfig& config = network.config();
   nlohmann::json doc;
   doc["format"] = kFormatName;
@@ -93,21 +105,20 @@ void save_model(const std::filesystem::path& path, const ChebGcn& network) {
   nlohmann::json params = nlohmann::json::array();
   for (float p : network.parameters()) params.push_back(p);
   doc["parameters"] = std::move(params);
-  write_file_atomic(path, doc.dump() + "\n");
+  return doc;
 }
 
-ChebGcn load_model(const std::filesystem::path& path,
-                   const std::optional<ChebGcnConfig>& expected) {
-  const std::string where = path.string();
-  const std::string text = read_file(path);
-  nlohmann::json doc;
-  try {
-    doc = nlohmann::json::parse(text);
-  } catch (const nlohmann::json::exception& e) {  // parse_error, or out_of_range for 1e999
-    throw InputError(where, std::string("truncated or malformed model file (") + e.what() + ")");
-  }
+// One network's document (a model file's, or one half of a switched model's); `where` names it
+// in errors.
+ChebGcn network_from_json(const nlohmann::json& doc, const std::string& where,
+                          const std::optional<ChebGcnConfig>& expected) {
   if (!doc.is_object()) throw InputError(where, "expected a JSON object, found " + std::string(doc.type_name()));
   const auto format = field<std::string>(doc, where, "format");
+  if (format == kSwitchFormatName) {
+    throw InputError(where, "a switched model (two networks, " + std::string(kSwitchFormatName) +
+                                "), which the magdqn planner reads, expected one network ('" +
+                                kFormatName + "'), e.g. one of its halves");
+  }
   if (format != kFormatName) {
     throw InputError(where, "format '" + format + "', expected '" + kFormatName + "'");
   }
@@ -200,6 +211,81 @@ ChebGcn load_model(const std::filesystem::path& path,
     out[i] = value.get<float>();
   }
   return network;
+}
+
+}  // namespace
+
+void save_model(const std::filesystem::path& path, const ChebGcn& network) {
+  write_file_atomic(path, network_json(network).dump() + "\n");
+}
+
+ChebGcn load_model(const std::filesystem::path& path,
+                   const std::optional<ChebGcnConfig>& expected) {
+  return network_from_json(read_model_json(path), path.string(), expected);
+}
+
+void save_switched_model(const std::filesystem::path& path, const SwitchedModel& model) {
+  check_switched_model(model, path.string());
+  nlohmann::json doc;
+  doc["format"] = kSwitchFormatName;
+  doc["format_version"] = kModelFormatVersion;
+  doc["switch"] = "agents_per_node";
+  doc["threshold"] = model.threshold;
+  doc["sparse"] = network_json(model.sparse);
+  doc["crowded"] = network_json(model.crowded);
+  write_file_atomic(path, doc.dump() + "\n");
+}
+
+bool is_switched_model_file(const std::filesystem::path& path) {
+  const nlohmann::json doc = read_model_json(path);
+  const auto it = doc.find("format");
+  return it != doc.end() && it->is_string() && it->get<std::string>() == kSwitchFormatName;
+}
+
+SwitchedModel load_switched_model(const std::filesystem::path& path) {
+  const std::string where = path.string();
+  const nlohmann::json doc = read_model_json(path);
+  const auto format = field<std::string>(doc, where, "format");
+  if (format != kSwitchFormatName) {
+    throw InputError(where, "format '" + format + "', expected '" + kSwitchFormatName + "'");
+  }
+  const int version = field<int>(doc, where, "format_version");
+  if (version != kModelFormatVersion) {
+    throw InputError(where, "format version " + std::to_string(version) + ", this build reads " +
+                                std::to_string(kModelFormatVersion));
+  }
+  const auto rule = field<std::string>(doc, where, "switch");
+  if (rule != "agents_per_node") {
+    throw InputError(where, "switch '" + rule + "', expected 'agents_per_node'");
+  }
+  const auto threshold = field<double>(doc, where, "threshold");
+  for (const char* half : {"sparse", "crowded"}) {
+    if (!doc.contains(half)) throw InputError(where, std::string("missing field '") + half + "'");
+  }
+  SwitchedModel model{network_from_json(doc.at("sparse"), where + " (\"sparse\")", std::nullopt),
+                      network_from_json(doc.at("crowded"), where + " (\"crowded\")", std::nullopt),
+                      threshold};
+  check_switched_model(model, where);
+  return model;
+}
+
+void check_switched_model(const SwitchedModel& model, const std::string& where) {
+  if (!std::isfinite(model.threshold) || model.threshold <= 0.0) {
+    throw InputError(where, "switch threshold " + std::to_string(model.threshold) +
+                                ", expected a finite number of agents per node > 0");
+  }
+  const ChebGcnConfig& a = model.sparse.config();
+  const ChebGcnConfig& b = model.crowded.config();
+  const auto differ = [&](const std::string& what, const std::string& x, const std::string& y) {
+    throw InputError(where, "the two networks differ in " + what + " ('" + x + "' and '" + y +
+                                "'), expected the same: they read one state and act by one rule");
+  };
+  if (a.feature_set != b.feature_set) differ("feature set", a.feature_set, b.feature_set);
+  if (a.decision != b.decision) differ("decision rule", a.decision, b.decision);
+  if (a.input_prior != b.input_prior) {
+    differ("input prior", nlohmann::json(a.input_prior).dump(),
+           nlohmann::json(b.input_prior).dump());
+  }
 }
 
 }  // namespace magex::learn

@@ -143,6 +143,52 @@ TEST(Train, SnapshotsKeepTheModelOfEveryNthEpisode) {
   EXPECT_EQ(eval.code, 0) << eval.output;
 }
 
+// `magex switch-model` joins two trained models into one file that `eval` reads; a threshold
+// that is not > 0 and models that read other states are one error line each.
+TEST(SwitchModel, JoinsTwoTrainedModelsIntoOneThatEvalReads) {
+  const auto dir = testing::make_temp_dir("switch");
+  ASSERT_EQ(testing::run_cli(kSmall + " --out " + (dir / "a").string()).code, 0);
+  ASSERT_EQ(testing::run_cli(kSmall + " --chebyshev-order 2 --out " + (dir / "b").string())
+                .code,
+            0);
+  ASSERT_EQ(testing::run_cli(kSmall + " --features paper+distance --out " + (dir / "c").string())
+                .code,
+            0);
+  const std::string a = (dir / "a" / "model.json").string();
+  const std::string b = (dir / "b" / "model.json").string();
+  const std::string c = (dir / "c" / "model.json").string();
+  const auto joined = testing::run_cli("switch-model --sparse " + a + " --crowded " + b +
+                                       " --threshold 0.1 --out " + (dir / "s.json").string());
+  ASSERT_EQ(joined.code, 0) << joined.output;
+  const auto doc = nlohmann::json::parse(read_file(dir / "s.json"));
+  EXPECT_EQ(doc.at("format"), "magex-chebgcn-switch");
+  EXPECT_EQ(doc.at("threshold"), 0.1);
+  EXPECT_EQ(doc.at("sparse"), nlohmann::json::parse(read_file(a)));
+  EXPECT_EQ(doc.at("crowded"), nlohmann::json::parse(read_file(b)));
+  const auto eval = testing::run_cli(
+      "eval --map-size 60x50 --map-seed 3 --planners magdqn --agents 1-3 --trials 1 -q --model " +
+      (dir / "s.json").string() + " --out " + (dir / "eval").string());
+  EXPECT_EQ(eval.code, 0) << eval.output;
+  const struct {
+    std::string args;
+    int code;
+    std::string message;
+  } bad[] = {
+      {"--sparse " + a + " --crowded " + b + " --threshold 0", 2,
+       "'--threshold' = 0(\\.0*)?: must be a finite number of agents per node > 0"},
+      {"--sparse " + a + " --crowded " + c + " --threshold 0.1", 3, "differ in feature set"},
+      {"--sparse " + a + " --crowded " + (dir / "none.json").string() + " --threshold 0.1", 3,
+       "none.json: no such file"},
+  };
+  for (const auto& x : bad) {
+    const auto o = testing::run_cli("switch-model " + x.args + " --out " + (dir / "x.json").string());
+    EXPECT_EQ(o.code, x.code) << x.args << "\n" << o.output;
+    EXPECT_THAT(o.output, ::testing::ContainsRegex(x.message)) << x.args;
+    EXPECT_EQ(std::count(o.output.begin(), o.output.end(), '\n'), 1) << o.output;
+  }
+  EXPECT_FALSE(std::filesystem::exists(dir / "x.json"));
+}
+
 TEST(Train, SameSeedGivesIdenticalLogAndModel) {
   const auto dir = testing::make_temp_dir("train");
   for (const char* run : {"a", "b"}) {

@@ -110,6 +110,67 @@ TEST(ModelFile, TamperedContentsAreRejected) {
   EXPECT_THAT(load_error(dir / "array.json"), HasSubstr("expected a JSON object"));
 }
 
+// A switched model keeps both networks bit for bit and its threshold; it is not one network, its
+// halves must read one state and act by one rule, and its own fields are checked.
+TEST(ModelFile, SwitchedModelRoundTripsAndRefusesHalvesThatDisagree) {
+  const auto dir = magex::testing::make_temp_dir("learn_model_switch");
+  ChebGcnConfig sparse_shape;
+  sparse_shape.chebyshev_order = 1;
+  sparse_shape.layer_widths = {1};
+  ChebGcnConfig crowded_shape;  // another K and widths: allowed
+  const ChebGcn sparse(sparse_shape, 3);
+  const ChebGcn crowded(crowded_shape, 4);
+  save_switched_model(dir / "switch.json", SwitchedModel{sparse, crowded, 0.08});
+  EXPECT_TRUE(is_switched_model_file(dir / "switch.json"));
+  const SwitchedModel loaded = load_switched_model(dir / "switch.json");
+  EXPECT_EQ(loaded.threshold, 0.08);
+  EXPECT_EQ(loaded.sparse.config(), sparse_shape);
+  EXPECT_EQ(loaded.crowded.config(), crowded_shape);
+  EXPECT_TRUE(std::equal(sparse.parameters().begin(), sparse.parameters().end(),
+                         loaded.sparse.parameters().begin()));
+  EXPECT_TRUE(std::equal(crowded.parameters().begin(), crowded.parameters().end(),
+                         loaded.crowded.parameters().begin()));
+  EXPECT_THAT(load_error(dir / "switch.json"),
+              ::testing::AllOf(HasSubstr("switch.json: a switched model"),
+                               HasSubstr("expected one network")));
+  save_model(dir / "one.json", sparse);
+  EXPECT_FALSE(is_switched_model_file(dir / "one.json"));
+  EXPECT_THAT([&] { load_switched_model(dir / "one.json"); },
+              ::testing::ThrowsMessage<InputError>(HasSubstr("expected 'magex-chebgcn-switch'")));
+  ChebGcnConfig other = crowded_shape;
+  other.feature_set = "paper+distance";
+  other.input_features = 5;
+  EXPECT_THAT([&] { save_switched_model(dir / "bad.json", {sparse, ChebGcn(other, 5), 0.08}); },
+              ::testing::ThrowsMessage<InputError>(
+                  ::testing::AllOf(HasSubstr("bad.json"), HasSubstr("differ in feature set"))));
+  ChebGcnConfig team = crowded_shape;
+  team.decision = kTeamDecision;
+  EXPECT_THAT([&] { save_switched_model(dir / "bad.json", {sparse, ChebGcn(team, 5), 0.08}); },
+              ::testing::ThrowsMessage<InputError>(HasSubstr("differ in decision rule")));
+  EXPECT_THAT([&] { save_switched_model(dir / "bad.json", {sparse, crowded, 0.0}); },
+              ::testing::ThrowsMessage<InputError>(HasSubstr("switch threshold 0")));
+  const std::string text = read_file(dir / "switch.json");
+  const auto tampered = [&](const std::string& from, const std::string& to) {
+    std::string t = text;
+    const auto at = t.find(from);
+    if (at == std::string::npos)
+      return "'" + from + "' is not in the file";
+    t.replace(at, from.size(), to);
+    write_file_atomic(dir / "tampered.json", t);
+    try {
+      load_switched_model(dir / "tampered.json");
+    } catch (const InputError& e) {
+      return std::string(e.what());
+    }
+    return std::string("no error");
+  };
+  EXPECT_THAT(tampered("\"agents_per_node\"", "\"agents\""), HasSubstr("switch 'agents'"));
+  EXPECT_THAT(tampered("\"threshold\":0.08", "\"threshold\":-1"), HasSubstr("switch threshold"));
+  EXPECT_THAT(tampered("\"crowded\":", "\"crowdy\":"), HasSubstr("missing field 'crowded'"));
+  EXPECT_THAT(tampered("\"parameter_count\":7", "\"parameter_count\":8"),
+              HasSubstr("(\"sparse\")"));
+}
+
 }  // namespace
 }  // namespace magex::learn
 

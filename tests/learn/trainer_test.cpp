@@ -587,6 +587,42 @@ TEST(MagDqnPlanner, LoadsEveryAgentsNetworkOfADecentralisedModel) {
               ::testing::ThrowsMessage<InputError>(HasSubstr("model-agent3.json")));
 }
 
+// A switched model decides with its sparse network below the threshold (agents per region-graph
+// node) and with its crowded one from it on: on the four-node corridor with threshold 0.5, one
+// agent is sparse, two and three are crowded.
+TEST(MagDqnPlanner, SwitchedModelDecidesWithTheNetworkOfTheTeamsCrowding) {
+  const Corridor corridor;
+  const ChebGcn nearest = nearest_network();
+  ChebGcn farthest = nearest_network();
+  farthest.parameters()[6] = 1.0f;  // head w: Q = +normalised distance, the farthest node
+  const auto dir = magex::testing::make_temp_dir("magdqn_switch");
+  save_switched_model(dir / "switch.json", SwitchedModel{nearest, farthest, 0.5});
+  plan::PlannerConfig pc;
+  pc.model_path = (dir / "switch.json").string();
+  const auto targets = [](const std::vector<sim::DecisionRecord>& d) {
+    std::vector<std::pair<int, int>> out;
+    for (const auto& r : d)
+      out.emplace_back(r.target.x, r.target.y);
+    return out;
+  };
+  for (int agents : {1, 2, 3}) {
+    MagDqnPlanner by_nearest(pc, nearest);
+    MagDqnPlanner by_farthest(pc, farthest);
+    MagDqnPlanner switched(pc);
+    const auto a = corridor_decisions(corridor, by_nearest, agents);
+    const auto b = corridor_decisions(corridor, by_farthest, agents);
+    ASSERT_NE(targets(a), targets(b)) << agents << " agents: the two rules must differ here";
+    expect_same_decisions(corridor_decisions(corridor, switched, agents), agents < 2 ? a : b);
+  }
+  // A file that is not a switched model still loads as one network.
+  save_model(dir / "one.json", nearest);
+  pc.model_path = (dir / "one.json").string();
+  MagDqnPlanner one(pc);
+  MagDqnPlanner by_nearest(pc, nearest);
+  expect_same_decisions(corridor_decisions(corridor, one, 3),
+                        corridor_decisions(corridor, by_nearest, 3));
+}
+
 TEST(MagDqnPlanner, RefusesModelsForOtherFeaturesAndMissingFiles) {
   const auto path = std::filesystem::path(::testing::TempDir()) / "magex_magdqn_paper.json";
   save_model(path, ChebGcn(ChebGcnConfig{}, 3));  // feature set "paper"

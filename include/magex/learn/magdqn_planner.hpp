@@ -12,6 +12,7 @@
 #include <vector>
 
 #include "magex/learn/cheb_gcn.hpp"
+#include "magex/learn/model_file.hpp"
 #include "magex/learn/node_features.hpp"
 #include "magex/learn/scaled_laplacian.hpp"
 #include "magex/plan/graph_planner.hpp"
@@ -104,6 +105,10 @@ class MagDqnPlanner final : public plan::GraphPlanner {
   /// decentralised model) are loaded too, each checked against model.json's shape.
   explicit MagDqnPlanner(const plan::PlannerConfig& config,
                          const std::optional<ChebGcnConfig>& expected = std::nullopt);
+  /// A switched model (load_switched_model): model.sparse decides while the episode's team has
+  /// fewer than model.threshold agents per region-graph node, model.crowded from there on (fixed
+  /// per episode at reset()). threshold 0 = model.sparse alone.
+  MagDqnPlanner(const plan::PlannerConfig& config, SwitchedModel model);
   /// Uses a network in memory (trainer, evaluation). `hook`, when not null, makes the decisions
   /// instead of the greedy argmax and must outlive the planner.
   MagDqnPlanner(const plan::PlannerConfig& config, ChebGcn network, DecisionHook* hook = nullptr);
@@ -123,8 +128,9 @@ class MagDqnPlanner final : public plan::GraphPlanner {
   void set_operator(const seg::RegionGraph* graph, std::shared_ptr<const ScaledLaplacian> op);
   const std::shared_ptr<const ScaledLaplacian>& graph_operator() const { return operator_; }
   const ChebGcn& network() const { return network_; }
-  /// The network that decides for `agent`: agent k's of a decentralised model (model-agent<k>.json
-  /// beside model.json), else the shared one (agents beyond the model's count use it too).
+  /// The network that decides for `agent`: a switched model's crowded network in a crowded
+  /// episode; else agent k's of a decentralised model (model-agent<k>.json beside model.json);
+  /// else the shared one (agents beyond the model's count use it too).
   const ChebGcn& network_for(int agent) const;
   /// Networks loaded besides the shared one (0 for a centralised model).
   int agent_network_count() const { return static_cast<int>(agent_networks_.size()); }
@@ -142,6 +148,9 @@ class MagDqnPlanner final : public plan::GraphPlanner {
  private:
   ChebGcn network_;
   std::vector<ChebGcn> agent_networks_;  ///< agents 1.. of a decentralised model
+  std::optional<ChebGcn> crowded_network_;  ///< a switched model's crowded half
+  double crowding_threshold_ = 0.0;         ///< agents per node from which it decides
+  bool crowded_ = false;                    ///< this episode's team is crowded
   FeatureSet features_;
   DecisionHook* hook_ = nullptr;
   const seg::RegionGraph* operator_graph_ = nullptr;

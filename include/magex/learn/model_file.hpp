@@ -25,4 +25,27 @@ void save_model(const std::filesystem::path& path, const ChebGcn& network);
 ChebGcn load_model(const std::filesystem::path& path,
                    const std::optional<ChebGcnConfig>& expected = std::nullopt);
 
+/// Two networks for two regimes of crowding (session 9): `sparse` decides while the team has
+/// fewer than `threshold` agents per region-graph node, `crowded` from there on. Both read the
+/// same state (feature set and input prior) and act by the same decision rule; their K, widths
+/// and state value may differ.
+struct SwitchedModel {
+  ChebGcn sparse;
+  ChebGcn crowded;
+  double threshold = 0.0;
+};
+
+/// Writes a switched model (format "magex-chebgcn-switch": "switch": "agents_per_node",
+/// "threshold", and the two networks' documents as save_model writes them under "sparse" and
+/// "crowded"), atomically. Throws InputError naming the path if check_switched_model fails.
+void save_switched_model(const std::filesystem::path& path, const SwitchedModel& model);
+/// Whether the file at `path` is a switched model (its "format"). Throws InputError for a file
+/// that is missing or not a JSON object.
+bool is_switched_model_file(const std::filesystem::path& path);
+/// Reads a switched model; one InputError naming the path (and the half) for anything wrong.
+SwitchedModel load_switched_model(const std::filesystem::path& path);
+/// Throws InputError (naming `where`) unless the threshold is finite and > 0 and the networks
+/// share feature set, decision rule and input prior.
+void check_switched_model(const SwitchedModel& model, const std::string& where);
+
 }  // namespace magex::learn
