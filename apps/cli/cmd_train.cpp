@@ -101,6 +101,10 @@ void add_train_command(CLI::App& parent) {
       ->capture_default_str();
   app->add_option("--mode", o->mode, "centralised (one shared network) or decentralised")
       ->capture_default_str();
+  app->add_option("--min-agents-per-node", o->config.min_agents_per_node,
+                  "draw only teams with at least this many agents per region-graph node on each "
+                  "map (within --agents; the crowded half of a switched model); 0 = off")
+      ->capture_default_str();
   add_learning_options(*app, o->config, o->learning);
   app->add_option("--checkpoint-every", o->checkpoint_every, "episodes between checkpoints")
       ->capture_default_str();

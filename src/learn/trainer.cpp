@@ -163,6 +163,10 @@ void TrainConfig::validate() const {
     throw ConfigError("agents", std::to_string(agents_min) + "-" + std::to_string(agents_max),
                       "must be 1 <= min <= max");
   }
+  if (!(min_agents_per_node >= 0.0) || !std::isfinite(min_agents_per_node)) {
+    throw ConfigError("min_agents_per_node", std::to_string(min_agents_per_node),
+                      "must be a finite number of agents per node >= 0");
+  }
   if (!(coverage_weight >= 0.0) || !std::isfinite(coverage_weight)) {
     throw ConfigError("coverage_weight", std::to_string(coverage_weight), "must be >= 0");
   }
@@ -630,7 +634,14 @@ EpisodeLog Trainer::play(std::int64_t episode, Trainer* learning,
                          std::vector<TransitionRecord>* records) const {
   Rng rng(mix_seed(config_.seed, {hash_string("episode"), static_cast<std::uint64_t>(episode)}));
   const std::size_t m = rng.uniform_index(maps_.size());
-  const int agents = static_cast<int>(rng.uniform_int(config_.agents_min, config_.agents_max));
+  // The least team size with at least min_agents_per_node agents per node (the comparison the
+  // switched model's planner makes), within [agents_min, agents_max].
+  int fewest = config_.agents_min;
+  const double nodes = static_cast<double>(maps_[m].graph->num_nodes());
+  while (fewest < config_.agents_max &&
+         static_cast<double>(fewest) < config_.min_agents_per_node * nodes)
+    ++fewest;
+  const int agents = static_cast<int>(rng.uniform_int(fewest, config_.agents_max));
   const std::vector<Cell> starts = start_cells(maps_[m]);
   if (starts.empty())
     throw PlanningError("map '" + maps_[m].name + "' has no start cell");

@@ -7,6 +7,7 @@
 #include <cmath>
 #include <filesystem>
 #include <string>
+#include <set>
 #include <vector>
 
 #include "magex/core/error.hpp"
@@ -382,6 +383,30 @@ TrainConfig learning_config(TrainMode mode) {
 std::vector<float> parameters(const Trainer& t, int k) {
   const auto p = t.network(k).parameters();
   return {p.begin(), p.end()};
+}
+
+// min_agents_per_node draws only teams of at least that many agents per node: on the four-node
+// corridor 0.5 means 2 or 3 of --agents 1-3, and 5 means 3 (the most there is); 0 is the plain
+// draw, which gives one agent at times; a negative value is refused.
+TEST(Trainer, MinAgentsPerNodeDrawsOnlyCrowdedTeams) {
+  const Corridor corridor;
+  const auto sizes = [&](double per_node) {
+    TrainConfig c = learning_config(TrainMode::kCentralised);
+    c.episodes = 16;
+    c.min_agents_per_node = per_node;
+    Trainer t(c, corridor.maps());
+    std::set<int> out;
+    for (int e = 0; e < 16; ++e)
+      out.insert(t.run_episode().agents);
+    return out;
+  };
+  EXPECT_EQ(sizes(0.0), (std::set<int>{1, 2, 3}));
+  EXPECT_EQ(sizes(0.5), (std::set<int>{2, 3}));
+  EXPECT_EQ(sizes(5.0), (std::set<int>{3}));
+  TrainConfig bad = learning_config(TrainMode::kCentralised);
+  bad.min_agents_per_node = -0.1;
+  EXPECT_THAT([&] { bad.validate(); },
+              ::testing::ThrowsMessage<ConfigError>(HasSubstr("agents per node >= 0")));
 }
 
 TEST(Trainer, FixedSeedRunsAreIdentical) {

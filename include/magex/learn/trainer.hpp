@@ -70,6 +70,10 @@ struct TrainConfig {
   double epsilon_end = 0.05;    ///< in [0, 1]
   int agents_min = 1;           ///< team size drawn uniformly in [agents_min, agents_max]
   int agents_max = 10;
+  /// Draw only teams of at least this many agents per region-graph node on each map: the team
+  /// size is drawn in [max(agents_min, the least such size), agents_max] (agents_max when even
+  /// it is below). 0 = off; >= 0. For the crowded half of a switched model (session 9).
+  double min_agents_per_node = 0.0;
   TrainMode mode = TrainMode::kCentralised;
   RewardKind reward = RewardKind::kDistance;
   double coverage_weight = 1.0;  ///< beta, >= 0
