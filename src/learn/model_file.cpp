@@ -75,6 +75,18 @@ T field(const nlohmann::json& doc, const std::string& path, const char* key) {
   }
 }
 
+// The document's "format" must be `name` and its "format_version" this build's.
+void check_format(const nlohmann::json& doc, const std::string& where, const char* name) {
+  const auto format = field<std::string>(doc, where, "format");
+  if (format != name)
+    throw InputError(where, "format '" + format + "', expected '" + name + "'");
+  const int version = field<int>(doc, where, "format_version");
+  if (version != kModelFormatVersion) {
+    throw InputError(where, "format version " + std::to_string(version) + ", this build reads " +
+                                std::to_string(kModelFormatVersion));
+  }
+}
+
 nlohmann::json read_model_json(const std::filesystem::path& path) {
   const std::string where = path.string();
   const std::string text = read_file(path);
@@ -119,14 +131,7 @@ ChebGcn network_from_json(const nlohmann::json& doc, const std::string& where,
                                 "), which the magdqn planner reads, expected one network ('" +
                                 kFormatName + "'), e.g. one of its halves");
   }
-  if (format != kFormatName) {
-    throw InputError(where, "format '" + format + "', expected '" + kFormatName + "'");
-  }
-  const int version = field<int>(doc, where, "format_version");
-  if (version != kModelFormatVersion) {
-    throw InputError(where, "format version " + std::to_string(version) + ", this build reads " +
-                                std::to_string(kModelFormatVersion));
-  }
+  check_format(doc, where, kFormatName);
   ChebGcnConfig config;
   config.feature_set = field<std::string>(doc, where, "feature_set");
   config.input_features = field<int>(doc, where, "input_features");
@@ -245,15 +250,7 @@ bool is_switched_model_file(const std::filesystem::path& path) {
 SwitchedModel load_switched_model(const std::filesystem::path& path) {
   const std::string where = path.string();
   const nlohmann::json doc = read_model_json(path);
-  const auto format = field<std::string>(doc, where, "format");
-  if (format != kSwitchFormatName) {
-    throw InputError(where, "format '" + format + "', expected '" + kSwitchFormatName + "'");
-  }
-  const int version = field<int>(doc, where, "format_version");
-  if (version != kModelFormatVersion) {
-    throw InputError(where, "format version " + std::to_string(version) + ", this build reads " +
-                                std::to_string(kModelFormatVersion));
-  }
+  check_format(doc, where, kSwitchFormatName);
   const auto rule = field<std::string>(doc, where, "switch");
   if (rule != "agents_per_node") {
     throw InputError(where, "switch '" + rule + "', expected 'agents_per_node'");
