@@ -47,7 +47,9 @@ void add_switch_model_command(CLI::App& parent) {
   app->add_option("--threshold", o->threshold,
                   "agents per region-graph node from which the crowded model decides")
       ->required();
-  app->add_option("--out", o->out, "the switched model file to write")->required()->type_name("FILE");
+  app->add_option("--out", o->out, "the switched model file to write")
+      ->required()
+      ->type_name("FILE");
   app->callback([o] { run(*o); });
 }
 

@@ -26,8 +26,9 @@ SwitchedModel load_for_planner(const plan::PlannerConfig& config,
   if (is_switched_model_file(config.model_path)) {
     SwitchedModel model = load_switched_model(config.model_path);
     if (expected) {
-      throw InputError(config.model_path, "a switched model (two networks), expected one network "
-                                          "of the options' shape");
+      throw InputError(config.model_path,
+                       "a switched model (two networks), expected one network "
+                       "of the options' shape");
     }
     return model;
   }

@@ -96,7 +96,8 @@ nlohmann::json read_model_json(const std::filesystem::path& path) {
   } catch (const nlohmann::json::exception& e) {  // parse_error, or out_of_range for 1e999
     throw InputError(where, std::string("truncated or malformed model file (") + e.what() + ")");
   }
-  if (!doc.is_object()) throw InputError(where, "expected a JSON object, found " + std::string(doc.type_name()));
+  if (!doc.is_object())
+    throw InputError(where, "expected a JSON object, found " + std::string(doc.type_name()));
   return doc;
 }
 
@@ -257,7 +258,8 @@ SwitchedModel load_switched_model(const std::filesystem::path& path) {
   }
   const auto threshold = field<double>(doc, where, "threshold");
   for (const char* half : {"sparse", "crowded"}) {
-    if (!doc.contains(half)) throw InputError(where, std::string("missing field '") + half + "'");
+    if (!doc.contains(half))
+      throw InputError(where, std::string("missing field '") + half + "'");
   }
   SwitchedModel model{network_from_json(doc.at("sparse"), where + " (\"sparse\")", std::nullopt),
                       network_from_json(doc.at("crowded"), where + " (\"crowded\")", std::nullopt),
@@ -277,8 +279,10 @@ void check_switched_model(const SwitchedModel& model, const std::string& where) 
     throw InputError(where, "the two networks differ in " + what + " ('" + x + "' and '" + y +
                                 "'), expected the same: they read one state and act by one rule");
   };
-  if (a.feature_set != b.feature_set) differ("feature set", a.feature_set, b.feature_set);
-  if (a.decision != b.decision) differ("decision rule", a.decision, b.decision);
+  if (a.feature_set != b.feature_set)
+    differ("feature set", a.feature_set, b.feature_set);
+  if (a.decision != b.decision)
+    differ("decision rule", a.decision, b.decision);
   if (a.input_prior != b.input_prior) {
     differ("input prior", nlohmann::json(a.input_prior).dump(),
            nlohmann::json(b.input_prior).dump());

@@ -148,12 +148,11 @@ TEST(Train, SnapshotsKeepTheModelOfEveryNthEpisode) {
 TEST(SwitchModel, JoinsTwoTrainedModelsIntoOneThatEvalReads) {
   const auto dir = testing::make_temp_dir("switch");
   ASSERT_EQ(testing::run_cli(kSmall + " --out " + (dir / "a").string()).code, 0);
-  ASSERT_EQ(testing::run_cli(kSmall + " --chebyshev-order 2 --out " + (dir / "b").string())
-                .code,
+  ASSERT_EQ(testing::run_cli(kSmall + " --chebyshev-order 2 --out " + (dir / "b").string()).code,
             0);
-  ASSERT_EQ(testing::run_cli(kSmall + " --features paper+distance --out " + (dir / "c").string())
-                .code,
-            0);
+  ASSERT_EQ(
+      testing::run_cli(kSmall + " --features paper+distance --out " + (dir / "c").string()).code,
+      0);
   const std::string a = (dir / "a" / "model.json").string();
   const std::string b = (dir / "b" / "model.json").string();
   const std::string c = (dir / "c" / "model.json").string();
@@ -181,7 +180,8 @@ TEST(SwitchModel, JoinsTwoTrainedModelsIntoOneThatEvalReads) {
        "none.json: no such file"},
   };
   for (const auto& x : bad) {
-    const auto o = testing::run_cli("switch-model " + x.args + " --out " + (dir / "x.json").string());
+    const auto o =
+        testing::run_cli("switch-model " + x.args + " --out " + (dir / "x.json").string());
     EXPECT_EQ(o.code, x.code) << x.args << "\n" << o.output;
     EXPECT_THAT(o.output, ::testing::ContainsRegex(x.message)) << x.args;
     EXPECT_EQ(std::count(o.output.begin(), o.output.end(), '\n'), 1) << o.output;

@@ -140,15 +140,24 @@ TEST(ModelFile, SwitchedModelRoundTripsAndRefusesHalvesThatDisagree) {
   ChebGcnConfig other = crowded_shape;
   other.feature_set = "paper+distance";
   other.input_features = 5;
-  EXPECT_THAT([&] { save_switched_model(dir / "bad.json", {sparse, ChebGcn(other, 5), 0.08}); },
-              ::testing::ThrowsMessage<InputError>(
-                  ::testing::AllOf(HasSubstr("bad.json"), HasSubstr("differ in feature set"))));
+  EXPECT_THAT(
+      [&] {
+        save_switched_model(dir / "bad.json", {sparse, ChebGcn(other, 5), 0.08});
+      },
+      ::testing::ThrowsMessage<InputError>(
+          ::testing::AllOf(HasSubstr("bad.json"), HasSubstr("differ in feature set"))));
   ChebGcnConfig team = crowded_shape;
   team.decision = kTeamDecision;
-  EXPECT_THAT([&] { save_switched_model(dir / "bad.json", {sparse, ChebGcn(team, 5), 0.08}); },
-              ::testing::ThrowsMessage<InputError>(HasSubstr("differ in decision rule")));
-  EXPECT_THAT([&] { save_switched_model(dir / "bad.json", {sparse, crowded, 0.0}); },
-              ::testing::ThrowsMessage<InputError>(HasSubstr("switch threshold 0")));
+  EXPECT_THAT(
+      [&] {
+        save_switched_model(dir / "bad.json", {sparse, ChebGcn(team, 5), 0.08});
+      },
+      ::testing::ThrowsMessage<InputError>(HasSubstr("differ in decision rule")));
+  EXPECT_THAT(
+      [&] {
+        save_switched_model(dir / "bad.json", {sparse, crowded, 0.0});
+      },
+      ::testing::ThrowsMessage<InputError>(HasSubstr("switch threshold 0")));
   const std::string text = read_file(dir / "switch.json");
   const auto tampered = [&](const std::string& from, const std::string& to) {
     std::string t = text;

@@ -6,8 +6,8 @@
 
 #include <cmath>
 #include <filesystem>
-#include <string>
 #include <set>
+#include <string>
 #include <vector>
 
 #include "magex/core/error.hpp"

@@ -51,9 +51,9 @@ int feature_count(FeatureSet set);
 /// built on it), which need the grid path distances and allow a distance prior.
 bool has_territory_columns(FeatureSet set);
 /// The column the distance prior weighs: 4 (this agent's distance to the centre) for
-/// paper+territory, paper+territory+team and paper+territory+scaled, 6 (its distance to the nearest undetected cell of
-/// the segment) for paper+territory+frontier, -1 for sets without a distance in the territory
-/// unit.
+/// paper+territory, paper+territory+team and paper+territory+scaled, 6 (its distance to the nearest
+/// undetected cell of the segment) for paper+territory+frontier, -1 for sets without a distance in
+/// the territory unit.
 int distance_prior_column(FeatureSet set);
 
 /// What one agent knows about each node, as plain arrays (no simulator types).
