@@ -148,7 +148,8 @@ BENCHMARK(BM_MakespanLowerBound)->Unit(benchmark::kMillisecond);
 
 const bool kRegistered = [] {
   for (const std::string& name : exp::planner_registry().names()) {
-    if (name == "magdqn") continue;  // below, with its models
+    if (name == "magdqn")
+      continue;  // below, with its models
     benchmark::RegisterBenchmark(("BM_PlanDecision/" + name).c_str(), BM_PlanDecision, name,
                                  plan::PlannerConfig{})
         ->Unit(benchmark::kMillisecond);

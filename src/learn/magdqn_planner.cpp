@@ -5,6 +5,7 @@
 #include <filesystem>
 #include <limits>
 #include <utility>
+#include <variant>
 
 #include "magex/core/check.hpp"
 #include "magex/core/error.hpp"
@@ -17,24 +18,20 @@
 namespace magex::learn {
 namespace {
 
-// The model file's network, or both halves of a switched model (model_file.hpp).
-SwitchedModel load_for_planner(const plan::PlannerConfig& config,
-                               const std::optional<ChebGcnConfig>& expected) {
+// The model file: one network, or a switched model (model_file.hpp), read once.
+std::variant<ChebGcn, SwitchedModel> load_for_planner(
+    const plan::PlannerConfig& config, const std::optional<ChebGcnConfig>& expected) {
   if (config.model_path.empty()) {
     throw ConfigError("model_path", "", "planner 'magdqn' needs a model file (--model PATH)");
   }
-  if (is_switched_model_file(config.model_path)) {
-    SwitchedModel model = load_switched_model(config.model_path);
-    if (expected) {
-      throw InputError(config.model_path,
-                       "a switched model (two networks), expected one network "
-                       "of the options' shape");
-    }
-    return model;
-  }
-  ChebGcn network = load_model(config.model_path, expected);
-  ChebGcn unused = network;  // threshold 0: the sparse half alone decides
-  return {std::move(network), std::move(unused), 0.0};
+  return load_any_model(config.model_path, expected);
+}
+
+// The network that decides by default: the one network, or a switched model's sparse half.
+ChebGcn& first_network(std::variant<ChebGcn, SwitchedModel>& model) {
+  if (auto* switched = std::get_if<SwitchedModel>(&model))
+    return switched->sparse;
+  return std::get<ChebGcn>(model);
 }
 
 FeatureSet feature_set_of(const ChebGcn& network, const std::string& where) {
@@ -95,11 +92,12 @@ MagDqnPlanner::MagDqnPlanner(const plan::PlannerConfig& config,
                              const std::optional<ChebGcnConfig>& expected)
     : MagDqnPlanner(config, load_for_planner(config, expected)) {}
 
-MagDqnPlanner::MagDqnPlanner(const plan::PlannerConfig& config, SwitchedModel model)
-    : MagDqnPlanner(config, std::move(model.sparse)) {
-  if (model.threshold > 0.0) {  // a switched model: no per-agent networks beside it
-    crowded_network_ = std::move(model.crowded);
-    crowding_threshold_ = model.threshold;
+MagDqnPlanner::MagDqnPlanner(const plan::PlannerConfig& config,
+                             std::variant<ChebGcn, SwitchedModel> model)
+    : MagDqnPlanner(config, std::move(first_network(model))) {
+  if (auto* switched = std::get_if<SwitchedModel>(&model)) {  // no per-agent networks beside it
+    crowded_network_ = std::move(switched->crowded);
+    crowding_threshold_ = switched->threshold;
     return;
   }
   // A decentralised model: model-agent<k>.json beside model.json holds agent k's network (as

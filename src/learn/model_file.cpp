@@ -9,6 +9,7 @@
 #include <string>
 #include <type_traits>
 #include <utility>
+#include <variant>
 #include <vector>
 
 #include "magex/core/error.hpp"
@@ -219,6 +220,25 @@ ChebGcn network_from_json(const nlohmann::json& doc, const std::string& where,
   return network;
 }
 
+// A switched model's document; `where` names it in errors.
+SwitchedModel switched_from_json(const nlohmann::json& doc, const std::string& where) {
+  check_format(doc, where, kSwitchFormatName);
+  const auto rule = field<std::string>(doc, where, "switch");
+  if (rule != "agents_per_node") {
+    throw InputError(where, "switch '" + rule + "', expected 'agents_per_node'");
+  }
+  const auto threshold = field<double>(doc, where, "threshold");
+  for (const char* half : {"sparse", "crowded"}) {
+    if (!doc.contains(half))
+      throw InputError(where, std::string("missing field '") + half + "'");
+  }
+  SwitchedModel model{network_from_json(doc.at("sparse"), where + " (\"sparse\")", std::nullopt),
+                      network_from_json(doc.at("crowded"), where + " (\"crowded\")", std::nullopt),
+                      threshold};
+  check_switched_model(model, where);
+  return model;
+}
+
 }  // namespace
 
 void save_model(const std::filesystem::path& path, const ChebGcn& network) {
@@ -242,30 +262,23 @@ void save_switched_model(const std::filesystem::path& path, const SwitchedModel&
   write_file_atomic(path, doc.dump() + "\n");
 }
 
-bool is_switched_model_file(const std::filesystem::path& path) {
+std::variant<ChebGcn, SwitchedModel> load_any_model(const std::filesystem::path& path,
+                                                    const std::optional<ChebGcnConfig>& expected) {
+  const std::string where = path.string();
   const nlohmann::json doc = read_model_json(path);
   const auto it = doc.find("format");
-  return it != doc.end() && it->is_string() && it->get<std::string>() == kSwitchFormatName;
+  if (it == doc.end() || !it->is_string() || it->get<std::string>() != kSwitchFormatName)
+    return network_from_json(doc, where, expected);
+  if (expected) {
+    throw InputError(where,
+                     "a switched model (two networks), expected one network of the "
+                     "options' shape");
+  }
+  return switched_from_json(doc, where);
 }
 
 SwitchedModel load_switched_model(const std::filesystem::path& path) {
-  const std::string where = path.string();
-  const nlohmann::json doc = read_model_json(path);
-  check_format(doc, where, kSwitchFormatName);
-  const auto rule = field<std::string>(doc, where, "switch");
-  if (rule != "agents_per_node") {
-    throw InputError(where, "switch '" + rule + "', expected 'agents_per_node'");
-  }
-  const auto threshold = field<double>(doc, where, "threshold");
-  for (const char* half : {"sparse", "crowded"}) {
-    if (!doc.contains(half))
-      throw InputError(where, std::string("missing field '") + half + "'");
-  }
-  SwitchedModel model{network_from_json(doc.at("sparse"), where + " (\"sparse\")", std::nullopt),
-                      network_from_json(doc.at("crowded"), where + " (\"crowded\")", std::nullopt),
-                      threshold};
-  check_switched_model(model, where);
-  return model;
+  return switched_from_json(read_model_json(path), path.string());
 }
 
 void check_switched_model(const SwitchedModel& model, const std::string& where) {

@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 
 #include <fstream>
+#include <variant>
 
 #include "learn_test_util.hpp"
 #include "magex/core/error.hpp"
@@ -121,7 +122,11 @@ TEST(ModelFile, SwitchedModelRoundTripsAndRefusesHalvesThatDisagree) {
   const ChebGcn sparse(sparse_shape, 3);
   const ChebGcn crowded(crowded_shape, 4);
   save_switched_model(dir / "switch.json", SwitchedModel{sparse, crowded, 0.08});
-  EXPECT_TRUE(is_switched_model_file(dir / "switch.json"));
+  EXPECT_TRUE(std::holds_alternative<SwitchedModel>(load_any_model(dir / "switch.json")));
+  // A switched model has no one shape to check against the options.
+  EXPECT_THAT([&] { load_any_model(dir / "switch.json", sparse_shape); },
+              ::testing::ThrowsMessage<InputError>(
+                  HasSubstr("switch.json: a switched model (two networks), expected one network")));
   const SwitchedModel loaded = load_switched_model(dir / "switch.json");
   EXPECT_EQ(loaded.threshold, 0.08);
   EXPECT_EQ(loaded.sparse.config(), sparse_shape);
@@ -134,7 +139,7 @@ TEST(ModelFile, SwitchedModelRoundTripsAndRefusesHalvesThatDisagree) {
               ::testing::AllOf(HasSubstr("switch.json: a switched model"),
                                HasSubstr("expected one network")));
   save_model(dir / "one.json", sparse);
-  EXPECT_FALSE(is_switched_model_file(dir / "one.json"));
+  EXPECT_TRUE(std::holds_alternative<ChebGcn>(load_any_model(dir / "one.json", sparse_shape)));
   EXPECT_THAT([&] { load_switched_model(dir / "one.json"); },
               ::testing::ThrowsMessage<InputError>(HasSubstr("expected 'magex-chebgcn-switch'")));
   ChebGcnConfig other = crowded_shape;

@@ -8,6 +8,7 @@
 #include <span>
 #include <string>
 #include <utility>
+#include <variant>
 #include <vector>
 
 #include "magex/learn/cheb_gcn.hpp"
@@ -104,10 +105,6 @@ class MagDqnPlanner final : public plan::GraphPlanner {
   /// decentralised model) are loaded too, each checked against model.json's shape.
   explicit MagDqnPlanner(const plan::PlannerConfig& config,
                          const std::optional<ChebGcnConfig>& expected = std::nullopt);
-  /// A switched model (load_switched_model): model.sparse decides while the episode's team has
-  /// fewer than model.threshold agents per region-graph node, model.crowded from there on (fixed
-  /// per episode at reset()). threshold 0 = model.sparse alone.
-  MagDqnPlanner(const plan::PlannerConfig& config, SwitchedModel model);
   /// Uses a network in memory (trainer, evaluation). `hook`, when not null, makes the decisions
   /// instead of the greedy argmax and must outlive the planner.
   MagDqnPlanner(const plan::PlannerConfig& config, ChebGcn network, DecisionHook* hook = nullptr);
@@ -145,6 +142,12 @@ class MagDqnPlanner final : public plan::GraphPlanner {
                     const std::vector<int>& available, plan::PlanResult& out) override;
 
  private:
+  /// A loaded model file (load_any_model). A switched model: its sparse half decides while the
+  /// episode's team has fewer than its threshold of agents per region-graph node, its crowded
+  /// half from there on (fixed per episode at reset()). One network: as the constructor above,
+  /// with the per-agent networks of a decentralised model beside it.
+  MagDqnPlanner(const plan::PlannerConfig& config, std::variant<ChebGcn, SwitchedModel> model);
+
   ChebGcn network_;
   std::vector<ChebGcn> agent_networks_;  ///< agents 1.. of a decentralised model
   std::optional<ChebGcn> crowded_network_;  ///< a switched model's crowded half

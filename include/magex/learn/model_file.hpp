@@ -3,6 +3,8 @@
 
 #include <filesystem>
 #include <optional>
+#include <string>
+#include <variant>
 
 #include "magex/learn/cheb_gcn.hpp"
 
@@ -39,9 +41,11 @@ struct SwitchedModel {
 /// "threshold", and the two networks' documents as save_model writes them under "sparse" and
 /// "crowded"), atomically. Throws InputError naming the path if check_switched_model fails.
 void save_switched_model(const std::filesystem::path& path, const SwitchedModel& model);
-/// Whether the file at `path` is a switched model (its "format"). Throws InputError for a file
-/// that is missing or not a JSON object.
-bool is_switched_model_file(const std::filesystem::path& path);
+/// A model file of either format, read once: one network (as load_model, `expected` included)
+/// or a switched model (as load_switched_model; refused with one InputError when `expected` is
+/// given, since a switched model has no one shape).
+std::variant<ChebGcn, SwitchedModel> load_any_model(
+    const std::filesystem::path& path, const std::optional<ChebGcnConfig>& expected = std::nullopt);
 /// Reads a switched model; one InputError naming the path (and the half) for anything wrong.
 SwitchedModel load_switched_model(const std::filesystem::path& path);
 /// Throws InputError (naming `where`) unless the threshold is finite and > 0 and the networks
