@@ -2,6 +2,7 @@
 #include "magex/exp/trial.hpp"
 
 #include <chrono>
+#include <vector>
 
 #include "magex/learn/register.hpp"
 #include "magex/seg/region_graph_builder.hpp"
@@ -32,6 +33,13 @@ PreparedMap prepare(const MapSource& source, const SegmentationSettings& segment
   out.segmentation_s =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   out.lidar = std::make_shared<const sim::Lidar>(sensor_range_cells);
+  const auto t1 = std::chrono::steady_clock::now();
+  out.context = std::make_shared<const sim::MapContext>(out.map, sensor_range_cells);
+  std::vector<Cell> centres;
+  for (const seg::RegionNode& node : out.graph.nodes)
+    centres.push_back(node.centre);
+  out.context->distances()->keep(centres);
+  out.context_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t1).count();
   return out;
 }
 
@@ -69,7 +77,12 @@ TrialOutcome run_trial(const PreparedMap& prepared, const std::string& planner_n
   plan::PlannerController controller(*planner);
   TrialOutcome out;
   out.start = start;
-  out.episode = sim::run_episode(prepared.map, start, agents, controller, sim_config);
+  if (prepared.context != nullptr &&
+      prepared.context->sensor_range_cells() == sim_config.sensor_range_cells) {
+    out.episode = sim::run_episode(prepared.context, start, agents, controller, sim_config);
+  } else {
+    out.episode = sim::run_episode(prepared.map, start, agents, controller, sim_config);
+  }
   return out;
 }
 

@@ -2,7 +2,6 @@
 #include "magex/map/distance_field.hpp"
 
 #include <algorithm>
-#include <cmath>
 #include <cstddef>
 #include <utility>
 
@@ -11,53 +10,31 @@
 namespace magex::map {
 namespace {
 
-constexpr double kSqrt2 = 1.41421356237309504880;
-
-// Fixed neighbour order: straight moves first (E, W, S, N), then diagonals. Each diagonal lists
-// the two straight moves it passes beside.
-struct Move {
-  int dx;
-  int dy;
-  int side_a;  // index into the move table of the first side cell, -1 for straight moves
-  int side_b;
-};
-constexpr Move kMoves[8] = {
-    {1, 0, -1, -1}, {-1, 0, -1, -1}, {0, 1, -1, -1}, {0, -1, -1, -1},
-    {1, 1, 0, 2},   {-1, 1, 1, 2},   {1, -1, 0, 3},  {-1, -1, 1, 3},
-};
-
-// Queue entry: the key is the distance, ties go to the smaller row-major index so the order in
-// which cells are settled (and therefore every parent) is fixed.
-struct HeapItem {
-  double key;
-  std::uint32_t index;
-};
-inline bool before(const HeapItem& a, const HeapItem& b) {
-  return a.key < b.key || (a.key == b.key && a.index < b.index);
-}
-
-// Per-cell search state; valid only when `stamp` equals the scratch's generation, so a search
-// costs what it visits and the arrays are never cleared between searches.
-// 16 bytes: the distance is recomputed from the step counts instead of stored.
+// Per-cell search state on the padded grid; valid only when `stamp` equals the scratch's
+// generation, so a search costs what it visits and the arrays are never cleared between searches.
 struct Node {
   std::int32_t straight;  // exact length = straight + diagonal * sqrt(2)
   std::int32_t diagonal;
-  std::int32_t parent;
   std::uint32_t stamp;
   double dist() const {
     return static_cast<double>(straight) + static_cast<double>(diagonal) * kSqrt2;
   }
 };
 
+struct Entry {
+  double key;
+  std::uint32_t cell;  // padded index
+};
+
 struct SearchScratch {
   std::vector<Node> nodes;
-  // Bucket k holds cells with a tentative distance in [k, k + 1), for three consecutive k.
-  std::vector<HeapItem> buckets[3];
+  // Entries reached by a straight step and by a diagonal step: two FIFO queues.
+  std::vector<Entry> queue[2];
   std::uint32_t generation = 0;
 
   void prepare(std::size_t n) {
     if (nodes.size() < n) {
-      nodes.assign(n, Node{0, 0, -1, 0});
+      nodes.assign(n, Node{0, 0, 0});
       generation = 0;
     }
     if (++generation == 0) {  // wrapped: clear the stamps once every 2^32 searches
@@ -65,8 +42,8 @@ struct SearchScratch {
         node.stamp = 0;
       generation = 1;
     }
-    for (auto& bucket : buckets)
-      bucket.clear();
+    queue[0].clear();
+    queue[1].clear();
   }
 };
 
@@ -75,129 +52,281 @@ SearchScratch& scratch() {
   return s;
 }
 
-// Dijkstra (1959) on the 8-connected grid from `source`, settling cells in (distance, row-major
-// index) order, until a settled cell satisfies accept (returned) or everything reachable is
-// settled (returns -1). Results stay in scratch().nodes for cells stamped with its generation.
+constexpr std::uint32_t kNone = 0xFFFFFFFFu;
+
+// Dijkstra (1959) on the 8-connected grid from padded cell `source`. With `kStops`, it returns
+// the first cell in (distance, row-major index) order for which accept(map index) holds, or
+// kNone; without, it settles everything reachable. Results stay in scratch().nodes for cells
+// stamped with its generation.
 //
-// The priority queue is a ring of unit-width buckets (Dial 1969): every step costs at least 1, so
-// a cell settled from bucket [k, k + 1) only reaches buckets k + 1 and k + 2, and all of bucket k
-// is final once the earlier buckets are done. Sorting each bucket by (distance, index) keeps the
-// exact settle order of a binary-heap Dijkstra, so parents are the same, at a fraction of the cost.
+// Every step costs 1 or sqrt(2), so the queue is two FIFO queues, one per step length: cells leave
+// in nondecreasing distance, so the entries pushed by a straight (diagonal) step are in
+// nondecreasing order too, and the smaller of the two heads is always the next cell (the
+// two-queue form of Dial's 1969 bucket queue; Ahuja, Magnanti, Orlin 1993, section 4.6). That
+// settles cells by distance alone, in O(cells), without the sorting a tie order would need; the
+// tie order matters only for the answer of an accept search (resolved below among the cells of
+// the answer's distance) and for paths, which are recovered from the distances by the settle-order
+// rule (DistanceField::path_to).
 //
 // Distances are kept exactly as a count of straight and diagonal steps, a + b sqrt(2); the double
 // key is recomputed from the counts rather than accumulated, so equal path lengths give
 // bit-identical distances whichever way they were reached (and distance(a, b) == distance(b, a)).
 // Different lengths differ by at least 1 / (3 (|a| + |b|)) (a Pell-equation bound), far above
 // double rounding for any map that fits in memory, so the double order is the exact order.
-template <typename Accept>
-std::int64_t search(const GridMap& map, Cell source, Accept&& accept) {
+template <bool kStops, typename Accept>
+std::uint32_t search(const MotionGrid& grid, std::uint32_t source, Accept&& accept) {
   SearchScratch& s = scratch();
-  s.prepare(map.size());
-  const int w = map.width();
-  const int h = map.height();
+  s.prepare(grid.padded_size());
   const std::uint32_t gen = s.generation;
   Node* nodes = s.nodes.data();
-  const auto src = static_cast<std::uint32_t>(map.index(source));
-  nodes[src] = Node{0, 0, -1, gen};
-  s.buckets[0].push_back({0.0, src});
-  std::size_t pending = 1;  // entries in all buckets
-  for (std::int64_t level = 0; pending > 0; ++level) {
-    std::vector<HeapItem>& bucket = s.buckets[level % 3];
-    if (bucket.empty())
-      continue;
-    pending -= bucket.size();
-    std::sort(bucket.begin(), bucket.end(), before);
-    for (const HeapItem& top : bucket) {
-      const std::uint32_t u = top.index;
-      const Node nu = nodes[u];
-      // A stale entry: the cell was improved after it was queued.
-      if (top.key > nu.dist())
+  const std::uint8_t* moves = grid.moves_data();
+  std::int32_t off[8];
+  for (int k = 0; k < 8; ++k)
+    off[k] = grid.offset(k);
+  std::vector<Entry>& straight = s.queue[0];
+  std::vector<Entry>& diagonal = s.queue[1];
+  nodes[source] = Node{0, 0, gen};
+  straight.push_back({0.0, source});
+  std::size_t hs = 0;
+  std::size_t hd = 0;
+  std::uint32_t found = kNone;
+  double found_key = 0.0;
+  while (true) {
+    Entry e;
+    if (hs < straight.size()) {
+      if (hd < diagonal.size() && diagonal[hd].key < straight[hs].key) {
+        e = diagonal[hd++];
+      } else {
+        e = straight[hs++];
+      }
+    } else if (hd < diagonal.size()) {
+      e = diagonal[hd++];
+    } else {
+      break;
+    }
+    const Node nu = nodes[e.cell];
+    if (e.key > nu.dist())
+      continue;  // a stale entry: the cell was improved after it was queued
+    if constexpr (kStops) {
+      if (found != kNone) {
+        // Every cell at the answer's distance leaves before any farther one: the first in
+        // row-major order among the accepted ones is the answer.
+        if (e.key > found_key)
+          break;
+        if (e.cell < found && accept(grid.unpadded(e.cell)))
+          found = e.cell;
         continue;
-      if (accept(static_cast<std::size_t>(u)))
-        return u;
-      const int x = static_cast<int>(u % static_cast<std::uint32_t>(w));
-      const int y = static_cast<int>(u / static_cast<std::uint32_t>(w));
-      bool open[4];
-      for (int k = 0; k < 8; ++k) {
-        const int nx = x + kMoves[k].dx;
-        const int ny = y + kMoves[k].dy;
-        const auto v = static_cast<std::uint32_t>(ny * w + nx);
-        if (k < 4) {
-          open[k] = nx >= 0 && ny >= 0 && nx < w && ny < h && map.is_free(v);
-          if (!open[k])
-            continue;
-        } else if (!open[kMoves[k].side_a] || !open[kMoves[k].side_b] || !map.is_free(v)) {
-          continue;  // both side cells on the map put the diagonal cell on the map too
-        }
-        const std::int32_t a = nu.straight + (k < 4 ? 1 : 0);
-        const std::int32_t b = nu.diagonal + (k < 4 ? 0 : 1);
-        const double d = static_cast<double>(a) + static_cast<double>(b) * kSqrt2;
-        Node& nv = nodes[v];
-        if (nv.stamp != gen || d < nv.dist()) {
-          nv = Node{a, b, static_cast<std::int32_t>(u), gen};
-          // d >= level + 1 always; the max only guards the bucket being read against rounding.
-          const std::int64_t target = std::max(static_cast<std::int64_t>(d), level + 1);
-          s.buckets[target % 3].push_back({d, v});
-          ++pending;
-        }
+      }
+      if (accept(grid.unpadded(e.cell))) {
+        found = e.cell;
+        found_key = e.key;
+        continue;
       }
     }
-    bucket.clear();
+    const unsigned mv = moves[e.cell];
+    if (mv == 0)
+      continue;
+    for (int k = 0; k < 8; ++k) {
+      if ((mv & (1u << k)) == 0)
+        continue;
+      const std::uint32_t v = e.cell + static_cast<std::uint32_t>(off[k]);
+      const std::int32_t a = nu.straight + (k < 4 ? 1 : 0);
+      const std::int32_t b = nu.diagonal + (k < 4 ? 0 : 1);
+      const double d = static_cast<double>(a) + static_cast<double>(b) * kSqrt2;
+      Node& nv = nodes[v];
+      if (nv.stamp != gen || d < nv.dist()) {
+        nv = Node{a, b, gen};
+        (k < 4 ? straight : diagonal).push_back({d, v});
+      }
+    }
   }
-  return -1;
+  return found;
 }
 
-}  // namespace
-
-DistanceField::DistanceField(const GridMap& map, Cell source)
-    : source_(source), width_(map.width()) {
-  MAGEX_CHECK(map.is_free(source));
-  search(map, source, [](std::size_t) { return false; });
+// The predecessor of settled padded cell v in the scratch's search tree: among the neighbours u
+// with a legal step u -> v whose exact count plus the step equals v's, the one a Dijkstra
+// settling in (distance, row-major index) order settles first, i.e. the first to reach v's final
+// distance and so its parent: a diagonal predecessor (distance d - sqrt 2) before a straight one
+// (d - 1), then the lowest index. Legality is symmetric, so v's own moves name the candidates.
+std::uint32_t scratch_parent(const MotionGrid& grid, std::uint32_t v) {
   const SearchScratch& s = scratch();
-  const std::uint32_t gen = s.generation;
-  distance_.resize(map.size());
-  parent_.resize(map.size());
-  for (std::size_t i = 0; i < map.size(); ++i) {
-    const Node& node = s.nodes[i];
-    const bool reached = node.stamp == gen;
-    distance_[i] = reached ? node.dist() : kUnreachable;
-    parent_[i] = reached ? node.parent : -1;
+  const Node nv = s.nodes[v];
+  const unsigned mv = grid.moves(v);
+  std::uint32_t best = kNone;
+  for (int pass = 0; pass < 2 && best == kNone; ++pass) {
+    const int k0 = pass == 0 ? 4 : 0;  // diagonals first
+    for (int k = k0; k < k0 + 4; ++k) {
+      if ((mv & (1u << k)) == 0)
+        continue;
+      const std::uint32_t u = v + static_cast<std::uint32_t>(grid.offset(k));
+      const Node& nu = s.nodes[u];
+      if (nu.stamp != s.generation)
+        continue;
+      const bool fits = k < 4 ? nu.straight + 1 == nv.straight && nu.diagonal == nv.diagonal
+                              : nu.straight == nv.straight && nu.diagonal + 1 == nv.diagonal;
+      if (fits && u < best)
+        best = u;
+    }
   }
+  return best;
 }
 
-std::vector<Cell> nearest_path(const GridMap& map, Cell source,
-                               const std::function<bool(std::size_t)>& accept) {
-  MAGEX_CHECK(map.is_free(source));
-  const std::int64_t found = search(map, source, accept);
+std::vector<Cell> scratch_path(const MotionGrid& grid, std::uint32_t source, std::uint32_t found) {
   std::vector<Cell> path;
-  if (found < 0)
+  if (found == kNone)
     return path;
-  const SearchScratch& s = scratch();
-  for (std::int64_t i = found; i >= 0; i = s.nodes[static_cast<std::size_t>(i)].parent) {
-    path.push_back(map.cell(static_cast<std::size_t>(i)));
+  for (std::uint32_t v = found;; v = scratch_parent(grid, v)) {
+    MAGEX_CHECK(v != kNone);
+    path.push_back(grid.cell(v));
+    if (v == source)
+      break;
   }
   std::reverse(path.begin(), path.end());
   return path;
 }
 
-std::vector<Cell> shortest_path(const GridMap& map, Cell from, Cell to) {
-  if (!map.is_free(to))
-    return {};
-  const std::size_t goal = map.index(to);
-  return nearest_path(map, from, [goal](std::size_t i) { return i == goal; });
+template <typename Accept>
+std::vector<Cell> nearest_on(const MotionGrid& grid, Cell source, Accept&& accept) {
+  const std::uint32_t src = grid.padded(source);
+  MAGEX_CHECK(grid.is_free(src));
+  const std::uint32_t found = search<true>(grid, src, accept);
+  return scratch_path(grid, src, found);
+}
+
+// Per-thread stamps over map cells, for walks over a field (path_to_source).
+struct MarkScratch {
+  std::vector<std::uint32_t> stamp;
+  std::uint32_t generation = 0;
+  std::uint32_t prepare(std::size_t n) {
+    if (stamp.size() < n) {
+      stamp.assign(n, 0);
+      generation = 0;
+    }
+    if (++generation == 0) {
+      std::fill(stamp.begin(), stamp.end(), 0u);
+      generation = 1;
+    }
+    return generation;
+  }
+};
+
+MarkScratch& marks() {
+  thread_local MarkScratch m;
+  return m;
+}
+
+constexpr int kDx[8] = {1, -1, 0, 0, 1, -1, 1, -1};
+constexpr int kDy[8] = {0, 0, 1, -1, 1, 1, -1, -1};
+
+}  // namespace
+
+DistanceField::DistanceField(const GridMap& map, Cell source)
+    : DistanceField(cached_motion_grid(map), source) {}
+
+DistanceField::DistanceField(const MotionGrid& grid, Cell source)
+    : source_(source), width_(grid.width()), height_(grid.height()) {
+  const std::uint32_t src = grid.padded(source);
+  MAGEX_CHECK(source.x >= 0 && source.y >= 0 && source.x < width_ && source.y < height_);
+  MAGEX_CHECK(grid.is_free(src));
+  search<false>(grid, src, [](std::size_t) { return false; });
+  const SearchScratch& s = scratch();
+  const std::uint32_t gen = s.generation;
+  const std::size_t n = size();
+  std::int32_t most = 0;
+  for (int y = 0; y < height_; ++y) {
+    const std::uint32_t row = grid.padded(Cell{0, y});
+    for (int x = 0; x < width_; ++x) {
+      const Node& node = s.nodes[row + static_cast<std::uint32_t>(x)];
+      if (node.stamp == gen)
+        most = std::max({most, node.straight, node.diagonal});
+    }
+  }
+  wide_ = most >= 0xFFFF;
+  steps_.assign(wide_ ? 2 * n : n, kNarrowNone);
+  std::size_t i = 0;
+  for (int y = 0; y < height_; ++y) {
+    const std::uint32_t row = grid.padded(Cell{0, y});
+    for (int x = 0; x < width_; ++x, ++i) {
+      const Node& node = s.nodes[row + static_cast<std::uint32_t>(x)];
+      if (node.stamp != gen)
+        continue;
+      if (wide_) {
+        steps_[2 * i] = static_cast<std::uint32_t>(node.straight);
+        steps_[2 * i + 1] = static_cast<std::uint32_t>(node.diagonal);
+      } else {
+        steps_[i] = static_cast<std::uint32_t>(node.straight) << 16 |
+                    static_cast<std::uint32_t>(node.diagonal);
+      }
+    }
+  }
+}
+
+std::optional<StepCount> DistanceField::steps(std::size_t index) const {
+  if (!wide_) {
+    const std::uint32_t p = steps_[index];
+    if (p == kNarrowNone)
+      return std::nullopt;
+    return StepCount{static_cast<std::int32_t>(p >> 16), static_cast<std::int32_t>(p & 0xFFFFu)};
+  }
+  const std::uint32_t a = steps_[2 * index];
+  if (a == kWideNone)
+    return std::nullopt;
+  return StepCount{static_cast<std::int32_t>(a), static_cast<std::int32_t>(steps_[2 * index + 1])};
+}
+
+std::vector<double> DistanceField::distances() const {
+  std::vector<double> out(size());
+  for (std::size_t i = 0; i < out.size(); ++i)
+    out[i] = distance(i);
+  return out;
+}
+
+// Reachable cells of the field are free and in the source's component, and a free cell beside a
+// reachable one is reachable too, so a step between two reachable cells is legal exactly when
+// (for a diagonal) both cells it passes beside are reachable: the field alone decides legality.
+std::int64_t DistanceField::parent(std::size_t v) const {
+  const std::optional<StepCount> sv = steps(v);
+  MAGEX_CHECK(sv.has_value());
+  if (sv->straight == 0 && sv->diagonal == 0)
+    return -1;
+  const int x = static_cast<int>(v % static_cast<std::size_t>(width_));
+  const int y = static_cast<int>(v / static_cast<std::size_t>(width_));
+  const auto at = [&](int cx, int cy) -> std::optional<StepCount> {
+    if (cx < 0 || cy < 0 || cx >= width_ || cy >= height_)
+      return std::nullopt;
+    return steps(static_cast<std::size_t>(cy) * static_cast<std::size_t>(width_) +
+                 static_cast<std::size_t>(cx));
+  };
+  std::int64_t best = -1;
+  for (int pass = 0; pass < 2 && best < 0; ++pass) {
+    const int k0 = pass == 0 ? 4 : 0;  // diagonal predecessors first (see path_to)
+    for (int k = k0; k < k0 + 4; ++k) {
+      const int ux = x + kDx[k];
+      const int uy = y + kDy[k];
+      const std::optional<StepCount> su = at(ux, uy);
+      if (!su)
+        continue;
+      if (k >= 4 && (!at(ux, y) || !at(x, uy)))
+        continue;  // would cut a corner
+      const bool fits = k < 4 ? su->straight + 1 == sv->straight && su->diagonal == sv->diagonal
+                              : su->straight == sv->straight && su->diagonal + 1 == sv->diagonal;
+      const std::int64_t u = static_cast<std::int64_t>(uy) * width_ + ux;
+      if (fits && (best < 0 || u < best))
+        best = u;
+    }
+  }
+  MAGEX_CHECK(best >= 0);
+  return best;
 }
 
 std::vector<Cell> DistanceField::path_from(Cell target) const {
   std::vector<Cell> path;
-  if (target.x < 0 || target.y < 0 || target.x >= width_ || width_ == 0)
+  if (target.x < 0 || target.y < 0 || target.x >= width_ || target.y >= height_ ||
+      !reachable(target))
     return path;
-  const std::size_t height = distance_.size() / static_cast<std::size_t>(width_);
-  if (static_cast<std::size_t>(target.y) >= height || !reachable(target))
-    return path;
-  std::int32_t i = target.y * width_ + target.x;
-  while (i >= 0) {
-    path.push_back({i % width_, i / width_});
-    i = parent_[static_cast<std::size_t>(i)];
+  for (std::int64_t i = static_cast<std::int64_t>(target.y) * width_ + target.x; i >= 0;
+       i = parent(static_cast<std::size_t>(i))) {
+    path.push_back({static_cast<int>(i % width_), static_cast<int>(i / width_)});
   }
   return path;
 }
@@ -208,25 +337,225 @@ std::vector<Cell> DistanceField::path_to(Cell target) const {
   return path;
 }
 
+// The cells on shortest paths between `from` and the source t are those reached from `from` by
+// steps that each bring t exactly one step length nearer (a cell x on such a path has
+// d(from, x) = D - d(t, x), D = d(from, t)). The field from `from` would give every one of them
+// the predecessor it settles first among its neighbours u on those paths with
+// d(from, u) + step = d(from, x), i.e. d(t, u) = d(t, x) + step: a diagonal one first (nearest
+// to `from`), then the lowest index. So the walk from t back to `from` needs only this field and
+// the marked cells.
+std::vector<Cell> DistanceField::path_to_source(Cell from) const {
+  std::vector<Cell> path;
+  if (from.x < 0 || from.y < 0 || from.x >= width_ || from.y >= height_ || !reachable(from))
+    return path;
+  const auto index = [&](int x, int y) {
+    return static_cast<std::size_t>(y) * static_cast<std::size_t>(width_) +
+           static_cast<std::size_t>(x);
+  };
+  const auto at = [&](int x, int y) -> std::optional<StepCount> {
+    if (x < 0 || y < 0 || x >= width_ || y >= height_)
+      return std::nullopt;
+    return steps(index(x, y));
+  };
+  const auto one_step_nearer = [&](int k, const StepCount& far, const StepCount& near) {
+    return k < 4 ? near.straight + 1 == far.straight && near.diagonal == far.diagonal
+                 : near.straight == far.straight && near.diagonal + 1 == far.diagonal;
+  };
+  MarkScratch& m = marks();
+  const std::uint32_t gen = m.prepare(size());
+  std::vector<std::size_t> stack{index(from.x, from.y)};
+  m.stamp[stack.back()] = gen;
+  while (!stack.empty()) {
+    const std::size_t c = stack.back();
+    stack.pop_back();
+    const int x = static_cast<int>(c % static_cast<std::size_t>(width_));
+    const int y = static_cast<int>(c / static_cast<std::size_t>(width_));
+    const StepCount sc = *steps(c);
+    for (int k = 0; k < 8; ++k) {
+      const int nx = x + kDx[k];
+      const int ny = y + kDy[k];
+      const std::optional<StepCount> sn = at(nx, ny);
+      if (!sn || !one_step_nearer(k, sc, *sn))
+        continue;
+      if (k >= 4 && (!at(nx, y) || !at(x, ny)))
+        continue;
+      const std::size_t n = index(nx, ny);
+      if (m.stamp[n] != gen) {
+        m.stamp[n] = gen;
+        stack.push_back(n);
+      }
+    }
+  }
+  const std::size_t start = index(from.x, from.y);
+  std::size_t v = index(source_.x, source_.y);
+  MAGEX_CHECK(m.stamp[v] == gen);
+  path.push_back(source_);
+  while (v != start) {
+    const int x = static_cast<int>(v % static_cast<std::size_t>(width_));
+    const int y = static_cast<int>(v / static_cast<std::size_t>(width_));
+    const StepCount sv = *steps(v);
+    std::size_t best = size();
+    for (int pass = 0; pass < 2 && best == size(); ++pass) {
+      const int k0 = pass == 0 ? 4 : 0;
+      for (int k = k0; k < k0 + 4; ++k) {
+        const int ux = x + kDx[k];
+        const int uy = y + kDy[k];
+        if (ux < 0 || uy < 0 || ux >= width_ || uy >= height_)
+          continue;
+        const std::size_t u = index(ux, uy);
+        if (m.stamp[u] != gen)
+          continue;
+        if (k >= 4 && (!at(ux, y) || !at(x, uy)))
+          continue;
+        // u is nearer `from`, so farther from the source: v is one step nearer than u.
+        if (one_step_nearer(k, *steps(u), sv) && u < best)
+          best = u;
+      }
+    }
+    MAGEX_CHECK(best < size());
+    v = best;
+    path.push_back({static_cast<int>(v % static_cast<std::size_t>(width_)),
+                    static_cast<int>(v / static_cast<std::size_t>(width_))});
+  }
+  std::reverse(path.begin(), path.end());
+  return path;
+}
+
+std::vector<Cell> nearest_path(const GridMap& map, Cell source,
+                               const std::function<bool(std::size_t)>& accept) {
+  MAGEX_CHECK(map.is_free(source));
+  return nearest_on(cached_motion_grid(map), source, accept);
+}
+
+std::vector<Cell> nearest_path(const MotionGrid& grid, Cell source,
+                               const std::function<bool(std::size_t)>& accept) {
+  return nearest_on(grid, source, accept);
+}
+
+std::vector<Cell> shortest_path(const GridMap& map, Cell from, Cell to) {
+  if (!map.is_free(to))
+    return {};
+  MAGEX_CHECK(map.is_free(from));
+  return shortest_path(cached_motion_grid(map), from, to);
+}
+
+std::vector<Cell> shortest_path(const MotionGrid& grid, Cell from, Cell to) {
+  if (to.x < 0 || to.y < 0 || to.x >= grid.width() || to.y >= grid.height() ||
+      !grid.is_free(grid.padded(to)))
+    return {};
+  const std::size_t goal = static_cast<std::size_t>(to.y) * static_cast<std::size_t>(grid.width()) +
+                           static_cast<std::size_t>(to.x);
+  return nearest_on(grid, from, [goal](std::size_t i) { return i == goal; });
+}
+
+DistanceStore::DistanceStore(const GridMap& map, std::size_t budget_bytes)
+    : map_(&map), motion_(map), budget_(budget_bytes) {}
+
+std::shared_ptr<const DistanceField> DistanceStore::find(Cell source) const {
+  std::lock_guard lock(mutex_);
+  const auto it = fields_.find(source);
+  return it == fields_.end() ? nullptr : it->second;
+}
+
+std::shared_ptr<const DistanceField> DistanceStore::field(Cell source) const {
+  if (auto found = find(source))
+    return found;
+  // Computed outside the lock; should another thread store the same field meanwhile, its copy is
+  // the one kept (the two are equal).
+  auto computed = std::make_shared<const DistanceField>(motion_, source);
+  std::lock_guard lock(mutex_);
+  if (const auto it = fields_.find(source); it != fields_.end())
+    return it->second;
+  if (bytes_ + computed->memory_bytes() <= budget_) {
+    bytes_ += computed->memory_bytes();
+    fields_.emplace(source, computed);
+  }
+  return computed;
+}
+
+void DistanceStore::keep(std::span<const Cell> sources) const {
+  for (const Cell c : sources) {
+    if (!map_->is_free(c) || find(c) != nullptr)
+      continue;
+    auto computed = std::make_shared<const DistanceField>(motion_, c);
+    std::lock_guard lock(mutex_);
+    if (fields_.emplace(c, computed).second)
+      bytes_ += computed->memory_bytes();
+  }
+}
+
+std::size_t DistanceStore::stored() const {
+  std::lock_guard lock(mutex_);
+  return fields_.size();
+}
+
+std::size_t DistanceStore::stored_bytes() const {
+  std::lock_guard lock(mutex_);
+  return bytes_;
+}
+
+namespace {
+
+// Fields kept by one cache by default: as many as fit in 64 MiB, at least 8.
+std::size_t default_capacity(const GridMap& map) {
+  constexpr std::size_t kBudgetBytes = std::size_t{64} << 20;
+  const std::size_t per_field = std::max<std::size_t>(map.size() * 4, 1);
+  return std::max<std::size_t>(kBudgetBytes / per_field, 8);
+}
+
+constexpr std::size_t kRememberedPaths = 4;
+
+}  // namespace
+
 DistanceCache::DistanceCache(const GridMap& map, std::size_t capacity)
-    : map_(&map), capacity_(capacity) {
-  MAGEX_CHECK(capacity >= 1);
+    : map_(&map), capacity_(capacity > 0 ? capacity : default_capacity(map)) {}
+
+DistanceCache::DistanceCache(std::shared_ptr<const DistanceStore> store, std::size_t capacity)
+    : map_(&store->map()),
+      store_(std::move(store)),
+      capacity_(capacity > 0 ? capacity : default_capacity(*map_)) {}
+
+const MotionGrid& DistanceCache::motion() const {
+  return store_ != nullptr ? store_->motion() : cached_motion_grid(*map_);
+}
+
+std::shared_ptr<const DistanceField> DistanceCache::lookup(Cell source) {
+  if (const auto it = index_.find(source); it != index_.end()) {
+    Slot& slot = slots_[it->second];
+    slot.used = ++clock_;
+    return slot.field;
+  }
+  return nullptr;
+}
+
+std::shared_ptr<const DistanceField> DistanceCache::compute(Cell source) {
+  std::shared_ptr<const DistanceField> field;
+  if (store_ != nullptr) {
+    field = store_->field(source);
+  } else {
+    field = std::make_shared<const DistanceField>(*map_, source);
+    ++computed_;
+  }
+  if (slots_.size() < capacity_) {
+    index_.emplace(source, slots_.size());
+    slots_.push_back({source, field, ++clock_});
+    return field;
+  }
+  std::size_t oldest = 0;
+  for (std::size_t k = 1; k < slots_.size(); ++k) {
+    if (slots_[k].used < slots_[oldest].used)
+      oldest = k;
+  }
+  index_.erase(slots_[oldest].source);
+  slots_[oldest] = {source, field, ++clock_};
+  index_.emplace(source, oldest);
+  return field;
 }
 
 std::shared_ptr<const DistanceField> DistanceCache::shared_field(Cell source) {
-  if (auto it = entries_.find(source); it != entries_.end()) {
-    order_.splice(order_.begin(), order_, it->second.position);
-    return it->second.field;
-  }
-  auto field = std::make_shared<const DistanceField>(*map_, source);
-  ++computed_;
-  while (entries_.size() >= capacity_) {
-    entries_.erase(order_.back());
-    order_.pop_back();
-  }
-  order_.push_front(source);
-  entries_.emplace(source, Entry{field, order_.begin()});
-  return field;
+  if (auto field = lookup(source))
+    return field;
+  return compute(source);
 }
 
 const DistanceField& DistanceCache::field(Cell source) {
@@ -234,20 +563,47 @@ const DistanceField& DistanceCache::field(Cell source) {
 }
 
 const DistanceField* DistanceCache::find(Cell source) {
-  auto it = entries_.find(source);
-  if (it == entries_.end())
-    return nullptr;
-  order_.splice(order_.begin(), order_, it->second.position);
-  return it->second.field.get();
+  if (auto field = lookup(source))
+    return field.get();
+  if (store_ != nullptr) {
+    if (auto field = store_->find(source)) {
+      // Kept here too, so the next look-up takes no lock; the store keeps it alive.
+      if (slots_.size() < capacity_) {
+        index_.emplace(source, slots_.size());
+        slots_.push_back({source, field, ++clock_});
+      }
+      return field.get();
+    }
+  }
+  return nullptr;
 }
 
 double DistanceCache::distance(Cell from, Cell to) {
   // Reuse whichever end already has a field; the exact step counts make both directions equal.
-  if (auto it = entries_.find(to); it != entries_.end() && !entries_.contains(from)) {
-    order_.splice(order_.begin(), order_, it->second.position);
-    return it->second.field->distance(from);
+  if (index_.find(from) == index_.end()) {
+    if (const DistanceField* f = find(to))
+      return f->distance(from);
   }
   return field(from).distance(to);
+}
+
+void DistanceCache::remember_path(std::vector<Cell> path) {
+  if (path.empty())
+    return;
+  if (paths_.size() >= kRememberedPaths)
+    paths_.erase(paths_.begin());
+  paths_.push_back(std::move(path));
+}
+
+std::optional<std::vector<Cell>> DistanceCache::take_path(Cell from, Cell to) {
+  for (auto it = paths_.begin(); it != paths_.end(); ++it) {
+    if (it->front() == from && it->back() == to) {
+      std::vector<Cell> path = std::move(*it);
+      paths_.erase(it);
+      return path;
+    }
+  }
+  return std::nullopt;
 }
 
 }  // namespace magex::map

@@ -13,13 +13,15 @@ void GraphFrontierPlanner::assign_nodes(const sim::World& world, std::span<const
   std::vector<int> order(idle_agents.begin(), idle_agents.end());
   std::sort(order.begin(), order.end());
   for (int agent : order) {
-    const map::DistanceField& field = world.distances().field(world.agent(agent).position);
+    const Cell from = world.agent(agent).position;
     int best = -1;
     double best_d = map::kUnreachable;
     for (int k : available) {  // ascending ids; strict < keeps the lowest id on ties
       if (taken[static_cast<std::size_t>(k)])
         continue;
-      const double d = field.distance(tracker().centre(k));
+      // From the centre's field, which the map's store keeps for every episode: path distances
+      // are exactly symmetric, so this is the agent's distance to the centre.
+      const double d = world.distances().field(tracker().centre(k)).distance(from);
       if (d < best_d) {
         best_d = d;
         best = k;

@@ -7,6 +7,13 @@
 
 namespace magex::plan {
 
+GraphPlanner::GraphPlanner(const GraphPlanner& other)
+    : Planner(other),
+      config_(other.config_),
+      problem_(other.problem_),
+      tracker_(other.tracker_),
+      in_cleanup_(other.in_cleanup_) {}
+
 Capabilities GraphPlanner::capabilities() const {
   Capabilities c;
   c.needs_region_graph = true;

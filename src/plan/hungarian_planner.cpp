@@ -21,14 +21,15 @@ void HungarianPlanner::assign_nodes(const sim::World& world, std::span<const int
   const int rows = static_cast<int>(agents.size());
   const int cols = static_cast<int>(available.size());
   std::vector<double> cost(static_cast<std::size_t>(rows) * static_cast<std::size_t>(cols));
-  for (int i = 0; i < rows; ++i) {
+  for (int j = 0; j < cols; ++j) {
+    // Targetable nodes have reachable centres, and every agent is in the start's component. The
+    // centres' fields stay in the map's store, and distances are exactly symmetric.
     const map::DistanceField& field =
-        world.distances().field(world.agent(agents[static_cast<std::size_t>(i)]).position);
-    for (int j = 0; j < cols; ++j) {
-      // Targetable nodes have reachable centres, and every agent is in the start's component.
+        world.distances().field(tracker().centre(available[static_cast<std::size_t>(j)]));
+    for (int i = 0; i < rows; ++i) {
       cost[static_cast<std::size_t>(i) * static_cast<std::size_t>(cols) +
            static_cast<std::size_t>(j)] =
-          field.distance(tracker().centre(available[static_cast<std::size_t>(j)]));
+          field.distance(world.agent(agents[static_cast<std::size_t>(i)]).position);
     }
   }
   const AssignmentSolution solution = solve_assignment(cost, rows, cols);

@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -27,24 +28,35 @@ double makespan_lower_bound(const map::GridMap& map, const sim::Lidar& lidar, Ce
     throw PlanningError("lower bound: start (" + std::to_string(start.x) + ", " +
                         std::to_string(start.y) + ") is off the map or inside an obstacle");
   }
+  return makespan_lower_bound(*sim::MapContext::shared(map, lidar.range_cells()), start,
+                              coverage_target);
+}
+
+double makespan_lower_bound(const sim::MapContext& context, Cell start, double coverage_target) {
+  const map::GridMap& map = context.map();
+  if (!map.is_free(start)) {
+    throw PlanningError("lower bound: start (" + std::to_string(start.x) + ", " +
+                        std::to_string(start.y) + ") is off the map or inside an obstacle");
+  }
   if (!(coverage_target > 0.0 && coverage_target <= 1.0)) {
     throw ConfigError("coverage_target", std::to_string(coverage_target), "must be in (0, 1]");
   }
-  const map::DistanceField field(map, start);
-  const std::vector<double>& dist = field.distances();
+  const std::shared_ptr<const map::DistanceField> field = context.distances()->field(start);
+  // Cells off the start's component never count, so the visible sets restricted to a cell's
+  // component (the start's, for every reachable cell) are all that matter.
   std::vector<double> lb(map.size(), std::numeric_limits<double>::infinity());
   for (std::size_t p = 0; p < map.size(); ++p) {
-    const double d = dist[p];
+    const double d = field->distance(p);
     if (!(d < map::kUnreachable))
       continue;
-    lidar.for_each_visible(map, map.cell(p), [&](std::size_t c) {
+    context.for_each_visible(p, [&](std::size_t c) {
       if (d < lb[c])
         lb[c] = d;
     });
   }
   std::vector<double> needed;
   for (std::size_t c = 0; c < map.size(); ++c) {
-    if (dist[c] < map::kUnreachable)
+    if (field->distance(c) < map::kUnreachable)
       needed.push_back(lb[c]);  // every reachable cell sees itself
   }
   if (needed.empty())

@@ -52,11 +52,14 @@ void MtspPlanner::assign_nodes(const sim::World& world, std::span<const int> idl
       from = *s.target;
       rp.start_cost[static_cast<std::size_t>(a)] = world.distances().distance(from, s.position);
     }
-    const map::DistanceField& field = world.distances().field(from);
+    // From the centres' fields, which the map's store keeps for every episode: path distances
+    // are exactly symmetric.
     for (int v = 0; v < n; ++v) {
       rp.agent_to_node[static_cast<std::size_t>(a) * static_cast<std::size_t>(n) +
                        static_cast<std::size_t>(v)] =
-          field.distance(tracker().centre(available[static_cast<std::size_t>(v)]));
+          world.distances()
+              .field(tracker().centre(available[static_cast<std::size_t>(v)]))
+              .distance(from);
     }
   }
   const std::uint64_t seed = mix_seed(problem().seed, {events_++});

@@ -2,7 +2,10 @@
 #include "magex/plan/node_tracker.hpp"
 
 #include <algorithm>
+#include <memory>
+#include <span>
 #include <string>
+#include <utility>
 
 #include "magex/core/check.hpp"
 #include "magex/core/error.hpp"
@@ -28,9 +31,8 @@ void NodeTracker::reset(const map::GridMap& map, const seg::RegionGraph& graph, 
   rule_ = rule;
   fraction_ = explored_fraction;
   initialised_ = false;
-  centre_node_.assign(map.size(), -1);
-  counted_.assign(map.size(), 0);
-  counted_total_ = 0;
+  centre_node_.reset();
+  log_cursor_ = 0;
   detected_.assign(n, 0);
   total_.assign(n, 0);
   visited_.assign(n, 0);
@@ -42,16 +44,18 @@ void NodeTracker::reset(const map::GridMap& map, const seg::RegionGraph& graph, 
 void NodeTracker::initialise(const sim::World& world) {
   initialised_ = true;
   std::string unusable;
+  auto centre_node = std::make_shared<std::vector<std::int32_t>>(map_->size(), -1);
   for (std::size_t k = 0; k < graph_->nodes.size(); ++k) {
     const Cell c = graph_->nodes[k].centre;
     if (map_->is_free(c) && world.is_reachable(map_->index(c))) {
-      std::int32_t& slot = centre_node_[map_->index(c)];
+      std::int32_t& slot = (*centre_node)[map_->index(c)];
       if (slot < 0)
         slot = static_cast<std::int32_t>(k);
     } else {
       unusable += (unusable.empty() ? "" : ", ") + std::to_string(k);
     }
   }
+  centre_node_ = std::move(centre_node);
   for (std::size_t i = 0; i < map_->size(); ++i) {
     const int s = graph_->labels[i];
     if (s >= 0 && s < static_cast<int>(total_.size()) && world.is_reachable(i)) {
@@ -68,8 +72,6 @@ void NodeTracker::initialise(const sim::World& world) {
 }
 
 void NodeTracker::count_cell(std::size_t index) {
-  counted_[index] = 1;
-  ++counted_total_;
   const int s = graph_->labels[index];
   if (s >= 0 && s < num_nodes()) {
     ++detected_[static_cast<std::size_t>(s)];
@@ -82,7 +84,7 @@ void NodeTracker::refresh(int node) {
   if (explored_[k])
     return;  // explored never reverts: detection and visits only accumulate
   const Cell c = graph_->nodes[k].centre;
-  const bool usable = map_->is_free(c) && centre_node_[map_->index(c)] >= 0;
+  const bool usable = map_->is_free(c) && (*centre_node_)[map_->index(c)] >= 0;
   bool done = !usable || visited_[k] != 0;
   if (!done && rule_ == ExploredRule::kSegmentDetected) {
     done = static_cast<double>(detected_[k]) >= fraction_ * static_cast<double>(total_[k]);
@@ -93,27 +95,18 @@ void NodeTracker::refresh(int node) {
   }
 }
 
-void NodeTracker::recount(const sim::World& world) {
-  for (std::size_t i = 0; i < map_->size(); ++i) {
-    if (counted_[i] == 0 && world.is_detected(i))
-      count_cell(i);
-  }
-}
-
 void NodeTracker::update(const sim::World& world) {
   MAGEX_CHECK(graph_ != nullptr);
   if (!initialised_)
     initialise(world);
-  const int r = world.lidar().range_cells();
-  const int w = map_->width();
-  const int h = map_->height();
+  const std::vector<std::int32_t>& centre_node = *centre_node_;
   for (int a = 0; a < world.num_agents(); ++a) {
     const Cell p = world.agent(a).position;
     Cell& last = last_position_[static_cast<std::size_t>(a)];
     if (p == last)
       continue;
     last = p;
-    const std::int32_t at = centre_node_[map_->index(p)];
+    const std::int32_t at = centre_node[map_->index(p)];
     if (at >= 0) {
       // Every node sharing this centre cell is visited (normally just one).
       for (int k = at; k < num_nodes(); ++k) {
@@ -123,22 +116,17 @@ void NodeTracker::update(const sim::World& world) {
         }
       }
     }
-    if (counted_total_ == world.detected_count())
-      continue;
-    const int x0 = std::max(0, p.x - r);
-    const int x1 = std::min(w - 1, p.x + r);
-    const int y0 = std::max(0, p.y - r);
-    const int y1 = std::min(h - 1, p.y + r);
-    for (int y = y0; y <= y1; ++y) {
-      for (int x = x0; x <= x1; ++x) {
-        const std::size_t i = map_->index(Cell{x, y});
-        if (counted_[i] == 0 && world.is_detected(i))
-          count_cell(i);
-      }
-    }
   }
-  if (counted_total_ != world.detected_count())
-    recount(world);
+  // Explored only accumulates, so the order in which detections are counted does not matter.
+  const std::span<const std::uint32_t> log = world.detection_log();
+  if (log_cursor_ > log.size()) {
+    // Another World than the one counted so far (a planner not reset between episodes): count
+    // its detections afresh.
+    std::fill(detected_.begin(), detected_.end(), 0);
+    log_cursor_ = 0;
+  }
+  for (; log_cursor_ < log.size(); ++log_cursor_)
+    count_cell(log[log_cursor_]);
 }
 
 std::vector<int> NodeTracker::unexplored_nodes() const {
@@ -152,9 +140,9 @@ std::vector<int> NodeTracker::unexplored_nodes() const {
 }
 
 int NodeTracker::node_at_centre(Cell c) const {
-  if (!map_->in_bounds(c))
+  if (!map_->in_bounds(c) || centre_node_ == nullptr)
     return -1;
-  return centre_node_[map_->index(c)];
+  return (*centre_node_)[map_->index(c)];
 }
 
 }  // namespace magex::plan

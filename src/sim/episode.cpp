@@ -1,7 +1,9 @@
 // SPDX-License-Identifier: MIT
 #include "magex/sim/episode.hpp"
 
+#include <memory>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "magex/sim/simulation.hpp"
@@ -20,9 +22,9 @@ std::string to_string(EpisodeStatus status) {
   return "unknown";
 }
 
-EpisodeResult run_episode(const map::GridMap& map, Cell start, int num_agents,
-                          Controller& controller, const SimConfig& config) {
-  Simulation simulation(map, start, num_agents, config);
+namespace {
+
+EpisodeResult run(Simulation& simulation, Controller& controller) {
   std::vector<Assignment> out;
   while (!simulation.done()) {
     out.clear();
@@ -31,6 +33,20 @@ EpisodeResult run_episode(const map::GridMap& map, Cell start, int num_agents,
   }
   controller.on_episode_end(simulation.world());
   return simulation.take_result();
+}
+
+}  // namespace
+
+EpisodeResult run_episode(const map::GridMap& map, Cell start, int num_agents,
+                          Controller& controller, const SimConfig& config) {
+  Simulation simulation(map, start, num_agents, config);
+  return run(simulation, controller);
+}
+
+EpisodeResult run_episode(std::shared_ptr<const MapContext> context, Cell start, int num_agents,
+                          Controller& controller, const SimConfig& config) {
+  Simulation simulation(std::move(context), start, num_agents, config);
+  return run(simulation, controller);
 }
 
 }  // namespace magex::sim

@@ -3,7 +3,10 @@
 
 #include <algorithm>
 #include <cstdint>
+#include <memory>
+#include <optional>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "magex/core/check.hpp"
@@ -56,6 +59,17 @@ const map::GridMap& checked_map(const map::GridMap& map, Cell start, int num_age
   return map;
 }
 
+const std::shared_ptr<const MapContext>& checked_context(
+    const std::shared_ptr<const MapContext>& context, const SimConfig& config) {
+  MAGEX_CHECK(context != nullptr);
+  if (config.sensor_range_cells != context->sensor_range_cells()) {
+    throw ConfigError("sensor_range_cells", std::to_string(config.sensor_range_cells),
+                      "must equal the map context's lidar range (" +
+                          std::to_string(context->sensor_range_cells()) + ")");
+  }
+  return context;
+}
+
 }  // namespace
 
 double ExactTime::value() const {
@@ -81,13 +95,27 @@ int compare(const ExactTime& p, const ExactTime& q) {
 }
 
 Simulation::Simulation(const map::GridMap& map, Cell start, int num_agents, const SimConfig& config)
-    : map_(checked_map(map, start, num_agents, config)),
+    : map_(&checked_map(map, start, num_agents, config)),
       config_(config),
-      lidar_(config.sensor_range_cells),
-      world_(map, lidar_, start, num_agents),
+      world_(MapContext::shared(map, config.sensor_range_cells), start, num_agents),
       motion_(static_cast<std::size_t>(num_agents)) {
-  max_steps_ = config.max_steps > 0 ? config.max_steps
-                                    : 100 * static_cast<std::int64_t>(world_.free_count());
+  begin();
+}
+
+Simulation::Simulation(std::shared_ptr<const MapContext> context, Cell start, int num_agents,
+                       const SimConfig& config)
+    : map_(&checked_map(checked_context(context, config)->map(), start, num_agents, config)),
+      config_(config),
+      world_(std::move(context), start, num_agents),
+      motion_(static_cast<std::size_t>(num_agents)) {
+  begin();
+}
+
+void Simulation::begin() {
+  map_ = &world_.map();
+  max_steps_ = config_.max_steps > 0 ? config_.max_steps
+                                     : 100 * static_cast<std::int64_t>(world_.free_count());
+  const int num_agents = world_.num_agents();
   for (int i = 0; i < num_agents; ++i)
     record_entry(i, world_.start());
   world_.set_time(0.0);
@@ -127,25 +155,34 @@ void Simulation::apply(const Assignment& assignment) {
   }
   const std::string who =
       "agent " + std::to_string(i) + ": controller target " + format_cell(target);
-  if (!map_.in_bounds(target)) {
-    throw PlanningError(who + " is off the map (" + std::to_string(map_.width()) + " x " +
-                        std::to_string(map_.height()) + " cells)");
+  if (!map_->in_bounds(target)) {
+    throw PlanningError(who + " is off the map (" + std::to_string(map_->width()) + " x " +
+                        std::to_string(map_->height()) + " cells)");
   }
-  if (!map_.is_free(target))
+  if (!map_->is_free(target))
     throw PlanningError(who + " is an obstacle cell");
   AgentState& a = world_.mutable_agent(i);
   Motion& m = motion(i);
   // An agent part-way through a step finishes it first: it plans from the cell it is entering.
   const bool mid_step = a.is_moving() && compare(m.step_start, now_) < 0;
   const Cell origin = mid_step ? a.path[a.path_next] : a.position;
-  if (!world_.is_reachable(map_.index(target))) {
+  if (!world_.is_reachable(map_->index(target))) {
     throw PlanningError(who + " is not reachable from " + format_cell(origin));
   }
-  // A cached field (a planner that measured distances from here) gives the path at once;
-  // otherwise a search that stops at the target finds the same path.
-  const map::DistanceField* field = world_.distances().find(origin);
-  std::vector<Cell> path =
-      field != nullptr ? field->path_to(target) : map::shortest_path(map_, origin, target);
+  // The same path however it is found: one the controller's search just found, a cached field
+  // from here (a planner measured distances from here) or to the target (a region centre), or
+  // else a search that stops at the target.
+  map::DistanceCache& distances = world_.distances();
+  std::vector<Cell> path;
+  if (std::optional<std::vector<Cell>> found = distances.take_path(origin, target)) {
+    path = std::move(*found);
+  } else if (const map::DistanceField* from = distances.find(origin)) {
+    path = from->path_to(target);
+  } else if (const map::DistanceField* to = distances.find(target)) {
+    path = to->path_to_source(origin);
+  } else {
+    path = map::shortest_path(distances.motion(), origin, target);
+  }
   MAGEX_CHECK(!path.empty() && path.front() == origin);
   result_.decision_log.push_back({now_.value(), i, target});
   ++result_.decisions;

@@ -8,7 +8,9 @@
 #include <cmath>
 #include <vector>
 
+#include "magex/map/floorplan.hpp"
 #include "magex/map/grid_map.hpp"
+#include "reference_distance_field.hpp"
 #include "sim_test_util.hpp"
 
 namespace magex::map {
@@ -127,6 +129,94 @@ TEST(DistanceField, DistancesAreExactlySymmetricAndDeterministic) {
     EXPECT_EQ(again.distances(), fa.distances());
     EXPECT_EQ(again.path_to(b), fa.path_to(b));
   }
+}
+
+// Maps on which the compact field and its derived paths are checked against the reference
+// Dijkstra with explicit parents: random clutter of several densities (narrow passages, pinches,
+// isolated pockets) and generated floor plans (rooms, doors, long corridors).
+std::vector<GridMap> reference_maps() {
+  std::vector<GridMap> maps;
+  for (std::uint64_t seed = 0; seed < 24; ++seed) {
+    Rng rng(seed + 500);
+    const int w = static_cast<int>(rng.uniform_int(1, 40));
+    const int h = static_cast<int>(rng.uniform_int(1, 30));
+    maps.push_back(sim::testutil::random_map(w, h, rng.uniform(0.0, 0.45), seed));
+  }
+  for (std::uint64_t seed = 1; seed <= 4; ++seed) {
+    FloorplanConfig fc;
+    fc.width_cells = 50;
+    fc.height_cells = 40;
+    maps.push_back(generate_floorplan(fc, seed));
+  }
+  return maps;
+}
+
+TEST(DistanceField, EqualsTheReferenceDijkstraBitForBitAndPathForPath) {
+  std::uint64_t seed = 0;
+  for (const GridMap& m : reference_maps()) {
+    ++seed;
+    const std::vector<Cell> free = m.free_cells();
+    if (free.empty())
+      continue;
+    Rng rng(seed);
+    for (int trial = 0; trial < 3; ++trial) {
+      const Cell s = free[rng.uniform_index(free.size())];
+      const DistanceField f(m, s);
+      const testing::ReferenceField r = testing::reference_field(m, s);
+      for (std::size_t i = 0; i < m.size(); ++i) {
+        // Bit-identical: the same doubles, not merely close ones.
+        ASSERT_EQ(f.distance(i), r.distance[i]) << "cell " << i << ", " << m.to_ascii();
+      }
+      for (const Cell t : free)
+        ASSERT_EQ(f.path_to(t), r.path_to(t)) << "to (" << t.x << ", " << t.y << ")";
+    }
+  }
+}
+
+TEST(DistanceField, PathToSourceEqualsTheFieldFromTheOtherEnd) {
+  std::uint64_t seed = 0;
+  for (const GridMap& m : reference_maps()) {
+    ++seed;
+    const std::vector<Cell> free = m.free_cells();
+    if (free.empty())
+      continue;
+    Rng rng(seed + 77);
+    const Cell t = free[rng.uniform_index(free.size())];
+    const DistanceField to_t(m, t);
+    for (int k = 0; k < 12; ++k) {
+      const Cell from = free[rng.uniform_index(free.size())];
+      // The path as the field from `from` would give it, recovered from the field to t.
+      ASSERT_EQ(to_t.path_to_source(from), testing::reference_field(m, from).path_to(t))
+          << "from (" << from.x << ", " << from.y << ") to (" << t.x << ", " << t.y << ")\n"
+          << m.to_ascii();
+    }
+  }
+}
+
+TEST(DistanceField, StoresLongDistancesWide) {
+  // A serpentine corridor longer than 65535 steps needs 32-bit counts.
+  const int w = 257;
+  const int h = 513;
+  GridMap m(w, h, Occupancy::kObstacle);
+  for (int y = 0; y < h; y += 2) {
+    for (int x = 0; x < w; ++x)
+      m.set(Cell{x, y}, Occupancy::kFree);
+    if (y + 1 < h)
+      m.set(Cell{(y / 2) % 2 == 0 ? w - 1 : 0, y + 1}, Occupancy::kFree);
+  }
+  const DistanceField f(m, {0, 0});
+  std::size_t far_index = 0;
+  for (std::size_t i = 0; i < m.size(); ++i) {
+    if (f.reachable(i) && f.distance(i) > f.distance(far_index))
+      far_index = i;
+  }
+  const Cell far = m.cell(far_index);
+  EXPECT_GT(f.distance(far), 65535.0);
+  EXPECT_EQ(f.distance(far), testing::reference_field(m, {0, 0}).distance[m.index(far)]);
+  EXPECT_EQ(f.memory_bytes(), 8 * m.size());
+  EXPECT_EQ(f.path_to(far).size(), static_cast<std::size_t>(f.distance(far)) + 1);
+  const DistanceField near(GridMap(5, 5, Occupancy::kFree), {2, 2});
+  EXPECT_EQ(near.memory_bytes(), 4u * 25u);
 }
 
 TEST(ShortestPath, EqualsTheFieldsPathForEveryTarget) {

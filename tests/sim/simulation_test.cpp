@@ -4,8 +4,11 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
+#include <memory>
+#include <string>
 #include <vector>
 
+#include "magex/core/error.hpp"
 #include "magex/map/floorplan.hpp"
 #include "magex/map/grid_map.hpp"
 #include "magex/sim/nearest_controller.hpp"
@@ -107,6 +110,68 @@ TEST(Simulation, SteppedByHandEqualsRunEpisode) {
     EXPECT_EQ(got.trace[k].t, expected.trace[k].t) << k;
   }
   EXPECT_EQ(got.first_detected, expected.first_detected);
+}
+
+// A copy taken at a decision event is an independent episode from there: continued with the
+// same controller it ends exactly as the original does, and the original is untouched by it.
+TEST(Simulation, CopiesContinueIndependentlyAndExactly) {
+  map::FloorplanConfig plan;
+  plan.width_cells = 60;
+  plan.height_cells = 45;
+  const map::GridMap m = map::generate_floorplan(plan, 6);
+  const Cell start = testutil::random_free_cell(m, 3);
+  SimConfig config;
+  NearestUndetectedController whole;
+  const EpisodeResult expected = run_episode(m, start, 3, whole, config);
+
+  NearestUndetectedController controller;
+  Simulation s(m, start, 3, config);
+  std::vector<Assignment> out;
+  for (int event = 0; event < 10 && !s.done(); ++event) {
+    out.clear();
+    controller.decide(s.world(), s.idle_agents(), out);
+    s.step(out, &controller);
+  }
+  ASSERT_FALSE(s.done());
+  const double copied_at = s.world().time();
+  Simulation copy = s;
+  EXPECT_EQ(&copy.world().context(), &s.world().context());  // shared, not copied
+  const auto finish = [&](Simulation& sim) {
+    NearestUndetectedController c;
+    while (!sim.done()) {
+      out.clear();
+      c.decide(sim.world(), sim.idle_agents(), out);
+      sim.step(out, &c);
+    }
+    return sim.take_result();
+  };
+  const EpisodeResult from_copy = finish(copy);
+  EXPECT_EQ(s.world().time(), copied_at);  // the original has not moved
+  const EpisodeResult from_original = finish(s);
+  for (const EpisodeResult* r : {&from_copy, &from_original}) {
+    EXPECT_EQ(r->agent_distance, expected.agent_distance);
+    EXPECT_EQ(r->decisions, expected.decisions);
+    EXPECT_EQ(r->steps, expected.steps);
+    EXPECT_EQ(r->first_detected, expected.first_detected);
+    ASSERT_EQ(r->trace.size(), expected.trace.size());
+  }
+}
+
+TEST(Simulation, ContextConstructorChecksTheSensorRange) {
+  const map::GridMap room(6, 6, map::Occupancy::kFree);
+  const auto context = std::make_shared<const MapContext>(room, 3);
+  SimConfig config;
+  config.sensor_range_cells = 4;
+  try {
+    Simulation s(context, {1, 1}, 2, config);
+    FAIL() << "expected a ConfigError";
+  } catch (const ConfigError& e) {
+    EXPECT_NE(std::string(e.what()).find("sensor_range_cells"), std::string::npos);
+    EXPECT_NE(std::string(e.what()).find("(3)"), std::string::npos);
+  }
+  config.sensor_range_cells = 3;
+  Simulation ok(context, {1, 1}, 2, config);
+  EXPECT_EQ(&ok.world().map(), &context->map());
 }
 
 }  // namespace

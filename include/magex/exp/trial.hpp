@@ -8,13 +8,14 @@
 
 #include "magex/core/cell.hpp"
 #include "magex/exp/map_source.hpp"
+#include "magex/exp/segmentation_settings.hpp"
+#include "magex/exp/trials_csv.hpp"
 #include "magex/map/grid_map.hpp"
 #include "magex/plan/planner.hpp"
 #include "magex/seg/region_graph.hpp"
-#include "magex/exp/segmentation_settings.hpp"
-#include "magex/exp/trials_csv.hpp"
 #include "magex/sim/episode.hpp"
 #include "magex/sim/lidar.hpp"
+#include "magex/sim/map_context.hpp"
 
 namespace magex::exp {
 
@@ -24,7 +25,11 @@ struct PreparedMap {
   map::GridMap map;
   seg::RegionGraph graph;
   std::shared_ptr<const sim::Lidar> lidar;
+  /// What the map fixes for every episode on it (visible sets, components, distance fields with
+  /// every region centre's kept), for the lidar above; shared by every trial and thread.
+  std::shared_ptr<const sim::MapContext> context;
   double segmentation_s = 0.0;  ///< time spent segmenting and building the graph
+  double context_s = 0.0;       ///< time spent building the context
 };
 
 /// The planner registry with every module's planners in it (the learned ones included).

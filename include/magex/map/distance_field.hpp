@@ -4,49 +4,110 @@
 #include <cstdint>
 #include <functional>
 #include <limits>
-#include <list>
 #include <memory>
 #include <mutex>
+#include <optional>
+#include <span>
 #include <unordered_map>
 #include <vector>
 
 #include "magex/core/cell.hpp"
 #include "magex/map/grid_map.hpp"
+#include "magex/map/motion_grid.hpp"
 
 namespace magex::map {
 
 /// Path distance used for cells that cannot be reached.
 inline constexpr double kUnreachable = std::numeric_limits<double>::infinity();
 
+/// sqrt(2), the length of a diagonal step.
+inline constexpr double kSqrt2 = 1.41421356237309504880;
+
+/// The exact length of a grid path: `straight` unit steps and `diagonal` sqrt(2) steps. Every
+/// path distance of this module is such a count, and its double is always computed the same way
+/// (value()), so equal lengths give bit-identical doubles whichever path they came from.
+struct StepCount {
+  std::int32_t straight = 0;
+  std::int32_t diagonal = 0;
+  double value() const {
+    return static_cast<double>(straight) + static_cast<double>(diagonal) * kSqrt2;
+  }
+  friend constexpr bool operator==(const StepCount&, const StepCount&) = default;
+};
+
 /// Shortest 8-connected path lengths from one source cell to every cell (Dijkstra with exact
 /// octile costs: 1 straight, sqrt(2) diagonal; a diagonal step needs both side cells free).
-/// Value type; the path to any cell is recovered by following parents.
+/// Value type, independent of the map once built; the path to any cell is recovered from the
+/// distances alone (see path_to).
+///
+/// Storage is compact: 4 bytes a cell (16-bit straight and diagonal step counts) whenever every
+/// count fits in 16 bits, else 8 bytes a cell.
 class DistanceField {
  public:
-  /// Computes the field. Precondition: source is a free cell of `map`. O(n log n).
+  /// Computes the field. Precondition: source is a free cell of `map`. O(cells).
   DistanceField(const GridMap& map, Cell source);
+  /// The same, on a prebuilt motion grid (no per-call preparation). Precondition: source is a
+  /// free cell of the grid's map.
+  DistanceField(const MotionGrid& grid, Cell source);
 
   Cell source() const { return source_; }
   int width() const { return width_; }
+  int height() const { return height_; }
+  std::size_t size() const {
+    return static_cast<std::size_t>(width_) * static_cast<std::size_t>(height_);
+  }
   /// Distance to a cell; kUnreachable for obstacles and cells off the source's component.
   double distance(Cell c) const {
-    return distance_[static_cast<std::size_t>(c.y) * static_cast<std::size_t>(width_) +
-                     static_cast<std::size_t>(c.x)];
+    return distance(static_cast<std::size_t>(c.y) * static_cast<std::size_t>(width_) +
+                    static_cast<std::size_t>(c.x));
   }
-  double distance(std::size_t index) const { return distance_[index]; }
+  double distance(std::size_t index) const {
+    if (!wide_) [[likely]] {
+      const std::uint32_t p = steps_[index];
+      if (p == kNarrowNone)
+        return kUnreachable;
+      return static_cast<double>(p >> 16) + static_cast<double>(p & 0xFFFFu) * kSqrt2;
+    }
+    const std::uint32_t a = steps_[2 * index];
+    if (a == kWideNone)
+      return kUnreachable;
+    return static_cast<double>(a) + static_cast<double>(steps_[2 * index + 1]) * kSqrt2;
+  }
   bool reachable(Cell c) const { return distance(c) < kUnreachable; }
+  bool reachable(std::size_t index) const { return distance(index) < kUnreachable; }
+  /// The exact step counts to a cell; nullopt when it is unreachable.
+  std::optional<StepCount> steps(std::size_t index) const;
+
   /// The shortest path from the source to `target`, both included, in walking order; empty when
-  /// the target is unreachable. Deterministic: ties are broken by a fixed neighbour order.
+  /// the target is unreachable. Deterministic and equal to the parent chain of a Dijkstra that
+  /// settles cells in (distance, row-major index) order: each cell's predecessor is, among the
+  /// neighbours one step nearer the source, the one settled first (a diagonal one before a
+  /// straight one, since it is nearer; then the lowest row-major index).
   std::vector<Cell> path_to(Cell target) const;
   /// The same path walked the other way: from `target` to the source.
   std::vector<Cell> path_from(Cell target) const;
-  const std::vector<double>& distances() const { return distance_; }
+  /// The shortest path from `from` to the source, both included, in walking order, equal to
+  /// DistanceField(map, from).path_to(source()) (that field's tie-breaking, not this one's), but
+  /// found from this field by walking only the cells on shortest paths between the two (no
+  /// search). Empty when `from` is unreachable.
+  std::vector<Cell> path_to_source(Cell from) const;
+  /// Every cell's distance, row-major (kUnreachable where unreachable). O(cells).
+  std::vector<double> distances() const;
+  /// Bytes held by the field.
+  std::size_t memory_bytes() const { return steps_.size() * sizeof(std::uint32_t); }
 
  private:
+  static constexpr std::uint32_t kNarrowNone = 0xFFFFFFFFu;
+  static constexpr std::uint32_t kWideNone = 0xFFFFFFFFu;
+  // The predecessor of reachable cell v on the source's path tree (-1 at the source).
+  std::int64_t parent(std::size_t v) const;
+
   Cell source_;
   int width_ = 0;
-  std::vector<double> distance_;
-  std::vector<std::int32_t> parent_;  // row-major index of the previous cell, -1 at the source
+  int height_ = 0;
+  bool wide_ = false;
+  // narrow: straight << 16 | diagonal per cell; wide: straight, diagonal per cell.
+  std::vector<std::uint32_t> steps_;
 };
 
 /// Searches outwards from `source` in exactly DistanceField's order (Dijkstra, ties by row-major
@@ -54,44 +115,114 @@ class DistanceField {
 /// nearest accepted cell (ties: the first in row-major order). Returns the path from source to it,
 /// both included, equal to DistanceField(map, source).path_to(it); empty when no reachable cell is
 /// accepted. Precondition: source is free. Cost grows with the area searched, not the map, so it
-/// beats a whole field when the answer is near. Uses a per-thread scratch buffer, so `accept`
-/// must not itself compute a DistanceField or call nearest_path.
+/// beats a whole field when the answer is near. `accept` must be a pure predicate (it may be
+/// called for cells in any order, more than once, and for cells beyond the answer at the same
+/// distance). Uses a per-thread scratch buffer, so `accept` must not itself compute a
+/// DistanceField or call nearest_path.
 std::vector<Cell> nearest_path(const GridMap& map, Cell source,
+                               const std::function<bool(std::size_t)>& accept);
+/// The same on a prebuilt motion grid of the map.
+std::vector<Cell> nearest_path(const MotionGrid& grid, Cell source,
                                const std::function<bool(std::size_t)>& accept);
 
 /// The shortest path from `from` to `to` (both included), equal to
 /// DistanceField(map, from).path_to(to), found by a search that stops at `to`; empty when `to`
 /// is unreachable. Precondition: from is free.
 std::vector<Cell> shortest_path(const GridMap& map, Cell from, Cell to);
+std::vector<Cell> shortest_path(const MotionGrid& grid, Cell from, Cell to);
 
-/// A bounded cache of distance fields keyed by source cell (least recently used evicted), so
-/// planners can query path distances cheaply. Not thread-safe: one per World or trial.
+/// Distance fields of one map shared by everything that runs on it: every episode, trial and
+/// thread of a sweep, or every training episode on the map. A field is computed on first request
+/// and kept while the store's byte budget allows (beyond it fields are computed and handed out
+/// but not kept), so over a sweep it fills with the fields planners ask for again and again
+/// (region centres, frequent agent cells). Fields are pure functions of (map, source), so what
+/// is kept never changes a result. Thread-safe; the map must outlive the store.
+class DistanceStore {
+ public:
+  /// The default budget: 256 MiB of fields.
+  static constexpr std::size_t kDefaultBudgetBytes = std::size_t{256} << 20;
+  explicit DistanceStore(const GridMap& map, std::size_t budget_bytes = kDefaultBudgetBytes);
+  DistanceStore(const DistanceStore&) = delete;
+  DistanceStore& operator=(const DistanceStore&) = delete;
+
+  const GridMap& map() const { return *map_; }
+  const MotionGrid& motion() const { return motion_; }
+  /// The field from `source`, stored or computed now (and stored while the budget allows).
+  /// Precondition: source is a free cell.
+  std::shared_ptr<const DistanceField> field(Cell source) const;
+  /// The stored field from `source`, or null; never computes.
+  std::shared_ptr<const DistanceField> find(Cell source) const;
+  /// Computes and keeps the fields from `sources` (e.g. every region centre) now, even beyond
+  /// the budget; free cells only.
+  void keep(std::span<const Cell> sources) const;
+  std::size_t stored() const;
+  std::size_t stored_bytes() const;
+  std::size_t budget_bytes() const { return budget_; }
+
+ private:
+  const GridMap* map_;
+  MotionGrid motion_;
+  std::size_t budget_;
+  mutable std::mutex mutex_;
+  mutable std::unordered_map<Cell, std::shared_ptr<const DistanceField>> fields_;
+  mutable std::size_t bytes_ = 0;
+};
+
+/// One episode's view of path distances on a map: a bounded cache of distance fields keyed by
+/// source cell (least recently used evicted), in front of the map's shared DistanceStore when it
+/// has one. Sized to the map: by default it keeps as many fields as fit in 64 MiB (at least 8).
+/// Copyable (copies share the fields). Not thread-safe: one per World or trial.
 class DistanceCache {
  public:
-  /// The cache keeps at most `capacity` fields of `map` (which must outlive it).
-  explicit DistanceCache(const GridMap& map, std::size_t capacity = 256);
+  /// A cache of fields of `map` (which must outlive it), without a shared store. `capacity` is
+  /// the most fields kept, 0 for the default sized to the map.
+  explicit DistanceCache(const GridMap& map, std::size_t capacity = 0);
+  /// A cache in front of `store` (fields the store holds are served from it).
+  explicit DistanceCache(std::shared_ptr<const DistanceStore> store, std::size_t capacity = 0);
+
   /// The field from `source`, computed on first use. The reference is valid until the next call.
   const DistanceField& field(Cell source);
   /// Shared ownership of a field, valid for as long as the caller holds it.
   std::shared_ptr<const DistanceField> shared_field(Cell source);
-  /// The field from `source` if it is cached (and marks it recently used), else nullptr; never
-  /// computes. The pointer is valid until the next call that may compute a field.
+  /// The field from `source` if it is cached here or in the store (and marks it recently used),
+  /// else nullptr; never computes. The pointer is valid until the next call that may compute a
+  /// field.
   const DistanceField* find(Cell source);
   /// Path distance between two free cells (symmetric); kUnreachable when not connected.
   double distance(Cell from, Cell to);
   const GridMap& map() const { return *map_; }
+  /// The motion grid searches on this map use.
+  const MotionGrid& motion() const;
+  /// Fields this cache computed itself (not served by the store).
   std::size_t computed() const { return computed_; }
+  std::size_t capacity() const { return capacity_; }
+  const std::shared_ptr<const DistanceStore>& store() const { return store_; }
+
+  /// Keeps a shortest path found by a search (nearest_path), so that whoever needs the path
+  /// between its ends next (the simulator, when the target is handed out) takes it instead of
+  /// searching again. Only the most recent few are kept. Precondition: the path equals
+  /// shortest_path(map, path.front(), path.back()).
+  void remember_path(std::vector<Cell> path);
+  /// A remembered path from `from` to `to` (removed from the memo), or nullopt.
+  std::optional<std::vector<Cell>> take_path(Cell from, Cell to);
 
  private:
+  struct Slot {
+    Cell source;
+    std::shared_ptr<const DistanceField> field;
+    std::uint64_t used = 0;
+  };
+  std::shared_ptr<const DistanceField> lookup(Cell source);
+  std::shared_ptr<const DistanceField> compute(Cell source);
+
   const GridMap* map_;
+  std::shared_ptr<const DistanceStore> store_;
   std::size_t capacity_;
   std::size_t computed_ = 0;
-  std::list<Cell> order_;  // most recent first
-  struct Entry {
-    std::shared_ptr<const DistanceField> field;
-    std::list<Cell>::iterator position;
-  };
-  std::unordered_map<Cell, Entry> entries_;
+  std::uint64_t clock_ = 0;
+  std::vector<Slot> slots_;
+  std::unordered_map<Cell, std::size_t> index_;
+  std::vector<std::vector<Cell>> paths_;
 };
 
 }  // namespace magex::map

@@ -46,6 +46,9 @@ class GridMap {
   void set(Cell c, Occupancy value) { cells_[index(c)] = value; }
   void set(std::size_t index, Occupancy value) { cells_[index] = value; }
 
+  /// The cells, row-major.
+  const std::vector<Occupancy>& cells() const { return cells_; }
+
   /// Number of free cells. O(size).
   std::size_t count_free() const;
   /// All free cells in row-major order.

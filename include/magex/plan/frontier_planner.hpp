@@ -1,6 +1,8 @@
 // SPDX-License-Identifier: MIT
 #pragma once
 
+#include <cstdint>
+#include <memory>
 #include <span>
 #include <string>
 #include <vector>
@@ -29,6 +31,10 @@ namespace magex::plan {
 /// Variant kPaper ("frontier-paper") is the baseline as the MAG-DQN paper describes it (Section
 /// III-C): the cost term squared, beta (V / V_max)^2, and each agent "moves to that target", i.e.
 /// it keeps its frontier cell until it reaches it instead of replanning when the cell is seen.
+///
+/// The frontier is kept incrementally from the World's detection log (each newly detected cell
+/// leaves it and adds its undetected reachable neighbours), so a decision costs the agents'
+/// distance fields and a pass over the frontier, not a scan of the map.
 class FrontierPlanner final : public Planner {
  public:
   enum class Variant { kBurgard, kPaper };
@@ -41,12 +47,25 @@ class FrontierPlanner final : public Planner {
   void reset(const Problem& problem) override;
   PlanResult plan(const sim::World& world, std::span<const int> idle_agents) override;
   bool on_agent_step(const sim::World& world, int agent) override;
+  std::unique_ptr<Planner> clone() const override {
+    return std::unique_ptr<Planner>(new FrontierPlanner(*this));
+  }
 
  private:
+  FrontierPlanner(const FrontierPlanner&) = default;
+  /// Brings the frontier up to date with the world's detections.
+  void sync(const sim::World& world);
+  void add(std::uint32_t cell);
+  void remove(std::uint32_t cell);
+
   PlannerConfig config_;
   Variant variant_;
-  std::vector<std::size_t> frontier_;
+  std::size_t log_cursor_ = 0;           // detection-log entries taken in
+  std::vector<std::int32_t> slot_;       // per cell: its position in frontier_, or -1
+  std::vector<std::uint32_t> frontier_;  // frontier cells, in no particular order
   std::vector<double> utility_;
+  std::vector<char> is_idle_;
+  std::vector<int> order_;
 };
 
 }  // namespace magex::plan

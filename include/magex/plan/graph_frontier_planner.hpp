@@ -1,6 +1,7 @@
 // SPDX-License-Identifier: MIT
 #pragma once
 
+#include <memory>
 #include <span>
 #include <string>
 #include <vector>
@@ -19,6 +20,9 @@ class GraphFrontierPlanner final : public GraphPlanner {
  public:
   using GraphPlanner::GraphPlanner;
   std::string name() const override { return "graph-frontier"; }
+  std::unique_ptr<Planner> clone() const override {
+    return std::unique_ptr<Planner>(new GraphFrontierPlanner(*this));
+  }
 
  protected:
   void assign_nodes(const sim::World& world, std::span<const int> idle_agents,

@@ -27,6 +27,7 @@ namespace magex::plan {
 class GraphPlanner : public Planner {
  public:
   explicit GraphPlanner(const PlannerConfig& config) : config_(config) {}
+  GraphPlanner& operator=(const GraphPlanner&) = delete;
   Capabilities capabilities() const override;
   /// Throws PlanningError naming the planner when the problem has no region graph or the graph
   /// does not match the map.
@@ -48,6 +49,8 @@ class GraphPlanner : public Planner {
   int target_node(const sim::World& world, int agent) const;
   const PlannerConfig& config() const { return config_; }
   const Problem& problem() const { return problem_; }
+  /// For clone() in implementations: copies the per-episode state (tracker, clean-up flags).
+  GraphPlanner(const GraphPlanner& other);
 
  private:
   PlannerConfig config_;

@@ -1,6 +1,7 @@
 // SPDX-License-Identifier: MIT
 #pragma once
 
+#include <memory>
 #include <span>
 #include <string>
 #include <vector>
@@ -30,6 +31,9 @@ class HungarianPlanner final : public GraphPlanner {
  public:
   using GraphPlanner::GraphPlanner;
   std::string name() const override { return "hungarian"; }
+  std::unique_ptr<Planner> clone() const override {
+    return std::unique_ptr<Planner>(new HungarianPlanner(*this));
+  }
 
  protected:
   void assign_nodes(const sim::World& world, std::span<const int> idle_agents,

@@ -4,6 +4,7 @@
 #include "magex/core/cell.hpp"
 #include "magex/map/grid_map.hpp"
 #include "magex/sim/lidar.hpp"
+#include "magex/sim/map_context.hpp"
 
 namespace magex::plan {
 
@@ -13,6 +14,9 @@ namespace magex::plan {
 /// target below 1 the bound uses the corresponding quantile). Valid because every cell must be
 /// sensed from a cell some agent entered, every agent starts at `start`, and time is distance.
 double makespan_lower_bound(const map::GridMap& map, const sim::Lidar& lidar, Cell start,
+                            double coverage_target = 1.0);
+/// The same from a map context's precomputed visible sets and distance store.
+double makespan_lower_bound(const sim::MapContext& context, Cell start,
                             double coverage_target = 1.0);
 
 }  // namespace magex::plan

@@ -2,6 +2,7 @@
 #pragma once
 
 #include <cstdint>
+#include <memory>
 #include <span>
 #include <string>
 #include <vector>
@@ -29,6 +30,9 @@ class MtspPlanner final : public GraphPlanner {
  public:
   using GraphPlanner::GraphPlanner;
   std::string name() const override { return "mtsp"; }
+  std::unique_ptr<Planner> clone() const override {
+    return std::unique_ptr<Planner>(new MtspPlanner(*this));
+  }
   Capabilities capabilities() const override;
   void reset(const Problem& problem) override;
   /// The routes of the last decision event (for tests and pictures).

@@ -1,6 +1,7 @@
 // SPDX-License-Identifier: MIT
 #pragma once
 
+#include <memory>
 #include <span>
 #include <string>
 
@@ -22,6 +23,8 @@ class NearestPlanner final : public Planner {
   /// kNoFrontier when no agent got a target.
   PlanResult plan(const sim::World& world, std::span<const int> idle_agents) override;
   bool on_agent_step(const sim::World& world, int agent) override;
+  /// A fresh planner: the rule keeps no per-episode state.
+  std::unique_ptr<Planner> clone() const override { return std::make_unique<NearestPlanner>(); }
 
  private:
   sim::NearestUndetectedController controller_;

@@ -2,6 +2,7 @@
 #pragma once
 
 #include <cstdint>
+#include <memory>
 #include <vector>
 
 #include "magex/core/cell.hpp"
@@ -18,12 +19,11 @@ namespace magex::plan {
 /// detected. A node whose centre is not a reachable free cell cannot be targeted and counts as
 /// explored from the start (a warning names it).
 ///
-/// Detected counts per segment are kept incrementally: update() scans the sensor square around
-/// every agent that entered a new cell since the last call (every detection happens within the
-/// sensor radius of such a cell), and falls back to a full recount only if the total disagrees
-/// with World::detected_count() (update() was not called after some step). So update() must see
-/// every entered cell for centre visits to be exact: call it after every agent step and before
-/// every decision, as the graph planners do. Not thread-safe: one per trial.
+/// Detected counts per segment are kept incrementally from the World's detection log: update()
+/// reads only the cells detected since its last call. Centre visits are taken from the agents'
+/// cells at each update(), so update() must see every entered cell for them to be exact: call it
+/// after every agent step and before every decision, as the graph planners do. Copyable (a copy
+/// follows a copied World: rollouts). Not thread-safe: one per trial.
 class NodeTracker {
  public:
   NodeTracker() = default;
@@ -53,16 +53,15 @@ class NodeTracker {
   void initialise(const sim::World& world);
   void count_cell(std::size_t index);
   void refresh(int node);
-  void recount(const sim::World& world);
 
   const map::GridMap* map_ = nullptr;
   const seg::RegionGraph* graph_ = nullptr;
   ExploredRule rule_ = ExploredRule::kSegmentDetected;
   double fraction_ = 1.0;
   bool initialised_ = false;
-  std::vector<std::int32_t> centre_node_;  // per cell: node with that centre, or -1
-  std::vector<std::uint8_t> counted_;      // per cell: detection already counted
-  std::size_t counted_total_ = 0;
+  // per cell: node with that centre, or -1; fixed once initialised, so copies share it
+  std::shared_ptr<const std::vector<std::int32_t>> centre_node_;
+  std::size_t log_cursor_ = 0;  // detection-log entries counted so far
   std::vector<int> detected_;
   std::vector<int> total_;
   std::vector<std::uint8_t> visited_;

@@ -75,14 +75,18 @@ struct PlanResult {
   explicit operator bool() const { return status == PlanStatus::kOk; }
 };
 
-/// A multi-agent exploration planner: decides targets for idle agents. Small, non-copyable;
-/// implementations cite their source in the class comment. Not thread-safe: one per trial.
+/// A multi-agent exploration planner: decides targets for idle agents. Small, non-copyable
+/// (copies are made with clone()); implementations cite their source in the class comment. Not
+/// thread-safe: one per trial.
 class Planner {
  public:
   Planner() = default;
-  Planner(const Planner&) = delete;
-  Planner& operator=(const Planner&) = delete;
   virtual ~Planner() = default;
+
+  /// A copy with all its per-episode state, which plans on a copy of the World it was planning
+  /// on (a rollout from a copied sim::Simulation); shares what is immutable (the map, the graph,
+  /// a model). Null for a planner that cannot be copied (the default).
+  virtual std::unique_ptr<Planner> clone() const { return nullptr; }
 
   virtual std::string name() const = 0;
   virtual Capabilities capabilities() const = 0;
@@ -95,6 +99,11 @@ class Planner {
   /// Called after an agent entered a cell (the place to track visited centres); true makes the
   /// agent idle so that it is planned for again.
   virtual bool on_agent_step(const sim::World& /*world*/, int /*agent*/) { return false; }
+
+ protected:
+  /// For clone() in implementations.
+  Planner(const Planner&) = default;
+  Planner& operator=(const Planner&) = default;
 };
 
 /// Adapts a Planner to the simulator's Controller interface.

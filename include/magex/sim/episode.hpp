@@ -2,12 +2,14 @@
 #pragma once
 
 #include <cstdint>
+#include <memory>
 #include <span>
 #include <string>
 #include <vector>
 
 #include "magex/core/cell.hpp"
 #include "magex/map/grid_map.hpp"
+#include "magex/sim/map_context.hpp"
 #include "magex/sim/sim_config.hpp"
 #include "magex/sim/world.hpp"
 
@@ -86,6 +88,9 @@ struct EpisodeResult {
 /// agent index. Throws PlanningError when the start is off the map or not free, ConfigError for a
 /// bad config or num_agents < 1.
 EpisodeResult run_episode(const map::GridMap& map, Cell start, int num_agents,
+                          Controller& controller, const SimConfig& config);
+/// The same on a prebuilt map context (Simulation's context constructor).
+EpisodeResult run_episode(std::shared_ptr<const MapContext> context, Cell start, int num_agents,
                           Controller& controller, const SimConfig& config);
 
 }  // namespace magex::sim

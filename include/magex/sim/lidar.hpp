@@ -49,6 +49,34 @@ class Lidar {
                        static_cast<std::size_t>(tx));
     }
   }
+  /// As for_each_visible, but calls visit(ray, index) with the ray's position in ray order
+  /// (row-major order of offsets, 0 to num_rays() - 1) as well.
+  template <typename Visit>
+  void for_each_visible_ray(const map::GridMap& map, Cell p, Visit&& visit) const {
+    const int w = map.width();
+    const int h = map.height();
+    for (std::size_t r = 0; r < rays_.size(); ++r) {
+      const Ray& ray = rays_[r];
+      const int tx = p.x + ray.dx;
+      const int ty = p.y + ray.dy;
+      if (tx < 0 || ty < 0 || tx >= w || ty >= h)
+        continue;
+      bool clear = true;
+      for (std::uint32_t k = ray.begin; k < ray.end; ++k) {
+        const Offset& o = line_cells_[k];
+        if (!map.is_free(static_cast<std::size_t>(p.y + o.dy) * static_cast<std::size_t>(w) +
+                         static_cast<std::size_t>(p.x + o.dx))) {
+          clear = false;
+          break;
+        }
+      }
+      if (clear)
+        visit(r, static_cast<std::size_t>(ty) * static_cast<std::size_t>(w) +
+                     static_cast<std::size_t>(tx));
+    }
+  }
+  /// The offset (target minus sensing cell) of ray `ray`.
+  Cell ray_offset(std::size_t ray) const { return {rays_[ray].dx, rays_[ray].dy}; }
   /// The visible cells as a list (row-major order of offsets); convenience for tests and tools.
   std::vector<Cell> visible_cells(const map::GridMap& map, Cell p) const;
   /// Number of offsets within range (cells a sweep tests).

@@ -1,6 +1,7 @@
 // SPDX-License-Identifier: MIT
 #pragma once
 
+#include <cstdint>
 #include <span>
 #include <vector>
 
@@ -16,6 +17,10 @@ class NearestUndetectedController final : public Controller {
   void decide(const World& world, std::span<const int> idle_agents,
               std::vector<Assignment>& out) override;
   bool should_replan(const World& world, int agent) override;
+
+ private:
+  std::vector<std::uint8_t> claimed_;  // per cell, reused from decision to decision
+  std::vector<int> order_;
 };
 
 }  // namespace magex::sim

@@ -10,6 +10,7 @@
 #include "magex/map/grid_map.hpp"
 #include "magex/sim/episode.hpp"
 #include "magex/sim/lidar.hpp"
+#include "magex/sim/map_context.hpp"
 #include "magex/sim/sim_config.hpp"
 #include "magex/sim/world.hpp"
 
@@ -34,17 +35,25 @@ int compare(const ExactTime& p, const ExactTime& q);
 /// until the next event at which an agent is idle, or the end. FORMATS.md's rules hold exactly
 /// as in run_episode: the same controller decisions give the same trace and distances.
 ///
-/// Holds a reference to the map, which must outlive it. Not thread-safe.
+/// Holds a reference to the map, which must outlive it, or shares a MapContext. Copyable: a
+/// copy taken at a decision event is an independent episode from that point (rollouts), sharing
+/// the map's context and cached distance fields and owning the agents and detected state. Not
+/// thread-safe (copies may run on different threads).
 class Simulation {
  public:
   /// Starts the episode: `num_agents` agents at `start`, sensing at time 0; every agent is idle.
-  /// Throws PlanningError when the start is off the map or not free, ConfigError for a bad
-  /// config or num_agents < 1.
+  /// The map's context is MapContext::shared(map, config.sensor_range_cells). Throws
+  /// PlanningError when the start is off the map or not free, ConfigError for a bad config or
+  /// num_agents < 1.
   Simulation(const map::GridMap& map, Cell start, int num_agents, const SimConfig& config);
-  Simulation(const Simulation&) = delete;
-  Simulation& operator=(const Simulation&) = delete;
-  Simulation(Simulation&&) = delete;
-  Simulation& operator=(Simulation&&) = delete;
+  /// The same on a prebuilt context (a sweep or a trainer builds one per map). Throws
+  /// ConfigError too when config.sensor_range_cells differs from the context's range.
+  Simulation(std::shared_ptr<const MapContext> context, Cell start, int num_agents,
+             const SimConfig& config);
+  Simulation(const Simulation&) = default;
+  Simulation& operator=(const Simulation&) = default;
+  Simulation(Simulation&&) = default;
+  Simulation& operator=(Simulation&&) = default;
   ~Simulation();
 
   /// The episode has ended (covered, capped or stalled); idle_agents() is then empty.
@@ -89,10 +98,10 @@ class Simulation {
   /// Moves agents until an event leaves some agent idle or the episode ends.
   void advance(Controller* observer);
   void finish(EpisodeStatus status);
+  void begin();
 
-  const map::GridMap& map_;
+  const map::GridMap* map_;
   SimConfig config_;
-  Lidar lidar_;
   World world_;
   std::vector<Motion> motion_;
   std::int64_t max_steps_ = 0;

@@ -2,6 +2,7 @@
 #pragma once
 
 #include <cstdint>
+#include <memory>
 #include <optional>
 #include <span>
 #include <vector>
@@ -10,6 +11,7 @@
 #include "magex/map/distance_field.hpp"
 #include "magex/map/grid_map.hpp"
 #include "magex/sim/lidar.hpp"
+#include "magex/sim/map_context.hpp"
 #include "magex/sim/sim_config.hpp"
 
 namespace magex::sim {
@@ -29,13 +31,21 @@ struct AgentState {
 };
 
 /// The state of an exploration episode: the map, the agents, what has been detected and when.
-/// Owned by `Episode`; controllers see it read-only. The map and lidar must outlive it.
+/// Owned by `Simulation`; controllers see it read-only. What the map fixes (visibility, motion
+/// components, distance fields) comes from a shared MapContext, so a World is cheap to copy
+/// (a copy shares the context and the cached fields, and owns the detected state).
 class World {
  public:
+  /// A world on `map`, which (with `lidar`) must outlive it; its context is
+  /// MapContext::shared(map, lidar.range_cells()).
   World(const map::GridMap& map, const Lidar& lidar, Cell start, int num_agents);
+  /// A world on the context's map and lidar.
+  World(std::shared_ptr<const MapContext> context, Cell start, int num_agents);
 
   const map::GridMap& map() const { return *map_; }
   const Lidar& lidar() const { return *lidar_; }
+  const MapContext& context() const { return *context_; }
+  const std::shared_ptr<const MapContext>& shared_context() const { return context_; }
   int num_agents() const { return static_cast<int>(agents_.size()); }
   const AgentState& agent(int i) const { return agents_[static_cast<std::size_t>(i)]; }
   std::span<const AgentState> agents() const { return agents_; }
@@ -44,12 +54,14 @@ class World {
   double time() const { return time_; }
 
   bool is_detected(Cell c) const { return first_detected_[map_->index(c)] <= time_; }
-  bool is_detected(std::size_t index) const { return detected_[index] != 0; }
+  bool is_detected(std::size_t index) const { return (detected_[index] & kDetected) != 0; }
   std::size_t detected_count() const { return detected_count_; }
   std::size_t free_count() const { return free_count_; }
   /// True for the cells coverage counts: free cells in the start's motion component. Free cells
   /// elsewhere are never marked detected.
-  bool is_reachable(std::size_t index) const { return reachable_[index] != 0; }
+  bool is_reachable(std::size_t index) const {
+    return context_->component(index) == start_component_;
+  }
   /// Detected share of reachable free cells, in [0, 1].
   double coverage() const {
     return free_count_ == 0 ? 1.0
@@ -57,24 +69,36 @@ class World {
   }
   /// Time each cell was first detected; +infinity while undetected (and for obstacles).
   const std::vector<double>& first_detected() const { return first_detected_; }
-  /// Path distances on this map, cached by source cell. Not thread-safe (one World per trial).
+  /// Every detected cell's index in the order the cells were detected: consumers keep a cursor
+  /// into it and read only what is new (incremental frontiers, per-region counts).
+  std::span<const std::uint32_t> detection_log() const { return detection_log_; }
+  /// Path distances on this map, cached by source cell in front of the map's shared
+  /// DistanceStore. Not thread-safe (one World per trial).
   map::DistanceCache& distances() const { return distances_; }
 
-  // Mutation, used by Episode only.
+  // Mutation, used by Simulation only (and by tests and benchmarks that set up a situation).
   AgentState& mutable_agent(int i) { return agents_[static_cast<std::size_t>(i)]; }
   void set_time(double t) { time_ = t; }
   /// Senses from cell p at the current time; returns the number of newly detected cells.
+  /// Costs nothing once every cell visible from p is detected (after the first sensing there).
   std::size_t sense_from(Cell p);
 
  private:
+  static constexpr std::uint8_t kDetected = 1;
+  static constexpr std::uint8_t kSensed = 2;  // sensed from here: all it sees is detected
+
+  void initialise(Cell start, int num_agents);
+
   const map::GridMap* map_;
   const Lidar* lidar_;
+  std::shared_ptr<const MapContext> context_;
   Cell start_;
+  std::int32_t start_component_ = -1;
   double time_ = 0.0;
   std::vector<AgentState> agents_;
   std::vector<std::uint8_t> detected_;
-  std::vector<std::uint8_t> reachable_;
   std::vector<double> first_detected_;
+  std::vector<std::uint32_t> detection_log_;
   std::size_t detected_count_ = 0;
   std::size_t free_count_ = 0;
   mutable map::DistanceCache distances_;
