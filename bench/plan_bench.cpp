@@ -1,8 +1,9 @@
 // SPDX-License-Identifier: MIT
-// Plan module: one planner decision for each planner at 10 agents on a map of about 145 x 120
-// cells (lab_f_scan cropped and min-pooled by 6 when the shared dataset is present, else a
-// generated floor plan of that size), the Hungarian solver on 10 x 60 matrices, and the makespan
-// lower bound on the same map. MAG-DQN decides with the committed model and with the hand-set
+// Plan module: one planner decision for each planner at 10 agents, warm (the map's context keeps
+// the fields earlier decisions computed) and cold (a new context), on lab_f_scan (143 x 120 cells)
+// and office_g (303 x 364), both cropped and min-pooled by 6 (generated floor plans of those
+// sizes without the shared dataset); the Hungarian solver on 10 x 60 matrices; and the makespan
+// lower bound on lab_f_scan. MAG-DQN decides with the committed model and with the hand-set
 // frontier probe (models/), so the frontier features' distance fields are measured too.
 #include <benchmark/benchmark.h>
 
@@ -23,6 +24,7 @@
 #include "magex/seg/region_graph_builder.hpp"
 #include "magex/seg/segmenter.hpp"
 #include "magex/sim/lidar.hpp"
+#include "magex/sim/map_context.hpp"
 #include "magex/sim/world.hpp"
 
 namespace {
@@ -42,21 +44,25 @@ struct Fixture {
   Cell start;
   std::vector<Cell> positions;
 
-  Fixture() {
-    const fs::path png = fs::path(MAGEX_SHARED_DIR) / "maps" / "lab_f_scan.png";
+  // which = 0: lab_f_scan/6 (or a generated floor plan of its size without the dataset);
+  // which = 1: office_g/6 (both cropped).
+  explicit Fixture(int which) {
+    const fs::path png =
+        fs::path(MAGEX_SHARED_DIR) / "maps" / (which == 0 ? "lab_f_scan.png" : "office_g.png");
     std::error_code ec;
     if (fs::is_regular_file(png, ec)) {
       map::MapPrepareConfig prep;
       prep.downsample = 6;
       prep.crop = true;
       map = map::prepare_map(map::read_map(png), prep, png.string());
-      map_name = "lab_f_scan/6";
+      map_name = which == 0 ? "lab_f_scan/6" : "office_g/6";
     } else {
       map::FloorplanConfig fc;
-      fc.width_cells = 145;
-      fc.height_cells = 120;
+      fc.width_cells = which == 0 ? 145 : 300;
+      fc.height_cells = which == 0 ? 120 : 360;
       map = map::generate_floorplan(fc, 1);
-      map_name = "floorplan145x120";
+      map_name =
+          "floorplan" + std::to_string(fc.width_cells) + "x" + std::to_string(fc.height_cells);
     }
     const auto segmenter = seg::make_segmenter("art", seg::SegmenterConfig{});
     graph = seg::build_region_graph(map, segmenter->segment(map));
@@ -67,8 +73,8 @@ struct Fixture {
       positions.push_back(free[rng.uniform_index(free.size())]);
   }
 
-  std::unique_ptr<sim::World> make_world(const sim::Lidar& lidar) const {
-    auto world = std::make_unique<sim::World>(map, lidar, start, kAgents);
+  std::unique_ptr<sim::World> make_world(std::shared_ptr<const sim::MapContext> context) const {
+    auto world = std::make_unique<sim::World>(std::move(context), start, kAgents);
     world->sense_from(start);
     for (int i = 0; i < kAgents; ++i) {
       world->mutable_agent(i).position = positions[static_cast<std::size_t>(i)];
@@ -78,17 +84,24 @@ struct Fixture {
   }
 };
 
-const Fixture& fixture() {
-  static const Fixture f;
-  return f;
+const Fixture& fixture(int which = 0) {
+  static const Fixture lab_f(0);
+  if (which == 0)
+    return lab_f;
+  static const Fixture office_g(1);
+  return office_g;
 }
 
-// One decision for 10 idle agents from a fresh World (distance fields not cached), as at a
-// decision event; building the World and resetting the planner are not timed.
+// One decision for 10 idle agents from a fresh World, as at a decision event; building the World
+// and resetting the planner are not timed. Warm: the World shares the map's context, whose
+// distance store keeps the fields earlier decisions computed (region centres, the agents' cells),
+// as in a sweep or a training run on the map. Cold: every decision starts from a new context, so
+// it computes every field it reads (a first decision on a new map; the context's own build is not
+// timed: BM_MapContext in sim_bench).
 void BM_PlanDecision(benchmark::State& state, const std::string& name,
-                     const plan::PlannerConfig& config) {
-  const Fixture& f = fixture();
-  const sim::Lidar lidar(kRangeCells);
+                     const plan::PlannerConfig& config, int which, bool cold) {
+  const Fixture& f = fixture(which);
+  const auto warm_context = std::make_shared<const sim::MapContext>(f.map, kRangeCells);
   std::vector<int> idle;
   for (int i = 0; i < kAgents; ++i)
     idle.push_back(i);
@@ -100,7 +113,8 @@ void BM_PlanDecision(benchmark::State& state, const std::string& name,
   problem.seed = 3;
   for (auto _ : state) {
     state.PauseTiming();
-    auto world = f.make_world(lidar);
+    auto world = f.make_world(cold ? std::make_shared<const sim::MapContext>(f.map, kRangeCells)
+                                   : warm_context);
     auto planner = plan::PlannerRegistry::instance().create(name, config);
     planner->reset(problem);
     state.ResumeTiming();
@@ -136,9 +150,9 @@ BENCHMARK(BM_Hungarian)->Args({10, 60})->Args({60, 10})->Args({10, 10});
 
 void BM_MakespanLowerBound(benchmark::State& state) {
   const Fixture& f = fixture();
-  const sim::Lidar lidar(kRangeCells);
+  const sim::MapContext context(f.map, kRangeCells);
   for (auto _ : state)
-    benchmark::DoNotOptimize(plan::makespan_lower_bound(f.map, lidar, f.start));
+    benchmark::DoNotOptimize(plan::makespan_lower_bound(context, f.start));
   state.counters["cells/s"] = benchmark::Counter(
       static_cast<double>(f.map.count_free()) * static_cast<double>(state.iterations()),
       benchmark::Counter::kIsRate);
@@ -147,24 +161,35 @@ void BM_MakespanLowerBound(benchmark::State& state) {
 BENCHMARK(BM_MakespanLowerBound)->Unit(benchmark::kMillisecond);
 
 const bool kRegistered = [] {
-  for (const std::string& name : exp::planner_registry().names()) {
-    if (name == "magdqn")
-      continue;  // below, with its models
-    benchmark::RegisterBenchmark(("BM_PlanDecision/" + name).c_str(), BM_PlanDecision, name,
-                                 plan::PlannerConfig{})
-        ->Unit(benchmark::kMillisecond);
-  }
   // MAG-DQN under the team rule: the committed model (paper+territory: the centre fields
   // Hungarian's costs use) and the hand-set frontier probe (paper+territory+frontier: one more
   // distance field per agent and event), so the cost of the frontier columns is measured.
+  std::vector<std::pair<std::string, plan::PlannerConfig>> planners;
+  for (const std::string& name : exp::planner_registry().names()) {
+    if (name != "magdqn")
+      planners.push_back({name, plan::PlannerConfig{}});
+  }
   for (const auto& [label, model] :
        {std::pair<std::string, std::string>{"magdqn", "models/magdqn.json"},
         {"magdqn-frontier", "models/probes/frontier_territory_team.json"}}) {
     plan::PlannerConfig config;
     config.model_path = std::string(MAGEX_SOURCE_DIR) + "/" + model;
-    benchmark::RegisterBenchmark(("BM_PlanDecision/" + label).c_str(), BM_PlanDecision,
-                                 std::string("magdqn"), config)
-        ->Unit(benchmark::kMillisecond);
+    planners.push_back({label, config});
+  }
+  for (int which = 0; which < 2; ++which) {
+    for (const bool cold : {false, true}) {
+      for (const auto& [label, config] : planners) {
+        const std::string name = label.rfind("magdqn", 0) == 0 ? "magdqn" : label;
+        const std::string bench = std::string("BM_PlanDecision/") +
+                                  (which == 0 ? "lab_f_scan" : "office_g") +
+                                  (cold ? "/cold/" : "/warm/") + label;
+        auto* b =
+            benchmark::RegisterBenchmark(bench.c_str(), BM_PlanDecision, name, config, which, cold);
+        b->Unit(benchmark::kMillisecond);
+        if (cold)
+          b->Iterations(5);  // each builds a context outside the timing
+      }
+    }
   }
   return true;
 }();

@@ -101,11 +101,11 @@ void run(const CompareOptions& o) {
     ignored.insert(column(a, o.a, name));
   const auto describe = [&](const std::vector<std::string>& row) {
     std::string out;
-    for (const std::string& name : {"map", "planner", "agents", "trial"}) {
+    for (const char* name : {"map", "planner", "agents", "trial"}) {
       const auto it = std::find(a.header.begin(), a.header.end(), name);
       if (it == a.header.end())
         continue;
-      out += (out.empty() ? "" : " ") + name + " " +
+      out += (out.empty() ? "" : " ") + std::string(name) + " " +
              row[static_cast<std::size_t>(it - a.header.begin())];
     }
     return out;

@@ -43,23 +43,49 @@ double insertion_delta(const RoutingProblem& p, int agent, const std::vector<int
   return in + p.between(node, next) - old;
 }
 
-// The makespan the routes would have if agent `changed` alone had cost `new_cost`.
-double makespan_with(const Routes& r, int changed, double new_cost) {
-  double m = new_cost;
-  for (std::size_t a = 0; a < r.cost.size(); ++a) {
-    if (static_cast<int>(a) != changed)
-      m = std::max(m, r.cost[a]);
+// The three largest route costs (with their agents) of a set of routes, so that the makespan
+// with one or two routes changed is found in O(1). max is exact, so this equals the maximum taken
+// over the other routes one by one.
+struct Largest {
+  double cost[3];
+  int agent[3];
+  explicit Largest(const Routes& r) {
+    for (int k = 0; k < 3; ++k) {
+      cost[k] = -std::numeric_limits<double>::infinity();
+      agent[k] = -1;
+    }
+    for (std::size_t a = 0; a < r.cost.size(); ++a) {
+      const double c = r.cost[a];
+      int at = 3;
+      while (at > 0 && !(c <= cost[at - 1]))
+        --at;
+      if (at == 3)
+        continue;
+      for (int k = 2; k > at; --k) {
+        cost[k] = cost[k - 1];
+        agent[k] = agent[k - 1];
+      }
+      cost[at] = c;
+      agent[at] = static_cast<int>(a);
+    }
   }
-  return m;
+  // The largest cost among the agents other than a1 and a2 (-infinity when there is none).
+  double other_than(int a1, int a2) const {
+    for (int k = 0; k < 3; ++k) {
+      if (agent[k] != a1 && agent[k] != a2)
+        return cost[k];
+    }
+    return -std::numeric_limits<double>::infinity();
+  }
+};
+
+// The makespan the routes would have if agent `changed` alone had cost `new_cost`.
+double makespan_with(const Largest& l, int changed, double new_cost) {
+  return std::max(new_cost, l.other_than(changed, changed));
 }
 
-double makespan_with(const Routes& r, int a1, double c1, int a2, double c2) {
-  double m = std::max(c1, c2);
-  for (std::size_t a = 0; a < r.cost.size(); ++a) {
-    if (static_cast<int>(a) != a1 && static_cast<int>(a) != a2)
-      m = std::max(m, r.cost[a]);
-  }
-  return m;
+double makespan_with(const Largest& l, int a1, double c1, int a2, double c2) {
+  return std::max(std::max(c1, c2), l.other_than(a1, a2));
 }
 
 }  // namespace
@@ -72,6 +98,12 @@ double route_cost(const RoutingProblem& problem, int agent, std::span<const int>
   return cost;
 }
 
+// The greedy insertion below picks, for every unrouted node, the first (agent, position) pair
+// minimising (key, delta) lexicographically, key = max(makespan, cost[agent] + delta). Within one
+// agent's route the key only grows with delta, so that agent's best position is its first of
+// least delta whatever the makespan: it is cached per (node, agent) and recomputed only for the
+// route that changed. The pick is then the same comparison over the agents' cached bests, in
+// agent order, so every choice is the one the full scan over all positions makes.
 Routes construct_routes(const RoutingProblem& problem) {
   const int m = problem.num_agents;
   const int n = problem.num_nodes;
@@ -81,6 +113,28 @@ Routes construct_routes(const RoutingProblem& problem) {
   r.cost.assign(problem.start_cost.begin(), problem.start_cost.end());
   summarise(r);
   std::vector<char> routed(static_cast<std::size_t>(n), 0);
+  const auto um = static_cast<std::size_t>(m);
+  std::vector<double> best_delta(static_cast<std::size_t>(n) * um);
+  std::vector<std::size_t> best_pos(static_cast<std::size_t>(n) * um);
+  const auto refresh = [&](int v, int a) {
+    const std::vector<int>& route = r.routes[static_cast<std::size_t>(a)];
+    double least = std::numeric_limits<double>::infinity();
+    std::size_t at = 0;
+    for (std::size_t pos = 0; pos <= route.size(); ++pos) {
+      const double delta = insertion_delta(problem, a, route, pos, v);
+      if (delta < least) {
+        least = delta;
+        at = pos;
+      }
+    }
+    const std::size_t k = static_cast<std::size_t>(v) * um + static_cast<std::size_t>(a);
+    best_delta[k] = least;
+    best_pos[k] = at;
+  };
+  for (int v = 0; v < n; ++v) {
+    for (int a = 0; a < m; ++a)
+      refresh(v, a);
+  }
   for (int step = 0; step < n; ++step) {
     // For each unrouted node its cheapest insertion; take the node whose cheapest is dearest.
     int pick = -1;
@@ -92,28 +146,26 @@ Routes construct_routes(const RoutingProblem& problem) {
       if (routed[static_cast<std::size_t>(v)])
         continue;
       double best_key = std::numeric_limits<double>::infinity();
-      double best_delta = std::numeric_limits<double>::infinity();
+      double best_d = std::numeric_limits<double>::infinity();
       int best_agent = -1;
-      std::size_t best_pos = 0;
+      std::size_t best_at = 0;
+      const std::size_t row = static_cast<std::size_t>(v) * um;
       for (int a = 0; a < m; ++a) {
-        const std::vector<int>& route = r.routes[static_cast<std::size_t>(a)];
-        for (std::size_t pos = 0; pos <= route.size(); ++pos) {
-          const double delta = insertion_delta(problem, a, route, pos, v);
-          const double key = std::max(r.makespan, r.cost[static_cast<std::size_t>(a)] + delta);
-          if (key < best_key || (key == best_key && delta < best_delta)) {
-            best_key = key;
-            best_delta = delta;
-            best_agent = a;
-            best_pos = pos;
-          }
+        const double delta = best_delta[row + static_cast<std::size_t>(a)];
+        const double key = std::max(r.makespan, r.cost[static_cast<std::size_t>(a)] + delta);
+        if (key < best_key || (key == best_key && delta < best_d)) {
+          best_key = key;
+          best_d = delta;
+          best_agent = a;
+          best_at = best_pos[row + static_cast<std::size_t>(a)];
         }
       }
-      if (best_key > pick_key || (best_key == pick_key && best_delta > pick_delta)) {
+      if (best_key > pick_key || (best_key == pick_key && best_d > pick_delta)) {
         pick_key = best_key;
-        pick_delta = best_delta;
+        pick_delta = best_d;
         pick = v;
         pick_agent = best_agent;
-        pick_pos = best_pos;
+        pick_pos = best_at;
       }
     }
     MAGEX_CHECK(pick >= 0);
@@ -122,6 +174,10 @@ Routes construct_routes(const RoutingProblem& problem) {
     r.cost[static_cast<std::size_t>(pick_agent)] += pick_delta;
     routed[static_cast<std::size_t>(pick)] = 1;
     summarise(r);
+    for (int v = 0; v < n; ++v) {
+      if (!routed[static_cast<std::size_t>(v)])
+        refresh(v, pick_agent);
+    }
   }
   // Recompute from scratch so that costs carry no accumulated rounding.
   for (int a = 0; a < m; ++a) {
@@ -138,6 +194,12 @@ Routes improve_routes(const RoutingProblem& problem, Routes r, int move_budget, 
     return r;
   std::vector<int> scratch_a;
   std::vector<int> scratch_b;
+  Largest largest(r);
+  // Every change of r goes through here, so `largest` always describes r.
+  const auto summarise_r = [&] {
+    summarise(r);
+    largest = Largest(r);
+  };
   // Two different routes, drawn uniformly (a first, then b among the others).
   const auto two_routes = [&] {
     const auto a = static_cast<int>(rng.uniform_index(static_cast<std::uint64_t>(m)));
@@ -150,7 +212,7 @@ Routes improve_routes(const RoutingProblem& problem, Routes r, int move_budget, 
   const auto accept_pair_if_better = [&](int a, int b) {
     const double cost_a = route_cost(problem, a, scratch_a);
     const double cost_b = route_cost(problem, b, scratch_b);
-    const double makespan = makespan_with(r, a, cost_a, b, cost_b);
+    const double makespan = makespan_with(largest, a, cost_a, b, cost_b);
     const double total = r.total - r.cost[static_cast<std::size_t>(a)] -
                          r.cost[static_cast<std::size_t>(b)] + cost_a + cost_b;
     if (better(makespan, total, r)) {
@@ -158,7 +220,7 @@ Routes improve_routes(const RoutingProblem& problem, Routes r, int move_budget, 
       r.routes[static_cast<std::size_t>(b)] = std::move(scratch_b);
       r.cost[static_cast<std::size_t>(a)] = cost_a;
       r.cost[static_cast<std::size_t>(b)] = cost_b;
-      summarise(r);
+      summarise_r();
     }
   };
   // Iterated local search: after `patience` attempts without improvement the search restarts
@@ -195,7 +257,7 @@ Routes improve_routes(const RoutingProblem& problem, Routes r, int move_budget, 
         r.cost[static_cast<std::size_t>(k)] =
             route_cost(problem, k, r.routes[static_cast<std::size_t>(k)]);
       }
-      summarise(r);
+      summarise_r();
       last_makespan = r.makespan;
       last_total = r.total;
     }
@@ -218,18 +280,18 @@ Routes improve_routes(const RoutingProblem& problem, Routes r, int move_budget, 
       for (int b = 0; b < m; ++b) {
         const std::vector<int>& base = a == b ? scratch_a : r.routes[static_cast<std::size_t>(b)];
         const double base_cost = a == b ? cost_a : r.cost[static_cast<std::size_t>(b)];
+        // What does not depend on the position, with the rounding of the full expressions:
+        // makespan = max(cost_b, the other costs), total = prefix + cost_b evaluated left to
+        // right as r.total - cost[a] (- cost[b] + cost_a) + cost_b.
+        const double others =
+            a == b ? largest.other_than(a, a) : std::max(cost_a, largest.other_than(a, b));
+        const double prefix = a == b ? r.total - r.cost[static_cast<std::size_t>(a)]
+                                     : r.total - r.cost[static_cast<std::size_t>(a)] -
+                                           r.cost[static_cast<std::size_t>(b)] + cost_a;
         for (std::size_t pos = 0; pos <= base.size(); ++pos) {
           const double cost_b = base_cost + insertion_delta(problem, b, base, pos, node);
-          double makespan = 0.0;
-          double total = 0.0;
-          if (a == b) {
-            makespan = makespan_with(r, a, cost_b);
-            total = r.total - r.cost[static_cast<std::size_t>(a)] + cost_b;
-          } else {
-            makespan = makespan_with(r, a, cost_a, b, cost_b);
-            total = r.total - r.cost[static_cast<std::size_t>(a)] -
-                    r.cost[static_cast<std::size_t>(b)] + cost_a + cost_b;
-          }
+          const double makespan = std::max(cost_b, others);
+          const double total = prefix + cost_b;
           if (best_b < 0 || makespan < best_makespan ||
               (makespan == best_makespan && total < best_total)) {
             best_b = b;
@@ -252,7 +314,7 @@ Routes improve_routes(const RoutingProblem& problem, Routes r, int move_budget, 
       }
       r.cost[static_cast<std::size_t>(a)] =
           route_cost(problem, a, r.routes[static_cast<std::size_t>(a)]);
-      summarise(r);
+      summarise_r();
     } else if (move == 1) {
       // Exchange: swap two nodes of two different routes.
       if (m < 2)
@@ -302,12 +364,12 @@ Routes improve_routes(const RoutingProblem& problem, Routes r, int move_budget, 
       std::reverse(scratch_a.begin() + static_cast<std::ptrdiff_t>(i),
                    scratch_a.begin() + static_cast<std::ptrdiff_t>(j) + 1);
       const double cost_a = route_cost(problem, a, scratch_a);
-      const double makespan = makespan_with(r, a, cost_a);
+      const double makespan = makespan_with(largest, a, cost_a);
       const double total = r.total - r.cost[static_cast<std::size_t>(a)] + cost_a;
       if (better(makespan, total, r)) {
         r.routes[static_cast<std::size_t>(a)] = std::move(scratch_a);
         r.cost[static_cast<std::size_t>(a)] = cost_a;
-        summarise(r);
+        summarise_r();
       }
     }
   }

@@ -2,15 +2,18 @@
 #include "magex/seg/region_graph_builder.hpp"
 
 #include <algorithm>
-#include <cstdint>
+#include <bit>
 #include <cmath>
+#include <cstdint>
 #include <limits>
 #include <numeric>
+#include <span>
 #include <sstream>
 #include <tuple>
 
 #include "magex/core/check.hpp"
 #include "magex/core/error.hpp"
+#include "magex/map/motion_grid.hpp"
 
 namespace magex::seg {
 
@@ -55,91 +58,99 @@ struct UnionFind {
 
 constexpr double kSqrt2 = 1.4142135623730951;
 
-// The free cells of a map as a compact graph: neighbour lists with the motion rule applied once,
-// so the many centre-to-centre searches touch only free cells and never test bounds. Slots 0-3
-// are straight steps, 4-7 diagonal; -1 marks no neighbour.
-struct CompactGrid {
-  std::vector<std::int32_t> id;  // per map cell: compact id or -1
-  std::vector<std::int32_t> neighbours;  // 8 per compact cell
-
-  explicit CompactGrid(const map::GridMap& map) : id(map.size(), -1) {
-    std::int32_t next = 0;
-    for (std::size_t i = 0; i < map.size(); ++i) {
-      if (map.is_free(i)) id[i] = next++;
-    }
-    neighbours.assign(static_cast<std::size_t>(next) * 8, -1);
-    const int w = map.width();
-    const int h = map.height();
-    for (std::size_t i = 0; i < map.size(); ++i) {
-      if (id[i] < 0) continue;
-      const Cell c = map.cell(i);
-      auto at = [&](int dx, int dy) -> std::int32_t {
-        const Cell n{c.x + dx, c.y + dy};
-        if (n.x < 0 || n.y < 0 || n.x >= w || n.y >= h) return -1;
-        return id[map.index(n)];
-      };
-      std::int32_t* out = &neighbours[static_cast<std::size_t>(id[i]) * 8];
-      out[0] = at(-1, 0);
-      out[1] = at(1, 0);
-      out[2] = at(0, -1);
-      out[3] = at(0, 1);
-      out[4] = out[0] >= 0 && out[2] >= 0 ? at(-1, -1) : -1;
-      out[5] = out[1] >= 0 && out[2] >= 0 ? at(1, -1) : -1;
-      out[6] = out[0] >= 0 && out[3] >= 0 ? at(-1, 1) : -1;
-      out[7] = out[1] >= 0 && out[3] >= 0 ? at(1, 1) : -1;
-    }
-  }
-  std::size_t size() const { return neighbours.size() / 8; }
-};
-
-// Single-source search on a CompactGrid with width-1 buckets (exact, as detail::GridSearch),
-// stopping once every cell flagged in `is_target` is settled (`targets` of them).
+// Single-source searches on the map's motion grid (legal moves precomputed, a padded grid so no
+// bounds are tested), stopping once every cell flagged in `is_target` is settled.
+//
+// A cell's distance is the sum of its path's step lengths accumulated in walking order, and the
+// search keeps the least such sum (the least over paths of a left-to-right sum of doubles; since
+// adding a step can only raise a sum, that minimum is unique and any label-setting search finds
+// it: the graph's distances do not depend on the order in which equal cells are settled). Steps
+// cost 1 or sqrt(2), so the queue is two FIFO queues, one per step length, each in nondecreasing
+// order because cells leave in nondecreasing distance (the two-queue form of Dial's 1969 bucket
+// queue); no sorting. The distance array is +infinity between searches: each search resets the
+// cells it touched, so a relaxation is one load and one comparison.
 class CompactSearch {
  public:
-  explicit CompactSearch(const CompactGrid& grid)
-      : grid_(grid), distance_(grid.size()), settled_(grid.size(), 0), buckets_(4) {}
+  explicit CompactSearch(const map::MotionGrid& grid)
+      : grid_(grid), dist_(grid.padded_size(), std::numeric_limits<double>::infinity()) {}
 
-  const std::vector<double>& run(std::int32_t source, const std::vector<std::uint8_t>& is_target,
-                                 int targets) {
-    std::fill(distance_.begin(), distance_.end(), std::numeric_limits<double>::infinity());
-    ++epoch_;
-    for (auto& b : buckets_) b.clear();
-    distance_[static_cast<std::size_t>(source)] = 0.0;
-    buckets_[0].push_back(source);
-    std::size_t pending = 1;
+  // Runs the search from padded cell `source` and writes the distance of every padded cell in
+  // `cells` to out[k] (+infinity when not reached).
+  void run(std::uint32_t source, const std::vector<std::uint8_t>& is_target, int targets,
+           std::span<const std::uint32_t> cells, double* out) {
+    straight_.clear();
+    diagonal_.clear();
+    double* dist = dist_.data();
+    const std::uint8_t* moves = grid_.moves_data();
+    std::int32_t off[8];
+    for (int k = 0; k < 8; ++k)
+      off[k] = grid_.offset(k);
+    dist[source] = 0.0;
+    straight_.push_back({0.0, source});
+    std::size_t hs = 0;
+    std::size_t hd = 0;
     int remaining = targets;
-    for (std::size_t k = 0; pending > 0 && remaining > 0; ++k) {
-      std::vector<std::int32_t>& bucket = buckets_[k % 4];
-      for (std::size_t q = 0; q < bucket.size() && remaining > 0; ++q) {
-        const auto u = static_cast<std::size_t>(bucket[q]);
-        --pending;
-        if (settled_[u] == epoch_ || static_cast<std::size_t>(distance_[u]) != k) continue;
-        settled_[u] = epoch_;
-        if (is_target[u] != 0) --remaining;
-        const double du = distance_[u];
-        const std::int32_t* nb = &grid_.neighbours[u * 8];
-        for (int s = 0; s < 8; ++s) {
-          if (nb[s] < 0) continue;
-          const auto v = static_cast<std::size_t>(nb[s]);
-          const double d = du + (s < 4 ? 1.0 : kSqrt2);
-          if (d < distance_[v]) {
-            distance_[v] = d;
-            buckets_[static_cast<std::size_t>(d) % 4].push_back(nb[s]);
-            ++pending;
-          }
+    while (remaining > 0) {
+      Entry e;
+      if (hs < straight_.size()) {
+        if (hd < diagonal_.size() && diagonal_[hd].key < straight_[hs].key) {
+          e = diagonal_[hd++];
+        } else {
+          e = straight_[hs++];
         }
+      } else if (hd < diagonal_.size()) {
+        e = diagonal_[hd++];
+      } else {
+        break;
       }
-      bucket.clear();
+      // The one live entry of a cell carries its distance; any other is stale (improvements push
+      // strictly smaller keys).
+      if (e.key != dist[e.cell])
+        continue;
+      if (is_target[e.cell] != 0)
+        --remaining;
+      const double du = e.key;
+      const unsigned mv = moves[e.cell];
+      const auto relax = [&](std::uint32_t v, double d, std::vector<Entry>& queue) {
+        if (d < dist[v]) {
+          dist[v] = d;
+          queue.push_back({d, v});
+        }
+      };
+      const double ds = du + 1.0;
+      const double dd = du + kSqrt2;
+      if (mv == 0xFFu) {  // every move legal, as inside rooms: no tests
+        for (int k = 0; k < 4; ++k)
+          relax(e.cell + static_cast<std::uint32_t>(off[k]), ds, straight_);
+        for (int k = 4; k < 8; ++k)
+          relax(e.cell + static_cast<std::uint32_t>(off[k]), dd, diagonal_);
+        continue;
+      }
+      for (unsigned bits = mv & 0x0Fu; bits != 0; bits &= bits - 1)
+        relax(e.cell + static_cast<std::uint32_t>(off[std::countr_zero(bits)]), ds, straight_);
+      for (unsigned bits = mv >> 4; bits != 0; bits &= bits - 1)
+        relax(e.cell + static_cast<std::uint32_t>(off[4 + std::countr_zero(bits)]), dd, diagonal_);
     }
-    return distance_;
+    for (std::size_t k = 0; k < cells.size(); ++k)
+      out[k] = dist[cells[k]];
+    // Every touched cell was queued at least once: reset them all for the next search.
+    constexpr double kInf = std::numeric_limits<double>::infinity();
+    dist[source] = kInf;
+    for (const Entry& e : straight_)
+      dist[e.cell] = kInf;
+    for (const Entry& e : diagonal_)
+      dist[e.cell] = kInf;
   }
 
  private:
-  const CompactGrid& grid_;
-  std::vector<double> distance_;
-  std::vector<std::uint32_t> settled_;
-  std::uint32_t epoch_ = 0;
-  std::vector<std::vector<std::int32_t>> buckets_;
+  struct Entry {
+    double key;
+    std::uint32_t cell;
+  };
+  const map::MotionGrid& grid_;
+  std::vector<double> dist_;
+  std::vector<Entry> straight_;
+  std::vector<Entry> diagonal_;
 };
 }  // namespace
 
@@ -162,21 +173,23 @@ RegionGraph build_region_graph(const map::GridMap& map, const Segmentation& segm
   g.centre_distance.assign(ku * ku, std::numeric_limits<double>::infinity());
   // One search per centre; the search from i stops once every centre j > i is settled, and the
   // matrix is filled symmetrically (path distance is symmetric under the motion rule).
-  const CompactGrid grid(map);
+  const map::MotionGrid grid(map);
   CompactSearch search(grid);
-  std::vector<std::int32_t> centre_id(ku);
-  for (std::size_t i = 0; i < ku; ++i) centre_id[i] = grid.id[map.index(g.nodes[i].centre)];
-  std::vector<std::uint8_t> is_target(grid.size(), 0);
-  for (std::size_t i = 0; i < ku; ++i) is_target[static_cast<std::size_t>(centre_id[i])] = 1;
+  std::vector<std::uint32_t> centre_cell(ku);
+  for (std::size_t i = 0; i < ku; ++i)
+    centre_cell[i] = grid.padded(g.nodes[i].centre);
+  std::vector<std::uint8_t> is_target(grid.padded_size(), 0);
+  for (std::size_t i = 0; i < ku; ++i)
+    is_target[centre_cell[i]] = 1;
+  std::vector<double> row(ku);
   for (std::size_t i = 0; i < ku; ++i) {
     g.centre_distance[i * ku + i] = 0.0;
-    is_target[static_cast<std::size_t>(centre_id[i])] = 0;  // only later centres are targets
+    is_target[centre_cell[i]] = 0;  // only later centres are targets
     if (i + 1 == ku) break;
-    const std::vector<double>& d =
-        search.run(centre_id[i], is_target, static_cast<int>(ku - i - 1));
+    const std::span<const std::uint32_t> later(centre_cell.data() + i + 1, ku - i - 1);
+    search.run(centre_cell[i], is_target, static_cast<int>(ku - i - 1), later, row.data());
     for (std::size_t j = i + 1; j < ku; ++j) {
-      g.centre_distance[i * ku + j] = g.centre_distance[j * ku + i] =
-          d[static_cast<std::size_t>(centre_id[j])];
+      g.centre_distance[i * ku + j] = g.centre_distance[j * ku + i] = row[j - i - 1];
     }
   }
   std::vector<std::tuple<double, int, int>> pairs;

@@ -7,9 +7,12 @@
 #include <cmath>
 #include <functional>
 #include <limits>
+#include <string>
 #include <vector>
 
 #include "magex/core/rng.hpp"
+#include "magex/map/distance_field.hpp"
+#include "reference_min_max_routing.hpp"
 
 namespace magex::plan {
 namespace {
@@ -199,6 +202,70 @@ TEST(MinMaxRouting, CommittedStartCostCounts) {
   EXPECT_TRUE(r.routes[0].empty());
   EXPECT_EQ(r.routes[1], (std::vector<int>{0}));
   EXPECT_DOUBLE_EQ(r.makespan, 100.0);
+}
+
+// Agents and nodes on a small integer grid with octile distances: many exactly equal costs, so
+// every tie-breaking rule of the heuristics is exercised.
+RoutingProblem tied_problem(int agents, int nodes, std::uint64_t seed) {
+  Rng rng(seed);
+  const auto point = [&] {
+    return Cell{static_cast<int>(rng.uniform_int(0, 6)), static_cast<int>(rng.uniform_int(0, 6))};
+  };
+  std::vector<Cell> a(static_cast<std::size_t>(agents));
+  std::vector<Cell> v(static_cast<std::size_t>(nodes));
+  for (Cell& c : a)
+    c = point();
+  for (Cell& c : v)
+    c = point();
+  const auto octile = [](Cell p, Cell q) {
+    const int dx = std::abs(p.x - q.x);
+    const int dy = std::abs(p.y - q.y);
+    return map::StepCount{std::max(dx, dy) - std::min(dx, dy), std::min(dx, dy)}.value();
+  };
+  RoutingProblem p;
+  p.num_agents = agents;
+  p.num_nodes = nodes;
+  for (int k = 0; k < agents; ++k)
+    p.start_cost.push_back(rng.bernoulli(0.5) ? 0.0 : static_cast<double>(rng.uniform_int(1, 5)));
+  for (const Cell& x : a) {
+    for (const Cell& y : v)
+      p.agent_to_node.push_back(octile(x, y));
+  }
+  for (const Cell& x : v) {
+    for (const Cell& y : v)
+      p.node_to_node.push_back(octile(x, y));
+  }
+  return p;
+}
+
+void expect_identical(const Routes& got, const Routes& want, const std::string& what) {
+  ASSERT_EQ(got.routes, want.routes) << what;
+  ASSERT_EQ(got.cost, want.cost) << what;  // bit for bit
+  ASSERT_EQ(got.makespan, want.makespan) << what;
+  ASSERT_EQ(got.total, want.total) << what;
+}
+
+// The incremental bookkeeping (cached best insertions, the three largest costs) makes exactly the
+// choices of the full scans it replaces.
+TEST(MinMaxRouting, EqualsTheReferenceHeuristicsBitForBit) {
+  for (std::uint64_t seed = 0; seed < 80; ++seed) {
+    Rng rng(seed);
+    const int agents = static_cast<int>(rng.uniform_int(1, 10));
+    const int nodes = static_cast<int>(rng.uniform_int(0, 40));
+    const RoutingProblem p =
+        seed % 2 == 0 ? random_problem(agents, nodes, seed) : tied_problem(agents, nodes, seed);
+    const std::string what = "seed " + std::to_string(seed) + ", " + std::to_string(agents) +
+                             " agents, " + std::to_string(nodes) + " nodes";
+    const Routes start = construct_routes(p);
+    expect_identical(start, reference::construct_routes(p), what + ", construction");
+    Rng ra(seed + 1);
+    Rng rb(seed + 1);
+    expect_identical(improve_routes(p, start, 600, ra),
+                     reference::improve_routes(p, start, 600, rb), what + ", local search");
+    EXPECT_EQ(ra.next_u64(), rb.next_u64()) << what << ": the same draws";
+    expect_identical(solve_min_max_routes(p, 300, seed),
+                     reference::solve_min_max_routes(p, 300, seed), what + ", solve");
+  }
 }
 
 }  // namespace

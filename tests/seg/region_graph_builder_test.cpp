@@ -9,9 +9,12 @@
 #include "magex/core/error.hpp"
 #include "magex/graph/laplacian.hpp"
 #include "magex/map/distance_field.hpp"
+#include "magex/map/map_io.hpp"
 #include "magex/map/map_ops.hpp"
 #include "magex/seg/segmenter.hpp"
+#include "reference_centre_distances.hpp"
 #include "seg_test_util.hpp"
+#include "test_support.hpp"
 
 namespace magex::seg {
 namespace {
@@ -58,6 +61,31 @@ TEST(BuildRegionGraph, CentreDistancesArePathDistances) {
     for (int j = 0; j < g.num_nodes(); ++j) {
       EXPECT_NEAR(g.distance(i, j), field.distance(g.nodes[static_cast<std::size_t>(j)].centre),
                   1e-9);
+    }
+  }
+}
+
+// The centre distances are the least left-to-right sums of step lengths over paths, which any
+// label-setting search finds exactly: the builder's equal the old builder's bit for bit.
+TEST(BuildRegionGraph, CentreDistancesEqualTheReferenceSearchBitForBit) {
+  std::vector<map::GridMap> maps;
+  for (std::uint64_t seed = 0; seed < 6; ++seed)
+    maps.push_back(testing::floorplan(70 + 5 * static_cast<int>(seed), 50, seed));
+  if (const auto dir = magex::testing::shared_maps_dir()) {
+    map::MapPrepareConfig prep;
+    prep.crop = true;
+    prep.downsample = 6;
+    const auto path = *dir / "lab_f_scan.png";
+    maps.push_back(map::prepare_map(map::read_map(path), prep, path.string()));
+  }
+  for (const std::string& name : segmenter_names()) {
+    for (const map::GridMap& m : maps) {
+      const Segmentation s = make_segmenter(name, SegmenterConfig{})->segment(m);
+      const RegionGraph g = build_region_graph(m, s);
+      const std::vector<double> expected = reference::centre_distances(m, s);
+      ASSERT_EQ(g.centre_distance.size(), expected.size());
+      for (std::size_t k = 0; k < expected.size(); ++k)
+        ASSERT_EQ(g.centre_distance[k], expected[k]) << name << " entry " << k;
     }
   }
 }
