@@ -279,16 +279,14 @@ const bool kEpisodesRegistered = [] {
       benchmark::RegisterBenchmark(
           ("BM_Episode/" + std::string(kScaleMaps[which].label) + "/" + name).c_str(), BM_Episode,
           which, name, std::string())
-          ->Unit(benchmark::kMillisecond)
-          ->MinTime(0.2);
+          ->Unit(benchmark::kMillisecond);
     }
   }
   // The shipped learned model on the paper's map (office_g's magdqn episode is timed with
   // `magex eval`, docs/performance.md).
   benchmark::RegisterBenchmark("BM_Episode/lab_f_scan/6/magdqn", BM_Episode, 0,
                                std::string("magdqn"), std::string("models/magdqn.json"))
-      ->Unit(benchmark::kMillisecond)
-      ->MinTime(0.2);
+      ->Unit(benchmark::kMillisecond);
   return true;
 }();
 

@@ -2,7 +2,11 @@
 #include "magex/map/distance_field.hpp"
 
 #include <algorithm>
+#include <atomic>
+#include <bit>
 #include <cstddef>
+#include <cstdlib>
+#include <limits>
 #include <utility>
 
 #include "magex/core/check.hpp"
@@ -10,15 +14,15 @@
 namespace magex::map {
 namespace {
 
-// Per-cell search state on the padded grid; valid only when `stamp` equals the scratch's
-// generation, so a search costs what it visits and the arrays are never cleared between searches.
+constexpr double kInfinity = std::numeric_limits<double>::infinity();
+
+// Per-cell search state on the padded grid. Between searches every distance is +infinity: a
+// search resets the cells it touched (all of them were queued), so a relaxation is one load and
+// one comparison, and a search costs what it visits.
 struct Node {
-  std::int32_t straight;  // exact length = straight + diagonal * sqrt(2)
+  double d;               // = straight + diagonal * sqrt(2), +infinity when untouched
+  std::int32_t straight;  // the exact step counts
   std::int32_t diagonal;
-  std::uint32_t stamp;
-  double dist() const {
-    return static_cast<double>(straight) + static_cast<double>(diagonal) * kSqrt2;
-  }
 };
 
 struct Entry {
@@ -30,17 +34,20 @@ struct SearchScratch {
   std::vector<Node> nodes;
   // Entries reached by a straight step and by a diagonal step: two FIFO queues.
   std::vector<Entry> queue[2];
-  std::uint32_t generation = 0;
+  std::uint32_t source = 0;
 
   void prepare(std::size_t n) {
-    if (nodes.size() < n) {
-      nodes.assign(n, Node{0, 0, 0});
-      generation = 0;
-    }
-    if (++generation == 0) {  // wrapped: clear the stamps once every 2^32 searches
-      for (Node& node : nodes)
-        node.stamp = 0;
-      generation = 1;
+    if (nodes.size() < n)
+      nodes.assign(n, Node{kInfinity, 0, 0});
+    queue[0].clear();
+    queue[1].clear();
+  }
+  // Makes every touched cell untouched again.
+  void reset() {
+    nodes[source].d = kInfinity;
+    for (const auto& q : queue) {
+      for (const Entry& e : q)
+        nodes[e.cell].d = kInfinity;
     }
     queue[0].clear();
     queue[1].clear();
@@ -52,12 +59,17 @@ SearchScratch& scratch() {
   return s;
 }
 
+// Resets the scratch when a search's results have been read (or an accept threw).
+struct ResetOnExit {
+  ~ResetOnExit() { scratch().reset(); }
+};
+
 constexpr std::uint32_t kNone = 0xFFFFFFFFu;
 
 // Dijkstra (1959) on the 8-connected grid from padded cell `source`. With `kStops`, it returns
-// the first cell in (distance, row-major index) order for which accept(map index) holds, or
-// kNone; without, it settles everything reachable. Results stay in scratch().nodes for cells
-// stamped with its generation.
+// the first cell in (distance, row-major index) order for which accept(padded index) holds, or
+// kNone; without, it settles everything reachable. Results stay in scratch().nodes until the
+// caller resets it (ResetOnExit).
 //
 // Every step costs 1 or sqrt(2), so the queue is two FIFO queues, one per step length: cells leave
 // in nondecreasing distance, so the entries pushed by a straight (diagonal) step are in
@@ -77,7 +89,7 @@ template <bool kStops, typename Accept>
 std::uint32_t search(const MotionGrid& grid, std::uint32_t source, Accept&& accept) {
   SearchScratch& s = scratch();
   s.prepare(grid.padded_size());
-  const std::uint32_t gen = s.generation;
+  s.source = source;
   Node* nodes = s.nodes.data();
   const std::uint8_t* moves = grid.moves_data();
   std::int32_t off[8];
@@ -85,7 +97,7 @@ std::uint32_t search(const MotionGrid& grid, std::uint32_t source, Accept&& acce
     off[k] = grid.offset(k);
   std::vector<Entry>& straight = s.queue[0];
   std::vector<Entry>& diagonal = s.queue[1];
-  nodes[source] = Node{0, 0, gen};
+  nodes[source] = Node{0.0, 0, 0};
   straight.push_back({0.0, source});
   std::size_t hs = 0;
   std::size_t hd = 0;
@@ -105,40 +117,57 @@ std::uint32_t search(const MotionGrid& grid, std::uint32_t source, Accept&& acce
       break;
     }
     const Node nu = nodes[e.cell];
-    if (e.key > nu.dist())
-      continue;  // a stale entry: the cell was improved after it was queued
+    // The one live entry of a cell carries its distance; any other is stale (improvements push
+    // strictly smaller keys).
+    if (e.key != nu.d)
+      continue;
     if constexpr (kStops) {
       if (found != kNone) {
         // Every cell at the answer's distance leaves before any farther one: the first in
         // row-major order among the accepted ones is the answer.
         if (e.key > found_key)
           break;
-        if (e.cell < found && accept(grid.unpadded(e.cell)))
+        if (e.cell < found && accept(e.cell))
           found = e.cell;
         continue;
       }
-      if (accept(grid.unpadded(e.cell))) {
+      if (accept(e.cell)) {
         found = e.cell;
         found_key = e.key;
         continue;
       }
     }
     const unsigned mv = moves[e.cell];
-    if (mv == 0)
-      continue;
-    for (int k = 0; k < 8; ++k) {
-      if ((mv & (1u << k)) == 0)
-        continue;
+    const double b_part = static_cast<double>(nu.diagonal) * kSqrt2;
+    const std::int32_t a1 = nu.straight + 1;
+    const std::int32_t b1 = nu.diagonal + 1;
+    const double ds = static_cast<double>(a1) + b_part;
+    const double dd = static_cast<double>(nu.straight) + static_cast<double>(b1) * kSqrt2;
+    const auto relax_straight = [&](int k) {
       const std::uint32_t v = e.cell + static_cast<std::uint32_t>(off[k]);
-      const std::int32_t a = nu.straight + (k < 4 ? 1 : 0);
-      const std::int32_t b = nu.diagonal + (k < 4 ? 0 : 1);
-      const double d = static_cast<double>(a) + static_cast<double>(b) * kSqrt2;
-      Node& nv = nodes[v];
-      if (nv.stamp != gen || d < nv.dist()) {
-        nv = Node{a, b, gen};
-        (k < 4 ? straight : diagonal).push_back({d, v});
+      if (ds < nodes[v].d) {
+        nodes[v] = Node{ds, a1, nu.diagonal};
+        straight.push_back({ds, v});
       }
+    };
+    const auto relax_diagonal = [&](int k) {
+      const std::uint32_t v = e.cell + static_cast<std::uint32_t>(off[k]);
+      if (dd < nodes[v].d) {
+        nodes[v] = Node{dd, nu.straight, b1};
+        diagonal.push_back({dd, v});
+      }
+    };
+    if (mv == 0xFFu) {  // every move legal, as inside rooms: no tests
+      for (int k = 0; k < 4; ++k)
+        relax_straight(k);
+      for (int k = 4; k < 8; ++k)
+        relax_diagonal(k);
+      continue;
     }
+    for (unsigned bits = mv & 0x0Fu; bits != 0; bits &= bits - 1)
+      relax_straight(std::countr_zero(bits));
+    for (unsigned bits = mv >> 4; bits != 0; bits &= bits - 1)
+      relax_diagonal(4 + std::countr_zero(bits));
   }
   return found;
 }
@@ -148,6 +177,7 @@ std::uint32_t search(const MotionGrid& grid, std::uint32_t source, Accept&& acce
 // settling in (distance, row-major index) order settles first, i.e. the first to reach v's final
 // distance and so its parent: a diagonal predecessor (distance d - sqrt 2) before a straight one
 // (d - 1), then the lowest index. Legality is symmetric, so v's own moves name the candidates.
+// A touched neighbour whose tentative count fits is final (its count can only be the true one).
 std::uint32_t scratch_parent(const MotionGrid& grid, std::uint32_t v) {
   const SearchScratch& s = scratch();
   const Node nv = s.nodes[v];
@@ -160,7 +190,7 @@ std::uint32_t scratch_parent(const MotionGrid& grid, std::uint32_t v) {
         continue;
       const std::uint32_t u = v + static_cast<std::uint32_t>(grid.offset(k));
       const Node& nu = s.nodes[u];
-      if (nu.stamp != s.generation)
+      if (!(nu.d < kInfinity))
         continue;
       const bool fits = k < 4 ? nu.straight + 1 == nv.straight && nu.diagonal == nv.diagonal
                               : nu.straight == nv.straight && nu.diagonal + 1 == nv.diagonal;
@@ -185,12 +215,20 @@ std::vector<Cell> scratch_path(const MotionGrid& grid, std::uint32_t source, std
   return path;
 }
 
+// `accept` takes a padded index.
 template <typename Accept>
-std::vector<Cell> nearest_on(const MotionGrid& grid, Cell source, Accept&& accept) {
+std::vector<Cell> nearest_on_padded(const MotionGrid& grid, Cell source, Accept&& accept) {
   const std::uint32_t src = grid.padded(source);
   MAGEX_CHECK(grid.is_free(src));
+  const ResetOnExit reset;
   const std::uint32_t found = search<true>(grid, src, accept);
   return scratch_path(grid, src, found);
+}
+
+// `accept` takes a map index.
+template <typename Accept>
+std::vector<Cell> nearest_on(const MotionGrid& grid, Cell source, Accept&& accept) {
+  return nearest_on_padded(grid, source, [&](std::uint32_t p) { return accept(grid.unpadded(p)); });
 }
 
 // Per-thread stamps over map cells, for walks over a field (path_to_source).
@@ -228,50 +266,56 @@ DistanceField::DistanceField(const MotionGrid& grid, Cell source)
   const std::uint32_t src = grid.padded(source);
   MAGEX_CHECK(source.x >= 0 && source.y >= 0 && source.x < width_ && source.y < height_);
   MAGEX_CHECK(grid.is_free(src));
+  const ResetOnExit reset;
   search<false>(grid, src, [](std::size_t) { return false; });
-  const SearchScratch& s = scratch();
-  const std::uint32_t gen = s.generation;
-  const std::size_t n = size();
+  const Node* nodes = scratch().nodes.data();
+  rank_ = grid.free_rank();
+  const std::size_t n = grid.num_free();
+  // Narrow storage unless some count needs more than 16 bits (then the field is rebuilt wide).
+  steps_.assign(n, kNarrowNone);
   std::int32_t most = 0;
   for (int y = 0; y < height_; ++y) {
-    const std::uint32_t row = grid.padded(Cell{0, y});
+    const Node* row = nodes + grid.padded(Cell{0, y});
+    const std::uint32_t* rank = rank_->data() + static_cast<std::size_t>(y) * width_;
     for (int x = 0; x < width_; ++x) {
-      const Node& node = s.nodes[row + static_cast<std::uint32_t>(x)];
-      if (node.stamp == gen)
-        most = std::max({most, node.straight, node.diagonal});
+      if (rank[x] == MotionGrid::kNotFree || !(row[x].d < kInfinity))
+        continue;
+      most = std::max({most, row[x].straight, row[x].diagonal});
+      steps_[rank[x]] = static_cast<std::uint32_t>(row[x].straight) << 16 |
+                        (static_cast<std::uint32_t>(row[x].diagonal) & 0xFFFFu);
     }
   }
-  wide_ = most >= 0xFFFF;
-  steps_.assign(wide_ ? 2 * n : n, kNarrowNone);
-  std::size_t i = 0;
+  if (most < 0xFFFF)
+    return;
+  wide_ = true;
+  steps_.assign(2 * n, kWideNone);
   for (int y = 0; y < height_; ++y) {
-    const std::uint32_t row = grid.padded(Cell{0, y});
-    for (int x = 0; x < width_; ++x, ++i) {
-      const Node& node = s.nodes[row + static_cast<std::uint32_t>(x)];
-      if (node.stamp != gen)
+    const Node* row = nodes + grid.padded(Cell{0, y});
+    const std::uint32_t* rank = rank_->data() + static_cast<std::size_t>(y) * width_;
+    for (int x = 0; x < width_; ++x) {
+      if (rank[x] == MotionGrid::kNotFree || !(row[x].d < kInfinity))
         continue;
-      if (wide_) {
-        steps_[2 * i] = static_cast<std::uint32_t>(node.straight);
-        steps_[2 * i + 1] = static_cast<std::uint32_t>(node.diagonal);
-      } else {
-        steps_[i] = static_cast<std::uint32_t>(node.straight) << 16 |
-                    static_cast<std::uint32_t>(node.diagonal);
-      }
+      steps_[2 * static_cast<std::size_t>(rank[x])] = static_cast<std::uint32_t>(row[x].straight);
+      steps_[2 * static_cast<std::size_t>(rank[x]) + 1] =
+          static_cast<std::uint32_t>(row[x].diagonal);
     }
   }
 }
 
 std::optional<StepCount> DistanceField::steps(std::size_t index) const {
+  const std::size_t r = (*rank_)[index];
+  if (r == MotionGrid::kNotFree)
+    return std::nullopt;
   if (!wide_) {
-    const std::uint32_t p = steps_[index];
+    const std::uint32_t p = steps_[r];
     if (p == kNarrowNone)
       return std::nullopt;
     return StepCount{static_cast<std::int32_t>(p >> 16), static_cast<std::int32_t>(p & 0xFFFFu)};
   }
-  const std::uint32_t a = steps_[2 * index];
+  const std::uint32_t a = steps_[2 * r];
   if (a == kWideNone)
     return std::nullopt;
-  return StepCount{static_cast<std::int32_t>(a), static_cast<std::int32_t>(steps_[2 * index + 1])};
+  return StepCount{static_cast<std::int32_t>(a), static_cast<std::int32_t>(steps_[2 * r + 1])};
 }
 
 std::vector<double> DistanceField::distances() const {
@@ -448,8 +492,150 @@ std::vector<Cell> shortest_path(const MotionGrid& grid, Cell from, Cell to) {
   return nearest_on(grid, from, [goal](std::size_t i) { return i == goal; });
 }
 
+namespace {
+
+// Bytes kept by every store of the process.
+std::atomic<std::size_t> g_kept_bytes{0};
+
+// Reserves `bytes` of the process budget; false when it would be exceeded.
+bool reserve_process_bytes(std::size_t bytes) {
+  std::size_t kept = g_kept_bytes.load();
+  do {
+    if (kept + bytes > DistanceStore::kProcessBudgetBytes)
+      return false;
+  } while (!g_kept_bytes.compare_exchange_weak(kept, kept + bytes));
+  return true;
+}
+
+// A* (Hart, Nilsson, Raphael 1968) with exact step counts throughout: g, the heuristic h and
+// f = g + h are counts a + b sqrt(2), compared by their doubles (exact order, as in search()).
+// `heuristic(padded cell)` must be consistent (never above the path distance to the nearest
+// accepted cell, and changing by at most the step length from a cell to its neighbour): an
+// octile distance to a set of cells containing every accepted one is. Then the first accepted
+// cell to leave the queue is a nearest one, and every cell with f below the answer's distance is
+// settled with its exact distance before it. The search drains every entry with f equal to the
+// answer's distance, expanding them too: that settles the tied accepted cells (the first in
+// row-major order wins) and every predecessor of a cell on a shortest path to the answer (all
+// have f at most the answer's distance), so the settle-order rule gives the path exactly as the
+// Dijkstra of DistanceField would.
+template <typename Heuristic, typename Accept>
+std::vector<Cell> a_star(const MotionGrid& grid, Cell source, Heuristic&& heuristic,
+                         Accept&& accept) {
+  const std::uint32_t src = grid.padded(source);
+  MAGEX_CHECK(grid.is_free(src));
+  const ResetOnExit reset;
+  SearchScratch& s = scratch();
+  s.prepare(grid.padded_size());
+  s.source = src;
+  Node* nodes = s.nodes.data();
+  // Every touched cell goes into queue[0] once (for the reset); the heap orders by f.
+  std::vector<Entry>& touched = s.queue[0];
+  struct Item {
+    double f;
+    double g;
+    std::uint32_t cell;
+  };
+  const auto later = [](const Item& x, const Item& y) { return x.f > y.f; };
+  thread_local std::vector<Item> heap;
+  heap.clear();
+  const auto push = [&](std::uint32_t v, std::int32_t a, std::int32_t b) {
+    const StepCount h = heuristic(v);
+    heap.push_back({StepCount{a + h.straight, b + h.diagonal}.value(), StepCount{a, b}.value(), v});
+    std::push_heap(heap.begin(), heap.end(), later);
+  };
+  nodes[src] = Node{0.0, 0, 0};
+  touched.push_back({0.0, src});
+  push(src, 0, 0);
+  std::uint32_t found = kNone;
+  double found_f = 0.0;
+  const std::uint8_t* moves = grid.moves_data();
+  while (!heap.empty()) {
+    std::pop_heap(heap.begin(), heap.end(), later);
+    const Item e = heap.back();
+    heap.pop_back();
+    const Node nu = nodes[e.cell];
+    if (e.g != nu.d)
+      continue;  // stale
+    if (found != kNone && e.f > found_f)
+      break;
+    if ((found == kNone || e.cell < found) && accept(grid.unpadded(e.cell))) {
+      if (found == kNone)
+        found_f = e.f;
+      found = e.cell;
+    }
+    const unsigned mv = moves[e.cell];
+    for (int k = 0; k < 8; ++k) {
+      if ((mv & (1u << k)) == 0)
+        continue;
+      const std::uint32_t v = e.cell + static_cast<std::uint32_t>(grid.offset(k));
+      const std::int32_t a = nu.straight + (k < 4 ? 1 : 0);
+      const std::int32_t b = nu.diagonal + (k < 4 ? 0 : 1);
+      const double d = StepCount{a, b}.value();
+      if (d < nodes[v].d) {
+        if (!(nodes[v].d < kInfinity))
+          touched.push_back({d, v});
+        nodes[v] = Node{d, a, b};
+        push(v, a, b);
+      }
+    }
+  }
+  return scratch_path(grid, src, found);
+}
+
+// The octile step counts of a displacement.
+StepCount octile_steps(int dx, int dy) {
+  dx = std::abs(dx);
+  dy = std::abs(dy);
+  return {std::max(dx, dy) - std::min(dx, dy), std::min(dx, dy)};
+}
+
+}  // namespace
+
+std::vector<Cell> nearest_path_to(const MotionGrid& grid, Cell source,
+                                  std::span<const std::uint32_t> targets) {
+  if (targets.empty()) {
+    MAGEX_CHECK(grid.is_free(grid.padded(source)));
+    return {};
+  }
+  std::vector<Cell> cells;
+  std::vector<std::uint32_t> sorted(targets.begin(), targets.end());
+  std::sort(sorted.begin(), sorted.end());
+  const auto w = static_cast<std::uint32_t>(grid.width());
+  for (const std::uint32_t t : sorted)
+    cells.push_back({static_cast<int>(t % w), static_cast<int>(t / w)});
+  const auto heuristic = [&](std::uint32_t p) {
+    const Cell c = grid.cell(p);
+    StepCount best{0, 0};
+    double best_value = kInfinity;
+    for (const Cell t : cells) {
+      const StepCount h = octile_steps(t.x - c.x, t.y - c.y);
+      if (h.value() < best_value) {
+        best_value = h.value();
+        best = h;
+      }
+    }
+    return best;
+  };
+  return a_star(grid, source, heuristic, [&](std::size_t i) {
+    return std::binary_search(sorted.begin(), sorted.end(), static_cast<std::uint32_t>(i));
+  });
+}
+
+std::vector<Cell> nearest_unmarked_path(const MotionGrid& grid, Cell source,
+                                        std::span<const std::uint8_t> marks_a,
+                                        std::span<const std::uint8_t> marks_b) {
+  MAGEX_CHECK(marks_a.size() == grid.padded_size() && marks_b.size() == grid.padded_size());
+  const std::uint8_t* a = marks_a.data();
+  const std::uint8_t* b = marks_b.data();
+  return nearest_on_padded(grid, source, [a, b](std::uint32_t p) { return (a[p] | b[p]) == 0; });
+}
+
 DistanceStore::DistanceStore(const GridMap& map, std::size_t budget_bytes)
     : map_(&map), motion_(map), budget_(budget_bytes) {}
+
+DistanceStore::~DistanceStore() {
+  g_kept_bytes -= bytes_;
+}
 
 std::shared_ptr<const DistanceField> DistanceStore::find(Cell source) const {
   std::lock_guard lock(mutex_);
@@ -457,7 +643,9 @@ std::shared_ptr<const DistanceField> DistanceStore::find(Cell source) const {
   return it == fields_.end() ? nullptr : it->second;
 }
 
-std::shared_ptr<const DistanceField> DistanceStore::field(Cell source) const {
+std::shared_ptr<const DistanceField> DistanceStore::field(Cell source, bool* kept) const {
+  if (kept != nullptr)
+    *kept = true;
   if (auto found = find(source))
     return found;
   // Computed outside the lock; should another thread store the same field meanwhile, its copy is
@@ -466,9 +654,12 @@ std::shared_ptr<const DistanceField> DistanceStore::field(Cell source) const {
   std::lock_guard lock(mutex_);
   if (const auto it = fields_.find(source); it != fields_.end())
     return it->second;
-  if (bytes_ + computed->memory_bytes() <= budget_) {
+  if (bytes_ + computed->memory_bytes() <= budget_ &&
+      reserve_process_bytes(computed->memory_bytes())) {
     bytes_ += computed->memory_bytes();
     fields_.emplace(source, computed);
+  } else if (kept != nullptr) {
+    *kept = false;
   }
   return computed;
 }
@@ -479,8 +670,10 @@ void DistanceStore::keep(std::span<const Cell> sources) const {
       continue;
     auto computed = std::make_shared<const DistanceField>(motion_, c);
     std::lock_guard lock(mutex_);
-    if (fields_.emplace(c, computed).second)
+    if (fields_.emplace(c, computed).second) {
       bytes_ += computed->memory_bytes();
+      g_kept_bytes += computed->memory_bytes();  // kept whatever the budgets
+    }
   }
 }
 
@@ -497,9 +690,9 @@ std::size_t DistanceStore::stored_bytes() const {
 namespace {
 
 // Fields kept by one cache by default: as many as fit in 64 MiB, at least 8.
-std::size_t default_capacity(const GridMap& map) {
+std::size_t default_capacity(std::size_t free_cells) {
   constexpr std::size_t kBudgetBytes = std::size_t{64} << 20;
-  const std::size_t per_field = std::max<std::size_t>(map.size() * 4, 1);
+  const std::size_t per_field = std::max<std::size_t>(free_cells * 4, 1);
   return std::max<std::size_t>(kBudgetBytes / per_field, 8);
 }
 
@@ -508,12 +701,12 @@ constexpr std::size_t kRememberedPaths = 4;
 }  // namespace
 
 DistanceCache::DistanceCache(const GridMap& map, std::size_t capacity)
-    : map_(&map), capacity_(capacity > 0 ? capacity : default_capacity(map)) {}
+    : map_(&map), capacity_(capacity > 0 ? capacity : default_capacity(map.count_free())) {}
 
 DistanceCache::DistanceCache(std::shared_ptr<const DistanceStore> store, std::size_t capacity)
     : map_(&store->map()),
       store_(std::move(store)),
-      capacity_(capacity > 0 ? capacity : default_capacity(*map_)) {}
+      capacity_(capacity > 0 ? capacity : default_capacity(store_->motion().num_free())) {}
 
 const MotionGrid& DistanceCache::motion() const {
   return store_ != nullptr ? store_->motion() : cached_motion_grid(*map_);
@@ -531,7 +724,10 @@ std::shared_ptr<const DistanceField> DistanceCache::lookup(Cell source) {
 std::shared_ptr<const DistanceField> DistanceCache::compute(Cell source) {
   std::shared_ptr<const DistanceField> field;
   if (store_ != nullptr) {
-    field = store_->field(source);
+    bool kept = false;
+    field = store_->field(source, &kept);
+    if (kept)
+      return field;  // the store keeps it: nothing to hold here
   } else {
     field = std::make_shared<const DistanceField>(*map_, source);
     ++computed_;
@@ -566,14 +762,8 @@ const DistanceField* DistanceCache::find(Cell source) {
   if (auto field = lookup(source))
     return field.get();
   if (store_ != nullptr) {
-    if (auto field = store_->find(source)) {
-      // Kept here too, so the next look-up takes no lock; the store keeps it alive.
-      if (slots_.size() < capacity_) {
-        index_.emplace(source, slots_.size());
-        slots_.push_back({source, field, ++clock_});
-      }
-      return field.get();
-    }
+    if (auto field = store_->find(source))
+      return field.get();  // the store keeps it alive
   }
   return nullptr;
 }

@@ -1,6 +1,8 @@
 // SPDX-License-Identifier: MIT
 #include "magex/map/motion_grid.hpp"
 
+#include <utility>
+
 namespace magex::map {
 
 MotionGrid::MotionGrid(const GridMap& map)
@@ -11,12 +13,16 @@ MotionGrid::MotionGrid(const GridMap& map)
   moves_.assign(padded_cells, 0);
   for (int k = 0; k < 8; ++k)
     offsets_[static_cast<std::size_t>(k)] = kDx[k] + kDy[k] * stride_;
+  auto rank = std::make_shared<std::vector<std::uint32_t>>(map.size(), kNotFree);
   for (int y = 0; y < height_; ++y) {
     for (int x = 0; x < width_; ++x) {
-      if (map.is_free(Cell{x, y}))
+      if (map.is_free(Cell{x, y})) {
         free_[padded(Cell{x, y})] = 1;
+        (*rank)[map.index(Cell{x, y})] = static_cast<std::uint32_t>(num_free_++);
+      }
     }
   }
+  rank_ = std::move(rank);
   for (int y = 0; y < height_; ++y) {
     for (int x = 0; x < width_; ++x) {
       const std::uint32_t p = padded(Cell{x, y});

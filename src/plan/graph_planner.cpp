@@ -32,6 +32,7 @@ void GraphPlanner::reset(const Problem& problem) {
     throw PlanningError("planner '" + name() + "': " + e.what());
   }
   problem_ = problem;
+  cleanup_.reset();
   in_cleanup_.assign(static_cast<std::size_t>(std::max(problem.num_agents, 0)), 0);
 }
 

@@ -8,31 +8,78 @@
 #include "magex/map/distance_field.hpp"
 
 namespace magex::sim {
+namespace {
+
+// Up to this many candidate cells are searched for by A* towards them (nearest_path_to), which
+// stays in a corridor; with more (early in an episode, when they are near) the plain search.
+constexpr std::size_t kFewCandidates = 32;
+
+}  // namespace
+
+void NearestUndetectedController::reset() {}
 
 void NearestUndetectedController::decide(const World& world, std::span<const int> idle_agents,
                                          std::vector<Assignment>& out) {
   const map::GridMap& map = world.map();
-  claimed_.assign(map.size(), 0);
+  const map::MotionGrid& grid = world.context().motion();
+  if (claimed_.size() != map.size())
+    claimed_.assign(map.size(), 0);
+  if (padded_claimed_.size() != grid.padded_size())
+    padded_claimed_.assign(grid.padded_size(), 0);
+  claimed_list_.clear();
+  const auto claim = [&](std::size_t k) {
+    if (claimed_[k] == 0) {
+      claimed_[k] = 1;
+      padded_claimed_[grid.padded(k)] = 1;
+      claimed_list_.push_back(static_cast<std::uint32_t>(k));
+    }
+  };
   for (const AgentState& a : world.agents()) {
     if (a.target)
-      claimed_[map.index(*a.target)] = 1;
+      claim(map.index(*a.target));
+  }
+  // Candidates: undetected reachable cells no agent heads for. When none is left, every search
+  // would come back empty, so none is made.
+  std::size_t candidates = world.free_count() - world.detected_count();
+  for (const std::uint32_t k : claimed_list_) {
+    if (world.is_reachable(k) && !world.is_detected(static_cast<std::size_t>(k)))
+      --candidates;
   }
   order_.assign(idle_agents.begin(), idle_agents.end());
   std::sort(order_.begin(), order_.end());
   map::DistanceCache& distances = world.distances();
   for (int i : order_) {
-    // A search that stops at the first undetected, unclaimed cell settles cells in (distance,
-    // row-major index) order, so it finds the nearest one with ties to the first in row-major
-    // order, usually after a small part of the map.
-    std::vector<Cell> path =
-        map::nearest_path(distances.motion(), world.agent(i).position,
-                          [&](std::size_t k) { return !world.is_detected(k) && claimed_[k] == 0; });
+    const Cell from = world.agent(i).position;
+    // (An agent off the start's component, which only a test puts there, searches its own.)
+    const bool counted = world.is_reachable(map.index(from));
+    if (candidates == 0 && counted)
+      continue;  // nothing left for this agent: it stops
+    std::vector<Cell> path;
+    if (candidates <= kFewCandidates && counted) {
+      few_.clear();
+      for (std::size_t k = 0; k < map.size(); ++k) {
+        if (world.is_reachable(k) && !world.is_detected(k) && claimed_[k] == 0)
+          few_.push_back(static_cast<std::uint32_t>(k));
+      }
+      path = map::nearest_path_to(grid, from, few_);
+    } else {
+      // A search that stops at the first undetected, unclaimed cell settles cells in (distance,
+      // row-major index) order, so it finds the nearest one with ties to the first in row-major
+      // order, usually after a small part of the map.
+      path = map::nearest_unmarked_path(grid, from, world.padded_detected(), padded_claimed_);
+    }
     if (path.empty())
       continue;  // nothing left for this agent: it stops
     const Cell target = path.back();
-    claimed_[map.index(target)] = 1;
+    claim(map.index(target));
+    if (world.is_reachable(map.index(target)))
+      --candidates;
     out.push_back({i, target});
     distances.remember_path(std::move(path));  // the simulator walks this very path
+  }
+  for (const std::uint32_t k : claimed_list_) {
+    claimed_[k] = 0;
+    padded_claimed_[grid.padded(k)] = 0;
   }
 }
 

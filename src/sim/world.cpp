@@ -34,6 +34,7 @@ void World::initialise(Cell start, int num_agents) {
   for (AgentState& a : agents_)
     a.position = start;
   detected_.assign(map_->size(), 0);
+  padded_detected_.assign(context_->motion().padded_size(), 0);
   first_detected_.assign(map_->size(), std::numeric_limits<double>::infinity());
   // Only the start's motion component counts: free cells elsewhere can never be reached, so
   // they are neither counted nor marked detected (they are obstacles in the written map.pgm).
@@ -50,6 +51,7 @@ std::size_t World::sense_from(Cell p) {
       detected_[index] |= kDetected;
       first_detected_[index] = time_;
       detection_log_.push_back(static_cast<std::uint32_t>(index));
+      padded_detected_[context_->motion().padded(index)] = 1;
       ++added;
     }
   };

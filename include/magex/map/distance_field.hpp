@@ -40,8 +40,8 @@ struct StepCount {
 /// Value type, independent of the map once built; the path to any cell is recovered from the
 /// distances alone (see path_to).
 ///
-/// Storage is compact: 4 bytes a cell (16-bit straight and diagonal step counts) whenever every
-/// count fits in 16 bits, else 8 bytes a cell.
+/// Storage is compact: free cells only (indexed by the map's shared free-cell ranks), 4 bytes a
+/// cell (16-bit straight and diagonal step counts) whenever every count fits in 16 bits, else 8.
 class DistanceField {
  public:
   /// Computes the field. Precondition: source is a free cell of `map`. O(cells).
@@ -62,16 +62,20 @@ class DistanceField {
                     static_cast<std::size_t>(c.x));
   }
   double distance(std::size_t index) const {
+    const std::uint32_t r = (*rank_)[index];
+    if (r == MotionGrid::kNotFree)
+      return kUnreachable;
     if (!wide_) [[likely]] {
-      const std::uint32_t p = steps_[index];
+      const std::uint32_t p = steps_[r];
       if (p == kNarrowNone)
         return kUnreachable;
       return static_cast<double>(p >> 16) + static_cast<double>(p & 0xFFFFu) * kSqrt2;
     }
-    const std::uint32_t a = steps_[2 * index];
+    const std::uint32_t a = steps_[2 * static_cast<std::size_t>(r)];
     if (a == kWideNone)
       return kUnreachable;
-    return static_cast<double>(a) + static_cast<double>(steps_[2 * index + 1]) * kSqrt2;
+    return static_cast<double>(a) +
+           static_cast<double>(steps_[2 * static_cast<std::size_t>(r) + 1]) * kSqrt2;
   }
   bool reachable(Cell c) const { return distance(c) < kUnreachable; }
   bool reachable(std::size_t index) const { return distance(index) < kUnreachable; }
@@ -106,8 +110,9 @@ class DistanceField {
   int width_ = 0;
   int height_ = 0;
   bool wide_ = false;
-  // narrow: straight << 16 | diagonal per cell; wide: straight, diagonal per cell.
+  // Per free cell (by rank): narrow, straight << 16 | diagonal; wide, straight then diagonal.
   std::vector<std::uint32_t> steps_;
+  std::shared_ptr<const std::vector<std::uint32_t>> rank_;
 };
 
 /// Searches outwards from `source` in exactly DistanceField's order (Dijkstra, ties by row-major
@@ -131,6 +136,23 @@ std::vector<Cell> nearest_path(const MotionGrid& grid, Cell source,
 std::vector<Cell> shortest_path(const GridMap& map, Cell from, Cell to);
 std::vector<Cell> shortest_path(const MotionGrid& grid, Cell from, Cell to);
 
+/// nearest_path for an accept set given as a list of cells (map indices, any order): the path
+/// to the nearest of them (ties: the first in row-major order), equal to
+/// DistanceField(grid's map, source).path_to(it); empty when none is reachable. Found by A* (Hart,
+/// Nilsson, Raphael 1968) with the octile distance to the nearest listed cell as the heuristic,
+/// which is consistent, so the search stays in a corridor towards the answer instead of a disc
+/// around the source: the method for a few targets far away. Costs O(targets) per queued cell.
+std::vector<Cell> nearest_path_to(const MotionGrid& grid, Cell source,
+                                  std::span<const std::uint32_t> targets);
+
+/// nearest_path with the accepted cells given as two byte masks on the grid's padded layout
+/// (MotionGrid::padded): the nearest cell p with marks_a[p] == 0 and marks_b[p] == 0 (ties: the
+/// first in row-major order), and the path to it, equal to DistanceField's. The form for a hot
+/// caller (the simulator's nearest-undetected rule) that keeps such masks: no call per cell.
+std::vector<Cell> nearest_unmarked_path(const MotionGrid& grid, Cell source,
+                                        std::span<const std::uint8_t> marks_a,
+                                        std::span<const std::uint8_t> marks_b);
+
 /// Distance fields of one map shared by everything that runs on it: every episode, trial and
 /// thread of a sweep, or every training episode on the map. A field is computed on first request
 /// and kept while the store's byte budget allows (beyond it fields are computed and handed out
@@ -139,17 +161,22 @@ std::vector<Cell> shortest_path(const MotionGrid& grid, Cell from, Cell to);
 /// is kept never changes a result. Thread-safe; the map must outlive the store.
 class DistanceStore {
  public:
-  /// The default budget: 256 MiB of fields.
-  static constexpr std::size_t kDefaultBudgetBytes = std::size_t{256} << 20;
+  /// The default budget: 512 MiB of fields (every field of a 130k-free-cell map at 4 bytes a
+  /// free cell: all-pairs distances of the paper's maps fit several times over).
+  static constexpr std::size_t kDefaultBudgetBytes = std::size_t{512} << 20;
+  /// All stores of the process together keep at most this much (beyond it, fields are computed
+  /// and handed out but not kept), whatever their own budgets.
+  static constexpr std::size_t kProcessBudgetBytes = std::size_t{1536} << 20;
   explicit DistanceStore(const GridMap& map, std::size_t budget_bytes = kDefaultBudgetBytes);
   DistanceStore(const DistanceStore&) = delete;
   DistanceStore& operator=(const DistanceStore&) = delete;
+  ~DistanceStore();
 
   const GridMap& map() const { return *map_; }
   const MotionGrid& motion() const { return motion_; }
-  /// The field from `source`, stored or computed now (and stored while the budget allows).
-  /// Precondition: source is a free cell.
-  std::shared_ptr<const DistanceField> field(Cell source) const;
+  /// The field from `source`, stored or computed now (and stored while the budget allows;
+  /// `kept`, when given, says whether the store holds it). Precondition: source is a free cell.
+  std::shared_ptr<const DistanceField> field(Cell source, bool* kept = nullptr) const;
   /// The stored field from `source`, or null; never computes.
   std::shared_ptr<const DistanceField> find(Cell source) const;
   /// Computes and keeps the fields from `sources` (e.g. every region centre) now, even beyond
@@ -170,7 +197,8 @@ class DistanceStore {
 
 /// One episode's view of path distances on a map: a bounded cache of distance fields keyed by
 /// source cell (least recently used evicted), in front of the map's shared DistanceStore when it
-/// has one. Sized to the map: by default it keeps as many fields as fit in 64 MiB (at least 8).
+/// has one (fields the store keeps are served from it, not copied here). Sized to the map: by
+/// default it keeps as many fields as fit in 64 MiB (at least 8).
 /// Copyable (copies share the fields). Not thread-safe: one per World or trial.
 class DistanceCache {
  public:

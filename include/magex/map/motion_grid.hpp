@@ -3,6 +3,7 @@
 
 #include <array>
 #include <cstdint>
+#include <memory>
 #include <vector>
 
 #include "magex/core/cell.hpp"
@@ -54,6 +55,12 @@ class MotionGrid {
   std::int32_t offset(int k) const { return offsets_[static_cast<std::size_t>(k)]; }
   const std::array<std::int32_t, 8>& offsets() const { return offsets_; }
   bool is_free(std::uint32_t p) const { return free_[p] != 0; }
+  /// Number of free cells of the map.
+  std::size_t num_free() const { return num_free_; }
+  /// Per map cell index: its rank among the free cells in row-major order, or kNotFree; shared
+  /// with the compact distance fields built on this grid.
+  const std::shared_ptr<const std::vector<std::uint32_t>>& free_rank() const { return rank_; }
+  static constexpr std::uint32_t kNotFree = 0xFFFFFFFFu;
 
   /// Move k's displacement.
   static constexpr int kDx[8] = {1, -1, 0, 0, 1, -1, 1, -1};
@@ -68,6 +75,9 @@ class MotionGrid {
   std::array<std::int32_t, 8> offsets_{};
   std::vector<std::uint8_t> moves_;
   std::vector<std::uint8_t> free_;
+  std::size_t num_free_ = 0;
+  std::shared_ptr<const std::vector<std::uint32_t>> rank_ =
+      std::make_shared<const std::vector<std::uint32_t>>();
 };
 
 /// The motion grid of `map`, built on first use and kept per thread for the last map seen (the

@@ -19,7 +19,7 @@ class NearestPlanner final : public Planner {
   NearestPlanner() = default;
   std::string name() const override { return "nearest"; }
   Capabilities capabilities() const override { return {}; }
-  void reset(const Problem& /*problem*/) override {}
+  void reset(const Problem& /*problem*/) override { controller_.reset(); }
   /// kNoFrontier when no agent got a target.
   PlanResult plan(const sim::World& world, std::span<const int> idle_agents) override;
   bool on_agent_step(const sim::World& world, int agent) override;

@@ -17,9 +17,15 @@ class NearestUndetectedController final : public Controller {
   void decide(const World& world, std::span<const int> idle_agents,
               std::vector<Assignment>& out) override;
   bool should_replan(const World& world, int agent) override;
+  /// Forgets what it kept about the last episode (called by planners that reuse a controller);
+  /// it keeps only scratch space, so this does nothing today.
+  void reset();
 
  private:
-  std::vector<std::uint8_t> claimed_;  // per cell, reused from decision to decision
+  std::vector<std::uint8_t> claimed_;         // per cell; all 0 between decisions
+  std::vector<std::uint8_t> padded_claimed_;  // the same on the padded layout
+  std::vector<std::uint32_t> claimed_list_;   // the cells set in claimed_
+  std::vector<std::uint32_t> few_;            // the candidates, when they are few
   std::vector<int> order_;
 };
 

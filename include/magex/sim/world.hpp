@@ -72,6 +72,9 @@ class World {
   /// Every detected cell's index in the order the cells were detected: consumers keep a cursor
   /// into it and read only what is new (incremental frontiers, per-region counts).
   std::span<const std::uint32_t> detection_log() const { return detection_log_; }
+  /// Detected cells as bytes on the map's padded layout (MotionGrid::padded; 1 detected, 0 not,
+  /// the border 0), for searches that test detection per cell.
+  std::span<const std::uint8_t> padded_detected() const { return padded_detected_; }
   /// Path distances on this map, cached by source cell in front of the map's shared
   /// DistanceStore. Not thread-safe (one World per trial).
   map::DistanceCache& distances() const { return distances_; }
@@ -98,6 +101,7 @@ class World {
   std::vector<AgentState> agents_;
   std::vector<std::uint8_t> detected_;
   std::vector<double> first_detected_;
+  std::vector<std::uint8_t> padded_detected_;
   std::vector<std::uint32_t> detection_log_;
   std::size_t detected_count_ = 0;
   std::size_t free_count_ = 0;
