@@ -5,7 +5,6 @@
 #include <atomic>
 #include <bit>
 #include <cstddef>
-#include <cstdlib>
 #include <limits>
 #include <utility>
 
@@ -487,9 +486,8 @@ std::vector<Cell> shortest_path(const MotionGrid& grid, Cell from, Cell to) {
   if (to.x < 0 || to.y < 0 || to.x >= grid.width() || to.y >= grid.height() ||
       !grid.is_free(grid.padded(to)))
     return {};
-  const std::size_t goal = static_cast<std::size_t>(to.y) * static_cast<std::size_t>(grid.width()) +
-                           static_cast<std::size_t>(to.x);
-  return nearest_on(grid, from, [goal](std::size_t i) { return i == goal; });
+  const std::uint32_t goal = grid.padded(to);
+  return nearest_on_padded(grid, from, [goal](std::uint32_t p) { return p == goal; });
 }
 
 namespace {
@@ -507,119 +505,7 @@ bool reserve_process_bytes(std::size_t bytes) {
   return true;
 }
 
-// A* (Hart, Nilsson, Raphael 1968) with exact step counts throughout: g, the heuristic h and
-// f = g + h are counts a + b sqrt(2), compared by their doubles (exact order, as in search()).
-// `heuristic(padded cell)` must be consistent (never above the path distance to the nearest
-// accepted cell, and changing by at most the step length from a cell to its neighbour): an
-// octile distance to a set of cells containing every accepted one is. Then the first accepted
-// cell to leave the queue is a nearest one, and every cell with f below the answer's distance is
-// settled with its exact distance before it. The search drains every entry with f equal to the
-// answer's distance, expanding them too: that settles the tied accepted cells (the first in
-// row-major order wins) and every predecessor of a cell on a shortest path to the answer (all
-// have f at most the answer's distance), so the settle-order rule gives the path exactly as the
-// Dijkstra of DistanceField would.
-template <typename Heuristic, typename Accept>
-std::vector<Cell> a_star(const MotionGrid& grid, Cell source, Heuristic&& heuristic,
-                         Accept&& accept) {
-  const std::uint32_t src = grid.padded(source);
-  MAGEX_CHECK(grid.is_free(src));
-  const ResetOnExit reset;
-  SearchScratch& s = scratch();
-  s.prepare(grid.padded_size());
-  s.source = src;
-  Node* nodes = s.nodes.data();
-  // Every touched cell goes into queue[0] once (for the reset); the heap orders by f.
-  std::vector<Entry>& touched = s.queue[0];
-  struct Item {
-    double f;
-    double g;
-    std::uint32_t cell;
-  };
-  const auto later = [](const Item& x, const Item& y) { return x.f > y.f; };
-  thread_local std::vector<Item> heap;
-  heap.clear();
-  const auto push = [&](std::uint32_t v, std::int32_t a, std::int32_t b) {
-    const StepCount h = heuristic(v);
-    heap.push_back({StepCount{a + h.straight, b + h.diagonal}.value(), StepCount{a, b}.value(), v});
-    std::push_heap(heap.begin(), heap.end(), later);
-  };
-  nodes[src] = Node{0.0, 0, 0};
-  touched.push_back({0.0, src});
-  push(src, 0, 0);
-  std::uint32_t found = kNone;
-  double found_f = 0.0;
-  const std::uint8_t* moves = grid.moves_data();
-  while (!heap.empty()) {
-    std::pop_heap(heap.begin(), heap.end(), later);
-    const Item e = heap.back();
-    heap.pop_back();
-    const Node nu = nodes[e.cell];
-    if (e.g != nu.d)
-      continue;  // stale
-    if (found != kNone && e.f > found_f)
-      break;
-    if ((found == kNone || e.cell < found) && accept(grid.unpadded(e.cell))) {
-      if (found == kNone)
-        found_f = e.f;
-      found = e.cell;
-    }
-    const unsigned mv = moves[e.cell];
-    for (int k = 0; k < 8; ++k) {
-      if ((mv & (1u << k)) == 0)
-        continue;
-      const std::uint32_t v = e.cell + static_cast<std::uint32_t>(grid.offset(k));
-      const std::int32_t a = nu.straight + (k < 4 ? 1 : 0);
-      const std::int32_t b = nu.diagonal + (k < 4 ? 0 : 1);
-      const double d = StepCount{a, b}.value();
-      if (d < nodes[v].d) {
-        if (!(nodes[v].d < kInfinity))
-          touched.push_back({d, v});
-        nodes[v] = Node{d, a, b};
-        push(v, a, b);
-      }
-    }
-  }
-  return scratch_path(grid, src, found);
-}
-
-// The octile step counts of a displacement.
-StepCount octile_steps(int dx, int dy) {
-  dx = std::abs(dx);
-  dy = std::abs(dy);
-  return {std::max(dx, dy) - std::min(dx, dy), std::min(dx, dy)};
-}
-
 }  // namespace
-
-std::vector<Cell> nearest_path_to(const MotionGrid& grid, Cell source,
-                                  std::span<const std::uint32_t> targets) {
-  if (targets.empty()) {
-    MAGEX_CHECK(grid.is_free(grid.padded(source)));
-    return {};
-  }
-  std::vector<Cell> cells;
-  std::vector<std::uint32_t> sorted(targets.begin(), targets.end());
-  std::sort(sorted.begin(), sorted.end());
-  const auto w = static_cast<std::uint32_t>(grid.width());
-  for (const std::uint32_t t : sorted)
-    cells.push_back({static_cast<int>(t % w), static_cast<int>(t / w)});
-  const auto heuristic = [&](std::uint32_t p) {
-    const Cell c = grid.cell(p);
-    StepCount best{0, 0};
-    double best_value = kInfinity;
-    for (const Cell t : cells) {
-      const StepCount h = octile_steps(t.x - c.x, t.y - c.y);
-      if (h.value() < best_value) {
-        best_value = h.value();
-        best = h;
-      }
-    }
-    return best;
-  };
-  return a_star(grid, source, heuristic, [&](std::size_t i) {
-    return std::binary_search(sorted.begin(), sorted.end(), static_cast<std::uint32_t>(i));
-  });
-}
 
 std::vector<Cell> nearest_unmarked_path(const MotionGrid& grid, Cell source,
                                         std::span<const std::uint8_t> marks_a,

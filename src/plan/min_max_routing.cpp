@@ -32,15 +32,25 @@ bool better(double makespan, double total, const Routes& than) {
   return total < than.total - kEpsilon * std::max(1.0, than.total);
 }
 
-// Length added by inserting `node` before position `pos` of the agent's route.
-double insertion_delta(const RoutingProblem& p, int agent, const std::vector<int>& route,
-                       std::size_t pos, int node) {
-  const double in = pos == 0 ? p.from_agent(agent, node) : p.between(route[pos - 1], node);
-  if (pos == route.size())
-    return in;
-  const int next = route[pos];
-  const double old = pos == 0 ? p.from_agent(agent, next) : p.between(route[pos - 1], next);
-  return in + p.between(node, next) - old;
+// Calls visit(pos, delta) for every position 0..route.size() in order, delta the length added by
+// inserting `node` before position `pos` of the agent's route: the same sums as insertion_delta,
+// without a test per position.
+template <typename Visit>
+void for_each_insertion(const RoutingProblem& p, int agent, const std::vector<int>& route, int node,
+                        Visit&& visit) {
+  const std::size_t len = route.size();
+  if (len == 0) {
+    visit(std::size_t{0}, p.from_agent(agent, node));
+    return;
+  }
+  visit(std::size_t{0},
+        p.from_agent(agent, node) + p.between(node, route[0]) - p.from_agent(agent, route[0]));
+  for (std::size_t pos = 1; pos < len; ++pos) {
+    const int prev = route[pos - 1];
+    const int next = route[pos];
+    visit(pos, p.between(prev, node) + p.between(node, next) - p.between(prev, next));
+  }
+  visit(len, p.between(route[len - 1], node));
 }
 
 // The three largest route costs (with their agents) of a set of routes, so that the makespan
@@ -120,13 +130,11 @@ Routes construct_routes(const RoutingProblem& problem) {
     const std::vector<int>& route = r.routes[static_cast<std::size_t>(a)];
     double least = std::numeric_limits<double>::infinity();
     std::size_t at = 0;
-    for (std::size_t pos = 0; pos <= route.size(); ++pos) {
-      const double delta = insertion_delta(problem, a, route, pos, v);
-      if (delta < least) {
-        least = delta;
-        at = pos;
-      }
-    }
+    for_each_insertion(problem, a, route, v, [&](std::size_t pos, double delta) {
+      const bool less = delta < least;  // the first least position
+      least = less ? delta : least;
+      at = less ? pos : at;
+    });
     const std::size_t k = static_cast<std::size_t>(v) * um + static_cast<std::size_t>(a);
     best_delta[k] = least;
     best_pos[k] = at;
@@ -148,24 +156,22 @@ Routes construct_routes(const RoutingProblem& problem) {
       double best_key = std::numeric_limits<double>::infinity();
       double best_d = std::numeric_limits<double>::infinity();
       int best_agent = -1;
-      std::size_t best_at = 0;
       const std::size_t row = static_cast<std::size_t>(v) * um;
       for (int a = 0; a < m; ++a) {
         const double delta = best_delta[row + static_cast<std::size_t>(a)];
         const double key = std::max(r.makespan, r.cost[static_cast<std::size_t>(a)] + delta);
-        if (key < best_key || (key == best_key && delta < best_d)) {
-          best_key = key;
-          best_d = delta;
-          best_agent = a;
-          best_at = best_pos[row + static_cast<std::size_t>(a)];
-        }
+        // Evaluated without short-circuit branches: the outcome is data-dependent.
+        const bool take = (key < best_key) | ((key == best_key) & (delta < best_d));
+        best_key = take ? key : best_key;
+        best_d = take ? delta : best_d;
+        best_agent = take ? a : best_agent;
       }
       if (best_key > pick_key || (best_key == pick_key && best_d > pick_delta)) {
         pick_key = best_key;
         pick_delta = best_d;
         pick = v;
         pick_agent = best_agent;
-        pick_pos = best_at;
+        pick_pos = best_pos[row + static_cast<std::size_t>(best_agent)];
       }
     }
     MAGEX_CHECK(pick >= 0);
@@ -288,18 +294,17 @@ Routes improve_routes(const RoutingProblem& problem, Routes r, int move_budget, 
         const double prefix = a == b ? r.total - r.cost[static_cast<std::size_t>(a)]
                                      : r.total - r.cost[static_cast<std::size_t>(a)] -
                                            r.cost[static_cast<std::size_t>(b)] + cost_a;
-        for (std::size_t pos = 0; pos <= base.size(); ++pos) {
-          const double cost_b = base_cost + insertion_delta(problem, b, base, pos, node);
+        for_each_insertion(problem, b, base, node, [&](std::size_t pos, double delta) {
+          const double cost_b = base_cost + delta;
           const double makespan = std::max(cost_b, others);
           const double total = prefix + cost_b;
-          if (best_b < 0 || makespan < best_makespan ||
-              (makespan == best_makespan && total < best_total)) {
-            best_b = b;
-            best_pos = pos;
-            best_makespan = makespan;
-            best_total = total;
-          }
-        }
+          const bool take = (best_b < 0) | (makespan < best_makespan) |
+                            ((makespan == best_makespan) & (total < best_total));
+          best_b = take ? b : best_b;
+          best_pos = take ? pos : best_pos;
+          best_makespan = take ? makespan : best_makespan;
+          best_total = take ? total : best_total;
+        });
       }
       if (!better(best_makespan, best_total, r))
         continue;

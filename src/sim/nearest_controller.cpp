@@ -8,14 +8,6 @@
 #include "magex/map/distance_field.hpp"
 
 namespace magex::sim {
-namespace {
-
-// Up to this many candidate cells are searched for by A* towards them (nearest_path_to), which
-// stays in a corridor; with more (early in an episode, when they are near) the plain search.
-constexpr std::size_t kFewCandidates = 32;
-
-}  // namespace
-
 void NearestUndetectedController::reset() {}
 
 void NearestUndetectedController::decide(const World& world, std::span<const int> idle_agents,
@@ -54,20 +46,11 @@ void NearestUndetectedController::decide(const World& world, std::span<const int
     const bool counted = world.is_reachable(map.index(from));
     if (candidates == 0 && counted)
       continue;  // nothing left for this agent: it stops
-    std::vector<Cell> path;
-    if (candidates <= kFewCandidates && counted) {
-      few_.clear();
-      for (std::size_t k = 0; k < map.size(); ++k) {
-        if (world.is_reachable(k) && !world.is_detected(k) && claimed_[k] == 0)
-          few_.push_back(static_cast<std::uint32_t>(k));
-      }
-      path = map::nearest_path_to(grid, from, few_);
-    } else {
-      // A search that stops at the first undetected, unclaimed cell settles cells in (distance,
-      // row-major index) order, so it finds the nearest one with ties to the first in row-major
-      // order, usually after a small part of the map.
-      path = map::nearest_unmarked_path(grid, from, world.padded_detected(), padded_claimed_);
-    }
+    // A search that stops at the first undetected, unclaimed cell settles cells in (distance,
+    // row-major index) order, so it finds the nearest one with ties to the first in row-major
+    // order, usually after a small part of the map.
+    std::vector<Cell> path =
+        map::nearest_unmarked_path(grid, from, world.padded_detected(), padded_claimed_);
     if (path.empty())
       continue;  // nothing left for this agent: it stops
     const Cell target = path.back();

@@ -268,40 +268,6 @@ TEST(NearestPath, FindsTheNearestAcceptedCellWithRowMajorTies) {
   EXPECT_TRUE(nearest_path(one, {0, 0}, [](std::size_t) { return false; }).empty());
 }
 
-TEST(NearestPathTo, EqualsTheNearestAcceptedCellsPathForFewTargets) {
-  std::uint64_t seed = 0;
-  for (const GridMap& m : reference_maps()) {
-    ++seed;
-    const std::vector<Cell> free = m.free_cells();
-    if (free.empty())
-      continue;
-    const MotionGrid grid(m);
-    Rng rng(seed + 31);
-    for (int trial = 0; trial < 6; ++trial) {
-      const Cell s = free[rng.uniform_index(free.size())];
-      std::vector<std::uint32_t> targets;
-      const int count = static_cast<int>(rng.uniform_int(1, 6));
-      for (int k = 0; k < count; ++k)
-        targets.push_back(
-            static_cast<std::uint32_t>(m.index(free[rng.uniform_index(free.size())])));
-      if (trial == 5)
-        targets.push_back(static_cast<std::uint32_t>(m.index(s)));  // the source itself
-      const std::vector<Cell> expected = nearest_path(m, s, [&](std::size_t i) {
-        return std::find(targets.begin(), targets.end(), i) != targets.end();
-      });
-      ASSERT_EQ(nearest_path_to(grid, s, targets), expected)
-          << "from (" << s.x << ", " << s.y << ")\n"
-          << m.to_ascii();
-    }
-  }
-  // Ties at the same distance go to the first cell in row-major order, whatever the list order.
-  const GridMap open(9, 9, Occupancy::kFree);
-  const std::vector<std::uint32_t> tied{static_cast<std::uint32_t>(open.index({8, 4})),
-                                        static_cast<std::uint32_t>(open.index({4, 0}))};
-  EXPECT_EQ(nearest_path_to(MotionGrid(open), {4, 4}, tied).back(), (Cell{4, 0}));
-  EXPECT_TRUE(nearest_path_to(MotionGrid(open), {4, 4}, {}).empty());
-}
-
 TEST(DistanceCache, FindNeverComputes) {
   const GridMap m(6, 6, Occupancy::kFree);
   DistanceCache cache(m, 4);

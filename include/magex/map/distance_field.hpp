@@ -136,15 +136,6 @@ std::vector<Cell> nearest_path(const MotionGrid& grid, Cell source,
 std::vector<Cell> shortest_path(const GridMap& map, Cell from, Cell to);
 std::vector<Cell> shortest_path(const MotionGrid& grid, Cell from, Cell to);
 
-/// nearest_path for an accept set given as a list of cells (map indices, any order): the path
-/// to the nearest of them (ties: the first in row-major order), equal to
-/// DistanceField(grid's map, source).path_to(it); empty when none is reachable. Found by A* (Hart,
-/// Nilsson, Raphael 1968) with the octile distance to the nearest listed cell as the heuristic,
-/// which is consistent, so the search stays in a corridor towards the answer instead of a disc
-/// around the source: the method for a few targets far away. Costs O(targets) per queued cell.
-std::vector<Cell> nearest_path_to(const MotionGrid& grid, Cell source,
-                                  std::span<const std::uint32_t> targets);
-
 /// nearest_path with the accepted cells given as two byte masks on the grid's padded layout
 /// (MotionGrid::padded): the nearest cell p with marks_a[p] == 0 and marks_b[p] == 0 (ties: the
 /// first in row-major order), and the path to it, equal to DistanceField's. The form for a hot
