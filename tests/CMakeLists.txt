@@ -35,6 +35,20 @@ foreach(module core map graph seg sim plan learn viz exp cli dist)
   magex_add_tests(${module})
 endforeach()
 
+# The full Table I reproduction (tests/identity): every committed sweep rerun, labelled slow.
+add_executable(magex_identity_tests ${CMAKE_CURRENT_SOURCE_DIR}/identity/table1_full_test.cpp
+               ${CMAKE_CURRENT_SOURCE_DIR}/support/test_support.cpp)
+target_include_directories(magex_identity_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/support)
+target_link_libraries(magex_identity_tests PRIVATE magex::map GTest::gtest GTest::gmock
+                      GTest::gtest_main magex_options)
+target_compile_definitions(magex_identity_tests PRIVATE
+  MAGEX_SHARED_DIR="${MAGEX_SHARED_DIR}"
+  MAGEX_CLI="$<TARGET_FILE:magex>"
+  MAGEX_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+add_dependencies(magex_identity_tests magex)
+gtest_discover_tests(magex_identity_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS "slow"
+                     TIMEOUT 1800)
+
 # tests/cli/mpi_test.cpp starts magex under mpirun when magex was built with MPI.
 if(TARGET magex_cli_tests AND MAGEX_WITH_MPI)
   target_compile_definitions(magex_cli_tests PRIVATE MAGEX_TEST_MPI=1)
