@@ -3,7 +3,7 @@
 // cells (lab_f_scan cropped and min-pooled by 6 when the shared dataset is present, else a
 // generated floor plan of that size), the Hungarian solver on 10 x 60 matrices, and the makespan
 // lower bound on the same map. MAG-DQN decides with the committed model and with the hand-set
-// frontier probe (models/), so the frontier features' distance fields are measured too.
+// frontier probe (tests/data/models/), so the frontier features' distance fields are measured too.
 #include <benchmark/benchmark.h>
 
 #include <filesystem>
@@ -159,7 +159,7 @@ const bool kRegistered = [] {
   // distance field per agent and event), so the cost of the frontier columns is measured.
   for (const auto& [label, model] :
        {std::pair<std::string, std::string>{"magdqn", "models/magdqn.json"},
-        {"magdqn-frontier", "models/probes/frontier_territory_team.json"}}) {
+        {"magdqn-frontier", "tests/data/models/frontier_territory_team.json"}}) {
     plan::PlannerConfig config;
     config.model_path = std::string(MAGEX_SOURCE_DIR) + "/" + model;
     benchmark::RegisterBenchmark(("BM_PlanDecision/" + label).c_str(), BM_PlanDecision,
