@@ -15,7 +15,7 @@ option(MAGEX_BUILD_BENCH "Build the Google Benchmark binaries" OFF)
 option(MAGEX_WERROR "Treat warnings as errors" OFF)
 option(MAGEX_SANITIZE "Build with address and undefined-behaviour sanitizers" OFF)
 # Opt-in: -march=native lets Eigen use AVX2/FMA (the network meets its speed targets with it,
-# docs/learn.md). Off by default: results then depend on the CPU's instruction set.
+# docs/learning.md). Off by default: results then depend on the CPU's instruction set.
 option(MAGEX_NATIVE "Optimise for this machine's CPU (-march=native)" OFF)
 
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
@@ -85,7 +85,7 @@ magex_add_module(learn DEPS magex::core magex::graph magex::seg magex::sim magex
 magex_add_module(exp DEPS magex::core magex::map magex::graph magex::seg magex::sim magex::plan
                  magex::learn magex::viz EXTERNAL nlohmann_json::nlohmann_json)
 
-# MPI (issue 8, docs/dist.md): optional, on by default when an MPI (Debian: libopenmpi-dev) is
+# MPI (docs/distributed.md): optional, on by default when an MPI (Debian: libopenmpi-dev) is
 # found. mpi.h is included by src/dist/communicator.cpp only; without MPI, magex::dist is a stub
 # (one rank) and magex builds and runs as before.
 find_package(MPI COMPONENTS CXX QUIET)
@@ -119,7 +119,7 @@ if(MAGEX_BUILD_BENCH)
   add_subdirectory(bench)
 endif()
 
-# libFuzzer targets (fuzz/, docs/fuzzing.md): clang only; every magex library is built with the
+# libFuzzer targets (fuzz/, docs/testing.md): clang only; every magex library is built with the
 # fuzzer's coverage instrumentation plus address and undefined-behaviour sanitizers.
 option(MAGEX_BUILD_FUZZ "Build the libFuzzer targets in fuzz/ (needs clang)" OFF)
 if(MAGEX_BUILD_FUZZ)

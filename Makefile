@@ -51,7 +51,7 @@ asan: setup
 clean:
 	rm -rf build
 
-# libFuzzer smoke run (docs/fuzzing.md): builds the fuzz targets with clang in build-fuzz and runs
+# libFuzzer smoke run (docs/testing.md): builds the fuzz targets with clang in build-fuzz and runs
 # each for FUZZ_SECONDS; logs in build-fuzz/fuzz-<target>.log. Installs clang's runtime through
 # MAGEX_SETUP_EXTRA, so the other targets never need clang.
 FUZZ_SECONDS ?= 60

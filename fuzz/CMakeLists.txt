@@ -1,5 +1,5 @@
 # SPDX-License-Identifier: MIT
-# libFuzzer targets, one per reader of user files (docs/fuzzing.md). Configured only with
+# libFuzzer targets, one per reader of user files (docs/testing.md). Configured only with
 # MAGEX_BUILD_FUZZ=ON and clang; the libraries are instrumented through magex_options.
 
 # magex_add_fuzzer(NAME LIBS...): executable magex_fuzz_NAME from fuzz_NAME.cpp.

@@ -13,7 +13,7 @@ seconds=${2:?usage: fuzz/run.sh TARGET SECONDS [libFuzzer flags]}
 shift 2
 binary=$build/fuzz/magex_fuzz_$target
 if [[ ! -x $binary ]]; then
-  echo "fuzz/run.sh: $binary not built (see docs/fuzzing.md)" >&2
+  echo "fuzz/run.sh: $binary not built (see docs/testing.md)" >&2
   exit 2
 fi
 mkdir -p "$build/corpus/$target" "$build/artifacts/$target" "$build/tmp"

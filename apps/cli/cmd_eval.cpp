@@ -36,7 +36,7 @@ void run(EvalOptions& o) {
   for (const auto& name : o.config.planners) {
     (void)exp::planner_registry().create(name, o.config.planner);
   }
-  // Under mpirun (docs/dist.md): rank 0 runs the sweep and writes the files, the other ranks
+  // Under mpirun (docs/distributed.md): rank 0 runs the sweep and writes the files, the other ranks
   // run their share of the trials for it.
   if (dist::is_distributed()) o.config.threads = dist::threads_per_rank(o.config.threads);
   if (dist::is_distributed() && dist::rank() != 0) {

@@ -1,6 +1,6 @@
 // SPDX-License-Identifier: MIT
-// `magex mpi-scaling`: the scaling figure of docs/dist.md from the CSV that
-// results/mpi-scaling/run.sh measures (speed-up over one process against the number of ranks).
+// `magex mpi-scaling`: the scaling figure of docs/distributed.md from the CSV that
+// bench/mpi/scaling.sh measures (speed-up over one process against the number of ranks).
 #include <algorithm>
 #include <cstdio>
 #include <map>
@@ -102,7 +102,7 @@ void add_command(CLI::App& parent) {
   auto o = std::make_shared<Options>();
   CLI::App* app = parent.add_subcommand(
       "mpi-scaling",
-      "plot the MPI scaling measurements (results/mpi-scaling/run.sh, docs/dist.md)");
+      "plot the MPI scaling measurements (bench/mpi/scaling.sh, docs/distributed.md)");
   app->add_option("--csv", o->csv, "measurements")->capture_default_str();
   app->add_option("--out", o->out, "PNG to write")->capture_default_str();
   app->callback([o] { run(*o); });

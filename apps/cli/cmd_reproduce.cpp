@@ -29,10 +29,10 @@ struct ReproduceOptions {
   double distance_prior = -1.0;  ///< negative: the recipe's
 };
 
-// The MAG-DQN training recipes (docs/learn.md): "paper" is Algorithm 2 as the paper gives it
+// The MAG-DQN training recipes (docs/learning.md): "paper" is Algorithm 2 as the paper gives it
 // (sequential decisions, per-agent distance reward); "team" trains a one-unit network on the
 // exact-distance features with the distance prior, the team-distance reward and Monte Carlo
-// returns under the joint rule, and lets the model act under the team rule (docs/learn.md).
+// returns under the joint rule, and lets the model act under the team rule (docs/learning.md).
 void apply_recipe(const std::string& recipe, learn::TrainConfig& train, std::string& features,
                   double& distance_prior) {
   if (recipe == "paper") {
@@ -54,7 +54,7 @@ void apply_recipe(const std::string& recipe, learn::TrainConfig& train, std::str
   train.reward = learn::RewardKind::kTeamDistance;
   train.dqn.double_dqn = true;
   train.max_decisions = 0;  // the decision cap counts every assignment
-  train.n_step = 0;         // Monte Carlo returns (session 6 of docs/learn.md)
+  train.n_step = 0;         // Monte Carlo returns (docs/learning.md)
 }
 
 const char* const kPaperMaps[] = {"lab_f_scan.png", "lab_b_scan.png", "lab_intel.png"};

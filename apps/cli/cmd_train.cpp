@@ -69,7 +69,7 @@ void run(TrainOptions& o) {
   run.validate();
   if (o.sync_every < 1)
     throw ConfigError("sync_every", std::to_string(o.sync_every), "must be >= 1");
-  // Under mpirun (docs/dist.md): rank 0 is the learner and writes the files, the others act.
+  // Under mpirun (docs/distributed.md): rank 0 is the learner and writes the files, the others act.
   if (dist::is_distributed() && dist::rank() != 0) {
     dist::run_training_actor(run);
     return;
@@ -126,7 +126,7 @@ void add_train_command(CLI::App& parent) {
   app->add_flag("--resume", o->resume, "continue from DIR/checkpoint.bin");
   app->add_option("--sync-every", o->sync_every,
                   "under mpirun: episodes the learner takes between sending its parameters to "
-                  "the actors (docs/dist.md)")
+                  "the actors (docs/distributed.md)")
       ->capture_default_str();
   app->add_option("--out", o->out, "output folder (default runs/train-<utc>)")->type_name("DIR");
   app->callback([o] { run(*o); });

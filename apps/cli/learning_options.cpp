@@ -39,7 +39,7 @@ void add_learning_options(CLI::App& app, learn::TrainConfig& config, LearningOpt
           CLI::IsMember({learn::kSequentialDecision, learn::kJointDecision, learn::kTeamDecision}));
   app.add_option("--reward", names.reward,
                  "reward: team, agent, distance, team-distance or team-mean-distance "
-                 "(docs/learn.md)")
+                 "(docs/learning.md)")
       ->capture_default_str();
   app.add_option("--coverage-weight", config.coverage_weight, "beta of the reward")
       ->capture_default_str();

@@ -18,7 +18,7 @@ namespace {
 std::string g_command_line;
 
 // An error while MPI ranks depend on each other ends them all, so that none is left waiting
-// (docs/dist.md); otherwise the exit code as usual.
+// (docs/distributed.md); otherwise the exit code as usual.
 int failed(int code) {
   if (magex::dist::is_interdependent()) magex::dist::abort_all(code);
   return code;

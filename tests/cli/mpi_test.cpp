@@ -1,7 +1,7 @@
 // SPDX-License-Identifier: MIT
-// `magex eval` and `magex train` under mpirun (magex::dist, docs/dist.md): ranks on this machine
-// only, each run bounded by `timeout`. Skipped when magex was built without MPI or mpirun is
-// missing.
+// `magex eval` and `magex train` under mpirun (magex::dist, docs/distributed.md): ranks on this
+// machine only, each run bounded by `timeout`. Skipped when magex was built without MPI or
+// mpirun is missing.
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 

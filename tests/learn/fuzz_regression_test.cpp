@@ -1,5 +1,5 @@
 // SPDX-License-Identifier: MIT
-// Model files the fuzzer (fuzz/fuzz_model.cpp, docs/fuzzing.md) found to crash or to reach
+// Model files the fuzzer (fuzz/fuzz_model.cpp, docs/testing.md) found to crash or to reach
 // undefined behaviour, kept under tests/data/fuzz_regressions/model/: each must now give one
 // InputError.
 #include <gmock/gmock.h>

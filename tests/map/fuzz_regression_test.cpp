@@ -1,5 +1,5 @@
 // SPDX-License-Identifier: MIT
-// Inputs the fuzzers (fuzz/, docs/fuzzing.md) found to crash, hang or allocate without bound,
+// Inputs the fuzzers (fuzz/, docs/testing.md) found to crash, hang or allocate without bound,
 // kept under tests/data/fuzz_regressions/<target>/: each must now give one InputError.
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>

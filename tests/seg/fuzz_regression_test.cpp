@@ -1,5 +1,5 @@
 // SPDX-License-Identifier: MIT
-// graph.json files the fuzzer (fuzz/fuzz_graph_json.cpp, docs/fuzzing.md) found to crash, kept
+// graph.json files the fuzzer (fuzz/fuzz_graph_json.cpp, docs/testing.md) found to crash, kept
 // under tests/data/fuzz_regressions/graph_json/: each must now give one InputError.
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>

@@ -64,7 +64,7 @@ void run_actor(learn::Trainer& trainer);
 /// checkpoints, models, manifest.json) with the episodes coming from the actors through a
 /// Learner. train.csv rows are in arrival order (each row names its episode). `gate` must have
 /// been taken before `dir` was prepared (see Learner). With --resume the learner continues
-/// from the checkpoint's episode count (not an exact continuation: see docs/dist.md).
+/// from the checkpoint's episode count (not an exact continuation: see docs/distributed.md).
 exp::TrainingRunResult run_training_learner(Gate& gate, const exp::TrainingRunConfig& config,
                                             const std::filesystem::path& dir,
                                             const std::string& command_line,

@@ -13,7 +13,7 @@
 namespace magex::learn {
 
 /// Settings of the DQN update; defaults are the paper's where it gives them (learning rate 0.01,
-/// discount 0.7) and magex's choices elsewhere (docs/learn.md).
+/// discount 0.7) and magex's choices elsewhere (docs/learning.md).
 struct DqnConfig {
   AdamConfig adam;                         ///< optimiser (lr 0.01)
   TdLoss loss = TdLoss::kSquared;          ///< the paper's squared TD error; Huber as an option

@@ -193,8 +193,8 @@ class Trainer {
   /// The transitions closed during the last episode, in closing order.
   const std::vector<TransitionRecord>& last_transitions() const { return records_; }
 
-  // The actor/learner split of a distributed run (magex::dist, docs/dist.md): actors play with a
-  // recent copy of the parameters, the learner stores what they collected and updates.
+  // The actor/learner split of a distributed run (magex::dist, docs/distributed.md): actors play
+  // with a recent copy of the parameters, the learner stores what they collected and updates.
   /// Runs episode number `episode` as run_episode() would draw it (map, team size, start,
   /// epsilon) with the current networks, but learns nothing: the closed transitions are
   /// appended to `out` in closing order. The episode counter does not move.

@@ -38,7 +38,7 @@ inline constexpr int kNumSegmentColours = 12;
 /// with its grey replaced), light enough that dark stars, edges and text read on top. Cycles.
 Colour segment_colour(int i);
 
-/// Fixed colours of the map pictures (see docs/viz.md).
+/// Fixed colours of the map pictures (see docs/visualisation.md).
 inline constexpr Colour kWallColour = Colour::from_hex(0x2b2b2b);          ///< obstacles
 inline constexpr Colour kFreeColour = Colour::from_hex(0xf4f4f4);          ///< free, no data
 inline constexpr Colour kDetectedEarlyColour = Colour::from_hex(0xc6dbef); ///< detected at t = 0
