@@ -26,6 +26,7 @@ find_package(yaml-cpp REQUIRED)
 find_package(Threads REQUIRED)
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(CAIRO REQUIRED IMPORTED_TARGET cairo)
+find_package(GIF 5 REQUIRED)  # giflib (Debian: libgif-dev), for the animated episode GIF
 
 add_library(magex_options INTERFACE)
 target_compile_options(magex_options INTERFACE -Wall -Wextra -Wpedantic -Wshadow)
@@ -78,7 +79,7 @@ magex_add_module(graph DEPS magex::core EXTERNAL Eigen3::Eigen)
 magex_add_module(sim DEPS magex::core magex::map)
 magex_add_module(seg DEPS magex::core magex::map magex::graph EXTERNAL nlohmann_json::nlohmann_json)
 magex_add_module(viz DEPS magex::core magex::map magex::graph magex::seg magex::sim
-                 EXTERNAL PkgConfig::CAIRO)
+                 EXTERNAL PkgConfig::CAIRO GIF::GIF)
 magex_add_module(plan DEPS magex::core magex::map magex::graph magex::seg magex::sim)
 magex_add_module(learn DEPS magex::core magex::graph magex::seg magex::sim magex::plan
                  EXTERNAL Eigen3::Eigen nlohmann_json::nlohmann_json)

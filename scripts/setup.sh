@@ -7,9 +7,11 @@ set -euo pipefail
 packages=(
   build-essential cmake pkg-config git
   libeigen3-dev libcli11-dev nlohmann-json3-dev libyaml-cpp-dev
-  libpng-dev libcairo2-dev
+  libpng-dev libcairo2-dev libgif-dev
   libgtest-dev libgmock-dev libbenchmark-dev
   libopenmpi-dev openmpi-bin
+  # headless browser for the viewer page's test (tests/cli/view_browser_test.cpp skips without it)
+  chromium
 )
 if [[ "${MAGEX_SETUP_EXTRA:-}" != "" ]]; then
   read -r -a extra <<<"${MAGEX_SETUP_EXTRA}"

@@ -111,44 +111,6 @@ Layout make_layout(const map::GridMap& map, int num_panels, bool has_panel_title
   return out;
 }
 
-// Paints one colour per cell as a nearest-neighbour scaled bitmap: crisp cells at any scale and
-// one fill for the whole map instead of one rectangle per cell.
-void paint_cells(Canvas& canvas, const MapPanelLayout& panel, int width, int height,
-                 const std::vector<Colour>& colours) {
-  cairo_surface_t* cells = cairo_image_surface_create(CAIRO_FORMAT_RGB24, width, height);
-  cairo_surface_flush(cells);
-  unsigned char* data = cairo_image_surface_get_data(cells);
-  const int stride = cairo_image_surface_get_stride(cells);
-  for (int y = 0; y < height; ++y) {
-    auto* row = reinterpret_cast<std::uint32_t*>(data + static_cast<std::ptrdiff_t>(y) * stride);
-    for (int x = 0; x < width; ++x) {
-      const Colour c = colours[static_cast<std::size_t>(y) * static_cast<std::size_t>(width) +
-                               static_cast<std::size_t>(x)];
-      row[x] = (0xffu << 24) | (std::uint32_t{c.r} << 16) | (std::uint32_t{c.g} << 8) | c.b;
-    }
-  }
-  cairo_surface_mark_dirty(cells);
-  cairo_t* cr = canvas.cr();
-  cairo_save(cr);
-  cairo_rectangle(cr, panel.left_px, panel.top_px, width * panel.pixels_per_cell,
-                  height * panel.pixels_per_cell);
-  cairo_clip(cr);
-  cairo_translate(cr, panel.left_px, panel.top_px);
-  cairo_scale(cr, panel.pixels_per_cell, panel.pixels_per_cell);
-  cairo_set_source_surface(cr, cells, 0.0, 0.0);
-  cairo_pattern_set_filter(cairo_get_source(cr), CAIRO_FILTER_NEAREST);
-  cairo_paint(cr);
-  cairo_restore(cr);
-  cairo_surface_destroy(cells);
-
-  // A thin frame, so free cells on the map's border do not melt into the white background.
-  canvas.set_colour(kAxisColour);
-  cairo_set_line_width(cr, 1.0);
-  cairo_rectangle(cr, panel.left_px - 0.5, panel.top_px - 0.5,
-                  width * panel.pixels_per_cell + 1.0, height * panel.pixels_per_cell + 1.0);
-  cairo_stroke(cr);
-}
-
 std::vector<Colour> occupancy_colours(const map::GridMap& map) {
   std::vector<Colour> colours(map.size());
   for (std::size_t i = 0; i < map.size(); ++i) {
@@ -282,7 +244,8 @@ MapImageLayout render_trace_panels(const std::filesystem::path& path, const map:
   const double line_width = path_width_px(layout.scale, options);
   for (std::size_t i = 0; i < panels.size(); ++i) {
     const MapPanelLayout& panel = layout.image.panels[i];
-    paint_cells(canvas, panel, map.width(), map.height(), cell_colours);
+    canvas.paint_cells(panel.left_px, panel.top_px, panel.pixels_per_cell, map.width(),
+                       map.height(), cell_colours);
     draw_traces(canvas, panel, panels[i].trace, num_agents, line_width, options.show_end_markers);
     draw_start(canvas, panel, start);
     if (!panels[i].title.empty()) {
@@ -453,7 +416,8 @@ MapImageLayout render_segments(const std::filesystem::path& path, const map::Gri
   Canvas canvas(layout.image.width_px, layout.image.height_px);
   cairo_t* cr = canvas.cr();
   draw_title(canvas, layout, options.title);
-  paint_cells(canvas, panel, map.width(), map.height(), colours);
+  canvas.paint_cells(panel.left_px, panel.top_px, panel.pixels_per_cell, map.width(), map.height(),
+                     colours);
 
   if (options.show_edges) {
     cairo_set_line_cap(cr, CAIRO_LINE_CAP_ROUND);

@@ -2,6 +2,7 @@
 #include "viz/detail/canvas.hpp"
 
 #include <cmath>
+#include <cstdint>
 #include <numbers>
 #include <string_view>
 
@@ -94,6 +95,59 @@ void Canvas::star_path(double x, double y, double r) {
     }
   }
   cairo_close_path(cr_);
+}
+
+// One fill for the whole map instead of one rectangle per cell, crisp at any scale.
+void Canvas::paint_cells(double left_px, double top_px, double pixels_per_cell, int width,
+                         int height, const std::vector<Colour>& colours) {
+  MAGEX_CHECK(colours.size() == static_cast<std::size_t>(width) * static_cast<std::size_t>(height));
+  cairo_surface_t* cells = cairo_image_surface_create(CAIRO_FORMAT_RGB24, width, height);
+  cairo_surface_flush(cells);
+  unsigned char* data = cairo_image_surface_get_data(cells);
+  const int stride = cairo_image_surface_get_stride(cells);
+  for (int y = 0; y < height; ++y) {
+    auto* row = reinterpret_cast<std::uint32_t*>(data + static_cast<std::ptrdiff_t>(y) * stride);
+    for (int x = 0; x < width; ++x) {
+      const Colour c = colours[static_cast<std::size_t>(y) * static_cast<std::size_t>(width) +
+                               static_cast<std::size_t>(x)];
+      row[x] = (0xffu << 24) | (std::uint32_t{c.r} << 16) | (std::uint32_t{c.g} << 8) | c.b;
+    }
+  }
+  cairo_surface_mark_dirty(cells);
+  cairo_save(cr_);
+  cairo_rectangle(cr_, left_px, top_px, width * pixels_per_cell, height * pixels_per_cell);
+  cairo_clip(cr_);
+  cairo_translate(cr_, left_px, top_px);
+  cairo_scale(cr_, pixels_per_cell, pixels_per_cell);
+  cairo_set_source_surface(cr_, cells, 0.0, 0.0);
+  cairo_pattern_set_filter(cairo_get_source(cr_), CAIRO_FILTER_NEAREST);
+  cairo_paint(cr_);
+  cairo_restore(cr_);
+  cairo_surface_destroy(cells);
+
+  // A thin frame, so free cells on the map's border do not melt into the white background.
+  set_colour(kAxisColour);
+  cairo_set_line_width(cr_, 1.0);
+  cairo_rectangle(cr_, left_px - 0.5, top_px - 0.5, width * pixels_per_cell + 1.0,
+                  height * pixels_per_cell + 1.0);
+  cairo_stroke(cr_);
+}
+
+std::vector<std::uint32_t> Canvas::rgb_pixels() {
+  cairo_surface_flush(surface_);
+  const unsigned char* data = cairo_image_surface_get_data(surface_);
+  const int stride = cairo_image_surface_get_stride(surface_);
+  std::vector<std::uint32_t> out(static_cast<std::size_t>(width_) *
+                                 static_cast<std::size_t>(height_));
+  for (int y = 0; y < height_; ++y) {
+    const auto* row =
+        reinterpret_cast<const std::uint32_t*>(data + static_cast<std::ptrdiff_t>(y) * stride);
+    for (int x = 0; x < width_; ++x) {
+      out[static_cast<std::size_t>(y) * static_cast<std::size_t>(width_) +
+          static_cast<std::size_t>(x)] = row[x] & 0xffffffu;
+    }
+  }
+  return out;
 }
 
 void Canvas::write_png(const std::filesystem::path& path) {

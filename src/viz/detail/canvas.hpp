@@ -3,8 +3,10 @@
 
 #include <cairo.h>
 
+#include <cstdint>
 #include <filesystem>
 #include <string>
+#include <vector>
 
 #include "magex/viz/colour.hpp"
 
@@ -35,6 +37,14 @@ class Canvas {
   void text_vertical(const std::string& text, double x, double y);
   /// Path of a five-pointed star centred at (x, y) with outer radius r (inner 0.45 r).
   void star_path(double x, double y, double r);
+
+  /// Paints one colour per map cell (row-major, width x height) as a nearest-neighbour scaled
+  /// bitmap with its top-left corner at (left_px, top_px), and a thin frame around it.
+  void paint_cells(double left_px, double top_px, double pixels_per_cell, int width, int height,
+                   const std::vector<Colour>& colours);
+
+  /// The image as drawn so far, 0xRRGGBB per pixel, row-major.
+  std::vector<std::uint32_t> rgb_pixels();
 
   /// Encodes the image as PNG and writes it atomically to `path`. Throws InputError naming it.
   void write_png(const std::filesystem::path& path);

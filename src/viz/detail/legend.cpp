@@ -100,6 +100,20 @@ void Legend::draw(Canvas& canvas, double left_px, double top_px, double width_px
           canvas.set_colour(item.colour);
           cairo_fill(cr);
           break;
+        case LegendSymbol::kDisc:
+          cairo_arc(cr, sx, mid, 6.0, 0.0, 2.0 * std::numbers::pi);
+          canvas.set_colour(item.colour);
+          cairo_fill_preserve(cr);
+          canvas.set_colour(kBackgroundColour);
+          cairo_set_line_width(cr, 1.5);
+          cairo_stroke(cr);
+          break;
+        case LegendSymbol::kSquare:
+          cairo_rectangle(cr, sx - 5.5, mid - 5.5, 11.0, 11.0);
+          canvas.set_colour(item.colour);
+          cairo_set_line_width(cr, 2.0);
+          cairo_stroke(cr);
+          break;
       }
       canvas.set_colour(kTextColour);
       canvas.text(item.label, x + kSymbolPx + kSymbolGapPx, mid + kFontPx * 0.36);

@@ -16,6 +16,8 @@ enum class LegendSymbol {
   kSwatch,  ///< a filled square with a thin outline (a cell class, a bar series)
   kRing,    ///< the start marker
   kStar,    ///< a segment centre
+  kDisc,    ///< an agent's position
+  kSquare,  ///< an agent's target (an outlined square)
 };
 
 /// One legend entry.
