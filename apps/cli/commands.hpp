@@ -2,6 +2,7 @@
 #pragma once
 
 #include <CLI/CLI.hpp>
+#include <cstdint>
 #include <filesystem>
 #include <functional>
 #include <string>
@@ -9,6 +10,7 @@
 
 #include "magex/exp/map_source.hpp"
 #include "magex/exp/segmentation_settings.hpp"
+#include "magex/exp/trial.hpp"
 #include "magex/learn/trainer.hpp"
 #include "magex/plan/planner.hpp"
 #include "magex/sim/sim_config.hpp"
@@ -82,6 +84,40 @@ std::vector<std::string> split_list(const std::string& text);
 
 /// Adds --sensor-range and --coverage to a subcommand, filling `config`.
 void add_sim_options(CLI::App& app, sim::SimConfig& config);
+
+/// The options `trace` and `view` share: the map, simulation, segmentation and planner options,
+/// the planners, the team and its start (drawn by --seed and --trial as in eval, or --start).
+struct TraceOptions {
+  exp::MapSource source;
+  sim::SimConfig sim;
+  exp::SegmentationSettings segmentation;
+  plan::PlannerConfig planner;
+  std::string planners = "graph-frontier,hungarian,mtsp";
+  int agents = 4;
+  int trial = 0;
+  std::uint64_t seed = 0;
+  std::vector<int> start;  ///< X Y, or empty
+  std::string out;
+};
+
+/// Adds TraceOptions' options to a subcommand (--out's help names runs/<command>-<utc>).
+void add_trace_options(CLI::App& app, TraceOptions& options, const std::string& command);
+
+/// The episodes of a trace run.
+struct TraceRun {
+  exp::PreparedMap prepared;
+  std::filesystem::path dir;
+  Cell start;
+  std::vector<std::string> planners;
+  std::vector<sim::EpisodeResult> episodes;  ///< in planner order
+};
+
+/// Checks the options (then calls `check_more` with the planner names, for the caller's own
+/// options), prepares the map, makes the output folder and runs every planner from one start
+/// through exp::render_trace_figure: writes traces.png, trials.csv, trace_<planner>.csv and
+/// map.pgm there and prints one line per planner.
+TraceRun run_traces(const TraceOptions& options, const std::string& command,
+                    const std::function<void(const std::vector<std::string>&)>& check_more = {});
 
 /// The output folder: `out` when given, else runs/<command>-<utc time>. Refuses (InputError) an
 /// existing folder that already holds files, so earlier results are never overwritten, unless

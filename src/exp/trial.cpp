@@ -19,10 +19,10 @@ plan::PlannerRegistry& planner_registry() {
 }
 
 PreparedMap prepare(const MapSource& source, const SegmentationSettings& segmentation,
-                    int sensor_range_cells) {
+                    int sensor_range_cells, std::optional<Cell> start) {
   segmentation.validate();
   PreparedMap out;
-  LoadedMap loaded = load_map(source);
+  LoadedMap loaded = load_map(source, start);
   out.name = std::move(loaded.name);
   out.map = std::move(loaded.map);
   const auto t0 = std::chrono::steady_clock::now();

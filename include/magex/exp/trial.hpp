@@ -30,9 +30,11 @@ struct PreparedMap {
 /// The planner registry with every module's planners in it (the learned ones included).
 plan::PlannerRegistry& planner_registry();
 
-/// Loads, segments and builds the region graph of a map.
+/// Loads, segments and builds the region graph of a map. With `start`, the working map keeps the
+/// free component of that cell (load_map's checks: PlanningError for a start off the map or in a
+/// wall), else the largest.
 PreparedMap prepare(const MapSource& source, const SegmentationSettings& segmentation,
-                    int sensor_range_cells);
+                    int sensor_range_cells, std::optional<Cell> start = std::nullopt);
 
 /// The outcome of one trial: the episode and the status of the planner at its end.
 struct TrialOutcome {
