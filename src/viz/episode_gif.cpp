@@ -130,6 +130,10 @@ Frame frame_layout(const map::GridMap& map, double scale, const Legend& legend,
   content = std::max(
       content, detail::measure_text_px("t = 0000.0 cells   coverage 100.0 %   mean distance 0000.0",
                                        kClockFontPx));
+  // A little wider than the map rather than a legend row for one item.
+  const double widest = 1.25 * content;
+  while (legend.height_px(content) > 2 * Legend::kRowHeightPx && content < widest)
+    content += 8.0;
   Frame f;
   f.width = static_cast<int>(std::ceil(content + 2.0 * kMarginPx));
   f.panel.pixels_per_cell = scale;

@@ -20,10 +20,14 @@ namespace {
 
 using nlohmann::json;
 
-// Times in the page's tables and target spans: a microsecond of a cell is far below anything
-// drawn, and short numbers keep the file small.
+// Times in the page's tables: a microsecond of a cell is far below anything drawn, and short
+// numbers keep the file small. Target spans only decide when a square is drawn: a thousandth
+// of a cell is plenty there. -1 stands for +infinity.
 double rounded(double t) {
   return std::isfinite(t) ? std::round(t * 1e6) / 1e6 : -1.0;
+}
+double rounded_coarse(double t) {
+  return std::isfinite(t) ? std::round(t * 1e3) / 1e3 : -1.0;
 }
 
 std::string escape_html(std::string_view text) {
@@ -180,8 +184,8 @@ json episode_json(const map::GridMap& map, const ViewEpisode& view, int num_agen
     for (const TargetSpan& s : timeline.targets(a)) {
       if (!(s.until > s.from))
         continue;  // reached at once: never shown
-      targets.push_back(rounded(s.from));
-      targets.push_back(rounded(s.until));
+      targets.push_back(rounded_coarse(s.from));
+      targets.push_back(rounded_coarse(s.until));
       targets.push_back(a);
       targets.push_back(s.cell.x);
       targets.push_back(s.cell.y);

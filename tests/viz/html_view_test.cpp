@@ -203,7 +203,9 @@ TEST_F(HtmlViewTest, TheDataHoldsTheMapTheTraceAndTheDetectionTimes) {
   for (std::size_t j = 0; j < targets.size(); j += 5) {
     const int agent = static_cast<int>(targets[j + 2]);
     const Cell cell{static_cast<int>(targets[j + 3]), static_cast<int>(targets[j + 4])};
-    EXPECT_EQ(timeline.target(agent, targets[j] + 1e-6), cell);
+    const double until = targets[j + 1] < 0 ? targets[j] + 1.0 : targets[j + 1];
+    ASSERT_GT(until, targets[j]);
+    EXPECT_EQ(timeline.target(agent, (targets[j] + until) / 2.0), cell);
   }
 }
 

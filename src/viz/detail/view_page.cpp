@@ -153,7 +153,11 @@ canvas { display: block; outline: 1px solid #333; }
   const hash = new URLSearchParams(location.hash.slice(1));
   const num = (k, d) => { const v = parseFloat(hash.get(k)); return Number.isFinite(v) ? v : d; };
   const flag = (k, d) => (hash.has(k) ? hash.get(k) !== "0" : d);
-  const defaultCols = W > 2 * H ? 1 : Math.min(2, episodes.length);
+  // Scale that fits `c` panels across the window; the page scrolls down for more rows.
+  const widthScale = (c) => (window.innerWidth - 2 * L.pad - (c - 1) * L.gap) / (c * W);
+  const heightScale = (window.innerHeight - L.header - L.panel_title - 90) / H;
+  let defaultCols = 1;  // as many across as still get 3 px per cell
+  while (defaultCols < episodes.length && widthScale(defaultCols + 1) >= 3) defaultCols++;
   const S = {
     t: clamp(num("t", 0), 0, endMax),
     cols: Math.max(1, Math.round(num("cols", defaultCols))),
@@ -163,9 +167,7 @@ canvas { display: block; outline: 1px solid #333; }
   };
   const rows = Math.ceil(episodes.length / S.cols);
   {
-    const availW = window.innerWidth - 2 * L.pad - (S.cols - 1) * L.gap;
-    const availH = window.innerHeight - L.header - rows * (L.panel_title + 70 + L.gap);
-    let s = Math.min(availW / (S.cols * W), Math.max(availH, 120 * rows) / (rows * H));
+    let s = Math.min(widthScale(S.cols), Math.max(heightScale, 2));
     s = s >= 2 ? Math.floor(s) : Math.max(0.5, s);
     S.s = Math.min(40, num("s", s));
     if (!(S.s > 0)) S.s = s;
@@ -356,7 +358,7 @@ canvas { display: block; outline: 1px solid #333; }
     return '<svg width="16" height="16" viewBox="0 0 16 16">' + body + "</svg>";
   }
   function legend() {
-    let h = "";
+    let h = '<span class="lg">agents</span>';
     for (let a = 0; a < N; a++) h += '<span class="lg"><span class="sw" style="background:' + AGENT[a] + '"></span>' + a + "</span>";
     const items = [
       [svg('<circle cx="8" cy="8" r="5.5" fill="#777" stroke="#fff" stroke-width="1.5"/>'), "agent"],
@@ -369,7 +371,6 @@ canvas { display: block; outline: 1px solid #333; }
     ];
     if (D.graph) items.push([svg('<path d="M8 1 L9.9 5.6 L14.7 5.8 L11 9 L12.2 13.8 L8 11.2 L3.8 13.8 L5 9 L1.3 5.8 L6.1 5.6 Z" fill="' +
       D.colours.star + '"/>'), "segment centre"]);
-    h += '<span class="lg">agents</span>';
     for (const [sym, text] of items) h += '<span class="lg">' + sym + text + "</span>";
     h += '<span class="lg">time and distance in cells</span>';
     $("legend").innerHTML = h;
