@@ -249,8 +249,10 @@ TrainingRunResult run_training(const TrainingRunConfig& config, const fs::path& 
     log_info("resuming at episode " + std::to_string(trainer.episode()));
   }
   truncate_training_log(train_csv, kTrainCsvHeader, trainer.episode());
+  // eval.csv rows carry the episodes done (the checkpoint's count included), train.csv rows
+  // the 0-based episode.
   if (config.eval_every > 0)
-    truncate_training_log(eval_csv, kTrainEvalCsvHeader, trainer.episode());
+    truncate_training_log(eval_csv, kTrainEvalCsvHeader, trainer.episode() + 1);
 
   Manifest manifest;
   manifest.command = "train";
