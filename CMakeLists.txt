@@ -80,7 +80,8 @@ magex_add_module(seg DEPS magex::core magex::map magex::graph EXTERNAL nlohmann_
 magex_add_module(viz DEPS magex::core magex::map magex::graph magex::seg magex::sim
                  EXTERNAL PkgConfig::CAIRO)
 magex_add_module(plan DEPS magex::core magex::map magex::graph magex::seg magex::sim)
-magex_add_module(learn DEPS magex::core magex::graph magex::seg magex::sim magex::plan
+magex_add_module(env DEPS magex::core magex::map magex::graph magex::seg magex::sim magex::plan)
+magex_add_module(learn DEPS magex::core magex::graph magex::seg magex::sim magex::plan magex::env
                  EXTERNAL Eigen3::Eigen nlohmann_json::nlohmann_json)
 magex_add_module(exp DEPS magex::core magex::map magex::graph magex::seg magex::sim magex::plan
                  magex::learn magex::viz EXTERNAL nlohmann_json::nlohmann_json)

@@ -31,7 +31,7 @@ function(magex_add_tests module)
                        PROPERTIES LABELS "unit" ENVIRONMENT "OPENBLAS_NUM_THREADS=1")
 endfunction()
 
-foreach(module core map graph seg sim plan learn viz exp cli dist)
+foreach(module core map graph seg sim plan env learn viz exp cli dist)
   magex_add_tests(${module})
 endforeach()
 

@@ -75,7 +75,7 @@ const std::string& command_line() { return g_command_line; }
 
 int main(int argc, char** argv) {
   // MPI when started by mpirun (magex::dist); nothing at all otherwise.
-  std::optional<magex::dist::Session> mpi;
+  std::optional<magex::dist::MpiRuntime> mpi;
   try {
     mpi.emplace(argc, argv);
   } catch (const magex::Error& e) {

@@ -52,7 +52,7 @@ bool launched_by_mpi() {
          std::getenv("PMIX_RANK") != nullptr;
 }
 
-Session::Session(int& argc, char**& argv) {
+MpiRuntime::MpiRuntime(int& argc, char**& argv) {
   if (!launched_by_mpi())
     return;
 #ifdef MAGEX_HAVE_MPI
@@ -79,7 +79,7 @@ Session::Session(int& argc, char**& argv) {
 #endif
 }
 
-Session::~Session() {
+MpiRuntime::~MpiRuntime() {
 #ifdef MAGEX_HAVE_MPI
   if (g_initialised)
     MPI_Finalize();
@@ -259,19 +259,8 @@ std::optional<std::string> wait_for_gate() {
   return m.bytes.substr(1);
 }
 
-void Unpacker::get_raw(void* data, std::size_t bytes) {
-  MAGEX_CHECK_LE(bytes, bytes_.size() - pos_);
-  if (bytes > 0)
-    std::memcpy(data, bytes_.data() + pos_, bytes);
-  pos_ += bytes;
-}
-
-std::string Unpacker::get_string() {
-  const auto n = get<std::uint64_t>();
-  MAGEX_CHECK_LE(n, bytes_.size() - pos_);
-  std::string s = bytes_.substr(pos_, n);
-  pos_ += n;
-  return s;
+BinaryReader message_reader(const Message& m, const std::string& what) {
+  return BinaryReader(m.bytes, "MPI message from rank " + std::to_string(m.source), what);
 }
 
 }  // namespace magex::dist

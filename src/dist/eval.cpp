@@ -16,13 +16,14 @@ namespace magex::dist {
 namespace {
 
 constexpr auto kPollInterval = std::chrono::microseconds(200);
+constexpr std::uint64_t kAnyCount = std::uint64_t{1} << 40;  // bounded by the message's size
 
-void put_optional(Packer& p, const std::optional<double>& v) {
+void put_optional(BinaryWriter& p, const std::optional<double>& v) {
   p.put<std::uint8_t>(v ? 1 : 0);
   p.put<double>(v.value_or(0.0));
 }
 
-std::optional<double> get_optional(Unpacker& u) {
+std::optional<double> get_optional(BinaryReader& u) {
   const bool has = u.get<std::uint8_t>() != 0;
   const double v = u.get<double>();
   return has ? std::optional<double>(v) : std::nullopt;
@@ -43,7 +44,7 @@ class MpiTrialDispatcher final : public exp::TrialDispatcher {
   void dispatch(const exp::EvalSweep& sweep, const std::vector<std::size_t>& todo, int threads,
                 const std::function<void(const exp::TrialRow&)>& record,
                 std::atomic<bool>& stop) override {
-    Packer p;
+    BinaryWriter p;
     std::vector<std::uint64_t> jobs(todo.begin(), todo.end());
     p.put_vector(jobs);
     gate_.open(p.bytes());
@@ -73,14 +74,14 @@ class MpiTrialDispatcher final : public exp::TrialDispatcher {
         if (m->tag == tag::kRow) {
           try {
             if (!record_failure)
-              record(unpack_row(m->bytes));
+              record(unpack_row(m->bytes, "MPI message from rank " + std::to_string(m->source)));
           } catch (...) {
             record_failure = std::current_exception();
             stop.store(true);
           }
         } else if (m->tag == tag::kDone) {
           ++finished;
-          Unpacker u(m->bytes);
+          BinaryReader u = message_reader(*m, "not a usable finish message");
           cpu_s_[static_cast<std::size_t>(m->source)] = u.get<double>();
         }
         continue;
@@ -116,7 +117,7 @@ class MpiTrialDispatcher final : public exp::TrialDispatcher {
 }  // namespace
 
 std::string pack_row(const exp::TrialRow& row) {
-  Packer p;
+  BinaryWriter p;
   p.put_string(row.map);
   p.put_string(row.planner);
   p.put<std::int32_t>(row.agents);
@@ -132,11 +133,11 @@ std::string pack_row(const exp::TrialRow& row) {
   put_optional(p, row.wall_s);
   p.put_string(row.status);
   p.put_string(row.explored_rule);
-  return std::move(p.bytes());
+  return p.take();
 }
 
-exp::TrialRow unpack_row(const std::string& bytes) {
-  Unpacker u(bytes);
+exp::TrialRow unpack_row(const std::string& bytes, const std::string& source) {
+  BinaryReader u(bytes, source, "not a usable trial row");
   exp::TrialRow row;
   row.map = u.get_string();
   row.planner = u.get_string();
@@ -153,6 +154,8 @@ exp::TrialRow unpack_row(const std::string& bytes) {
   row.wall_s = get_optional(u);
   row.status = u.get_string();
   row.explored_rule = u.get_string();
+  if (!u.at_end())
+    u.fail("trailing bytes");
   return row;
 }
 
@@ -167,8 +170,8 @@ void serve_eval(const exp::EvalConfig& config) {
   if (!payload)
     return;  // rank 0 stopped before handing out trials; it reports why
   set_interdependent(true);
-  Unpacker u(*payload);
-  const auto jobs = u.get_vector<std::uint64_t>();
+  BinaryReader u(*payload, "MPI message from rank 0", "not a usable list of trials");
+  const auto jobs = u.get_vector<std::uint64_t>(kAnyCount);
   const std::vector<std::size_t> todo(jobs.begin(), jobs.end());
   // The same sweep as rank 0's, prepared quietly (rank 0 has logged it).
   const LogLevel level = log_level();
@@ -219,9 +222,9 @@ void serve_eval(const exp::EvalConfig& config) {
   pending.clear();
   if (failure)
     std::rethrow_exception(failure);
-  Packer done;
+  BinaryWriter done;
   done.put<double>(process_cpu_s());
-  send(0, tag::kDone, std::move(done.bytes()));
+  send(0, tag::kDone, done.take());
   set_interdependent(false);
 }
 

@@ -16,29 +16,33 @@
 #include "magex/exp/manifest.hpp"
 #include "magex/exp/trial.hpp"
 #include "magex/learn/model_file.hpp"
+#include "magex/learn/transition_io.hpp"
 
 namespace magex::dist {
 namespace {
 
 constexpr auto kPollInterval = std::chrono::microseconds(200);
+constexpr std::uint64_t kAnyCount = std::uint64_t{1} << 40;  // bounded by the message's size
 
-void put_matrix(Packer& p, const learn::FeatureMatrix& m) {
-  p.put<std::int32_t>(static_cast<std::int32_t>(m.rows()));
-  p.put<std::int32_t>(static_cast<std::int32_t>(m.cols()));
-  p.put_raw(m.data(), static_cast<std::size_t>(m.size()) * sizeof(float));
+std::string pack_parameters(const std::vector<float>& parameters) {
+  BinaryWriter p;
+  p.put_vector(parameters);
+  return p.take();
 }
 
-learn::FeatureMatrix get_matrix(Unpacker& u) {
-  const auto rows = u.get<std::int32_t>();
-  const auto cols = u.get<std::int32_t>();
-  learn::FeatureMatrix m(rows, cols);
-  u.get_raw(m.data(), static_cast<std::size_t>(m.size()) * sizeof(float));
-  return m;
+std::vector<float> unpack_parameters(const Message& m) {
+  BinaryReader u = message_reader(m, "not a usable parameter message");
+  std::vector<float> out = u.get_vector<float>(kAnyCount);
+  if (!u.at_end())
+    u.fail("trailing bytes");
+  return out;
 }
+
+}  // namespace
 
 std::string pack_episode(const learn::EpisodeLog& log,
                          const std::vector<learn::CollectedTransition>& transitions) {
-  Packer p;
+  BinaryWriter p;
   p.put<std::int64_t>(log.episode);
   p.put_string(log.map);
   p.put<std::int32_t>(log.agents);
@@ -50,23 +54,14 @@ std::string pack_episode(const learn::EpisodeLog& log,
   p.put<std::int32_t>(static_cast<std::int32_t>(log.status));
   p.put<std::uint64_t>(transitions.size());
   for (const learn::CollectedTransition& c : transitions) {
-    const learn::Transition& t = c.transition;
     p.put<std::int32_t>(c.network);
-    p.put<std::uint32_t>(c.map);
-    put_matrix(p, t.state);
-    put_matrix(p, t.next_state);
-    p.put<std::int32_t>(t.action);
-    p.put<float>(t.reward);
-    p.put<float>(t.discount);
-    p.put<std::uint8_t>(t.done ? 1 : 0);
-    p.put_vector(t.next_valid);
+    learn::write_transition(p, c.map, c.transition);
   }
-  return std::move(p.bytes());
+  return p.take();
 }
 
-learn::EpisodeLog unpack_episode(const std::string& bytes,
+learn::EpisodeLog unpack_episode(BinaryReader& u, const learn::Trainer& trainer,
                                  std::vector<learn::CollectedTransition>& transitions) {
-  Unpacker u(bytes);
   learn::EpisodeLog log;
   log.episode = u.get<std::int64_t>();
   log.map = u.get_string();
@@ -77,30 +72,23 @@ learn::EpisodeLog unpack_episode(const std::string& bytes,
   log.coverage = u.get<double>();
   log.transitions = u.get<std::int64_t>();
   log.status = static_cast<sim::EpisodeStatus>(u.get<std::int32_t>());
-  transitions.resize(u.get<std::uint64_t>());
-  for (learn::CollectedTransition& c : transitions) {
-    learn::Transition& t = c.transition;
+  const auto count = u.get<std::uint64_t>();
+  if (count > kAnyCount)
+    u.fail("implausible transition count " + std::to_string(count));
+  transitions.clear();
+  for (std::uint64_t i = 0; i < count; ++i) {
+    learn::CollectedTransition c;
     c.network = u.get<std::int32_t>();
-    c.map = u.get<std::uint32_t>();
-    t.state = get_matrix(u);
-    t.next_state = get_matrix(u);
-    t.action = u.get<std::int32_t>();
-    t.reward = u.get<float>();
-    t.discount = u.get<float>();
-    t.done = u.get<std::uint8_t>() != 0;
-    t.next_valid = u.get_vector<std::uint8_t>();
+    if (c.network < 0 || c.network >= trainer.num_networks())
+      u.fail("bad network index " + std::to_string(c.network));
+    c.transition = learn::read_transition(u, trainer.graph_operators(),
+                                          trainer.config().network.input_features, c.map);
+    transitions.push_back(std::move(c));
   }
-  MAGEX_CHECK(u.at_end());
+  if (!u.at_end())
+    u.fail("trailing bytes");
   return log;
 }
-
-std::string pack_parameters(const std::vector<float>& parameters) {
-  Packer p;
-  p.put_vector(parameters);
-  return std::move(p.bytes());
-}
-
-}  // namespace
 
 // Per actor: the weights send in flight (a newer one is skipped while it is), and whether the
 // actor has finished (nothing more is sent to it but the acknowledgement).
@@ -117,7 +105,7 @@ void Learner::on_finished(const Message& m) {
     return;
   sends_->finished[r] = true;
   ++sends_->finished_count;
-  Unpacker u(m.bytes);
+  BinaryReader u = message_reader(m, "not a usable finish message");
   cpu_s_[r] = u.get<double>();
   sends_->acks[r] = send_async(m.source, tag::kFinished, "");
 }
@@ -129,7 +117,7 @@ Learner::Learner(Gate& gate, learn::Trainer& trainer, std::int64_t end_episode,
       rng_(mix_seed(trainer.config().seed, {hash_string("learner")})),
       sends_(std::make_unique<Sends>()) {
   MAGEX_CHECK(is_distributed() && rank() == 0);
-  Packer p;
+  BinaryWriter p;
   p.put<std::int64_t>(trainer.episode());
   p.put<std::int64_t>(end_episode);
   p.put_vector(trainer.parameters());
@@ -182,7 +170,8 @@ learn::EpisodeLog Learner::next() {
     }
     MAGEX_CHECK_EQ(m->tag, tag::kEpisode);
     std::vector<learn::CollectedTransition> transitions;
-    learn::EpisodeLog log = unpack_episode(m->bytes, transitions);
+    BinaryReader u = message_reader(*m, "not a usable episode message");
+    learn::EpisodeLog log = unpack_episode(u, trainer_, transitions);
     double loss_sum = 0.0;
     std::int64_t updates = 0;
     for (learn::CollectedTransition& t : transitions) {
@@ -213,20 +202,18 @@ namespace {
 // An actor's episodes once the learner has sent `payload` (its range and parameters).
 void act(learn::Trainer& trainer, const std::string& payload) {
   set_interdependent(true);
-  Unpacker u(payload);
+  BinaryReader u(payload, "MPI message from rank 0", "not a usable training start");
   const auto start = u.get<std::int64_t>();
   const auto end = u.get<std::int64_t>();
-  trainer.set_parameters(u.get_vector<float>());
+  trainer.set_parameters(u.get_vector<float>(kAnyCount));
   const int actors = size() - 1;
   auto take_weights = [&] {
     // Only the newest parameters matter; older ones still queued are skipped.
     std::optional<Message> latest;
     while (auto m = try_receive(0, tag::kWeights))
       latest = std::move(m);
-    if (latest) {
-      Unpacker w(latest->bytes);
-      trainer.set_parameters(w.get_vector<float>());
-    }
+    if (latest)
+      trainer.set_parameters(unpack_parameters(*latest));
   };
   SendRequest pending;
   std::vector<learn::CollectedTransition> transitions;
@@ -246,9 +233,9 @@ void act(learn::Trainer& trainer, const std::string& payload) {
     take_weights();
     std::this_thread::sleep_for(kPollInterval);
   }
-  Packer done;
+  BinaryWriter done;
   done.put<double>(process_cpu_s());
-  send(0, tag::kFinished, std::move(done.bytes()));
+  send(0, tag::kFinished, done.take());
   // Weights sent before the acknowledgement arrive before it (MPI's non-overtaking order).
   while (true) {
     if (auto m = try_receive(0)) {

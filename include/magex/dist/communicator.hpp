@@ -6,6 +6,8 @@
 #include <string>
 #include <vector>
 
+#include "magex/core/binary_io.hpp"
+
 namespace magex::dist {
 
 /// Whether this magex was built with MPI (CMake option MAGEX_WITH_MPI).
@@ -15,17 +17,17 @@ bool built_with_mpi();
 /// environment (OMPI_COMM_WORLD_SIZE, PMI_SIZE, PMIX_RANK). A plain `magex ...` gives false.
 bool launched_by_mpi();
 
-/// MPI for the lifetime of the program: the constructor initialises MPI (thread level
-/// FUNNELED: only the main thread calls MPI) when launched_by_mpi(), the destructor finalises
-/// it. Outside a launcher it does nothing, so a plain run behaves exactly as without MPI. Built
-/// without MPI, a launch by mpirun with more than one rank throws Error ("built without MPI").
-/// One per process, in main().
-class Session {
+/// The MPI runtime for the lifetime of the program: the constructor initialises MPI (thread
+/// level FUNNELED: only the main thread calls MPI) when launched_by_mpi(), the destructor
+/// finalises it. Outside a launcher it does nothing, so a plain run behaves exactly as without
+/// MPI. Built without MPI, a launch by mpirun with more than one rank throws Error ("built
+/// without MPI"). One per process, in main().
+class MpiRuntime {
  public:
-  Session(int& argc, char**& argv);
-  ~Session();
-  Session(const Session&) = delete;
-  Session& operator=(const Session&) = delete;
+  MpiRuntime(int& argc, char**& argv);
+  ~MpiRuntime();
+  MpiRuntime(const MpiRuntime&) = delete;
+  MpiRuntime& operator=(const MpiRuntime&) = delete;
 };
 
 /// This process's rank in MPI_COMM_WORLD (0 without MPI).
@@ -124,54 +126,9 @@ class Gate {
 /// A rank other than 0 waiting for rank 0's Gate: its payload, or empty when rank 0 gave up.
 std::optional<std::string> wait_for_gate();
 
-/// Byte-level packing for messages (native byte order: one cluster, one architecture).
-class Packer {
- public:
-  template <typename T>
-  void put(const T& value) {
-    bytes_.append(reinterpret_cast<const char*>(&value), sizeof(T));
-  }
-  template <typename T>
-  void put_vector(const std::vector<T>& values) {
-    put<std::uint64_t>(values.size());
-    bytes_.append(reinterpret_cast<const char*>(values.data()), values.size() * sizeof(T));
-  }
-  void put_raw(const void* data, std::size_t bytes) {
-    bytes_.append(static_cast<const char*>(data), bytes);
-  }
-  void put_string(const std::string& s) {
-    put<std::uint64_t>(s.size());
-    bytes_ += s;
-  }
-  std::string& bytes() { return bytes_; }
-
- private:
-  std::string bytes_;
-};
-
-/// Reads what a Packer wrote; a short message is a programmer error (MAGEX_CHECK).
-class Unpacker {
- public:
-  explicit Unpacker(const std::string& bytes) : bytes_(bytes) {}
-  template <typename T>
-  T get() {
-    T value;
-    get_raw(&value, sizeof(T));
-    return value;
-  }
-  template <typename T>
-  std::vector<T> get_vector() {
-    std::vector<T> out(get<std::uint64_t>());
-    get_raw(out.data(), out.size() * sizeof(T));
-    return out;
-  }
-  void get_raw(void* data, std::size_t bytes);
-  std::string get_string();
-  bool at_end() const { return pos_ == bytes_.size(); }
-
- private:
-  const std::string& bytes_;
-  std::size_t pos_ = 0;
-};
+/// Messages are written with BinaryWriter and read with message_reader() (core/binary_io.hpp,
+/// the format of training checkpoints too).
+/// A reader of `m`'s bytes whose errors name the sender and `what` ("not a usable trial row").
+BinaryReader message_reader(const Message& m, const std::string& what);
 
 }  // namespace magex::dist

@@ -25,8 +25,9 @@ std::unique_ptr<exp::TrialDispatcher> make_eval_dispatcher();
 /// its share and sends the rows. Returns when done, or at once when rank 0 gave up.
 void serve_eval(const exp::EvalConfig& config);
 
-/// A row as bytes (exact: doubles are sent as they are, not as printed) and back.
+/// A row as bytes (BinaryWriter; exact: doubles are sent as they are, not as printed) and back.
+/// unpack_row throws InputError naming `source` for bytes that are not one row.
 std::string pack_row(const exp::TrialRow& row);
-exp::TrialRow unpack_row(const std::string& bytes);
+exp::TrialRow unpack_row(const std::string& bytes, const std::string& source = "MPI message");
 
 }  // namespace magex::dist

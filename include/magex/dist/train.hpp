@@ -56,6 +56,15 @@ class Learner {
   std::vector<double> cpu_s_;  ///< per rank, filled as the actors finish
 };
 
+/// An actor's episode message: its log and closed transitions (each with its network; the
+/// transitions in the checkpoint's binary form, learn/transition_io.hpp).
+std::string pack_episode(const learn::EpisodeLog& log,
+                         const std::vector<learn::CollectedTransition>& transitions);
+/// Reads pack_episode's bytes for `trainer` (its maps give the transitions' graphs); throws
+/// InputError naming the reader's source for anything else. Loss and updates are left 0.
+learn::EpisodeLog unpack_episode(BinaryReader& in, const learn::Trainer& trainer,
+                                 std::vector<learn::CollectedTransition>& transitions);
+
 /// An actor (rank > 0): waits for the learner's start, plays its episodes and returns when done,
 /// or at once when rank 0 gave up.
 void run_actor(learn::Trainer& trainer);

@@ -11,6 +11,8 @@
 
 #include "magex/core/cell.hpp"
 #include "magex/core/rng.hpp"
+#include "magex/env/environment.hpp"
+#include "magex/env/reward.hpp"
 #include "magex/learn/cheb_gcn.hpp"
 #include "magex/learn/dqn_learner.hpp"
 #include "magex/learn/epsilon_schedule.hpp"
@@ -25,25 +27,10 @@
 
 namespace magex::learn {
 
-/// The reward of a transition (the paper gives none). With d the distance the agent walked
-/// between its two decisions (in units of the map's mean region-graph edge length) and c the
-/// newly detected cells (in units of the mean segment size):
-enum class RewardKind {
-  kTeam,      ///< "team": -d + beta c, c counting every agent's detections in that interval
-  kAgent,     ///< "agent": -d + beta c, c counting only this agent's own detections
-  kDistance,  ///< "distance": -d; only the terminal bonus rewards finishing
-  /// "team-distance": -D, D the distance the whole team walked in that interval (in mean edge
-  /// lengths): every agent is charged for the team's walking, the objective of all of them.
-  kTeamDistance,
-  /// "team-mean-distance": -D / n, the team's walking in that interval divided by the team size
-  /// n: the objective's own unit (distance per agent), so returns have one scale at every team
-  /// size.
-  kTeamMeanDistance,
-};
-/// "team", "agent", "distance", "team-distance" or "team-mean-distance".
-std::string to_string(RewardKind kind);
-/// Parses a reward name; throws ConfigError naming the key 'reward' and the known names.
-RewardKind parse_reward(const std::string& name);
+// The environment's reward names, as a training config uses them (env/reward.hpp).
+using env::parse_reward;
+using env::RewardKind;
+using env::to_string;
 
 /// How a transition lasting tau time units is discounted.
 enum class DiscountMode {
@@ -72,7 +59,7 @@ struct TrainConfig {
   int agents_max = 10;
   /// Draw only teams of at least this many agents per region-graph node on each map: the team
   /// size is drawn in [max(agents_min, the least such size), agents_max] (agents_max when even
-  /// it is below). 0 = off; >= 0. For the crowded half of a switched model (session 9).
+  /// it is below). 0 = off; >= 0. For the crowded half of a switched model.
   double min_agents_per_node = 0.0;
   TrainMode mode = TrainMode::kCentralised;
   RewardKind reward = RewardKind::kDistance;
@@ -106,14 +93,16 @@ struct TrainConfig {
   EpsilonSchedule epsilon() const;
   /// Adam's learning rate during 0-based episode `episode` (learning_rate_end's schedule).
   double learning_rate(std::int64_t episode) const;
+  /// The environment of the training episodes: the network's features, train_decision (or the
+  /// network's rule), the reward, the explored rule, and the simulator with max_decisions.
+  env::EnvConfig training_environment() const;
+  /// The environment of the greedy evaluation: the network's own rule, no decision cap, and no
+  /// observations kept with the transitions.
+  env::EnvConfig evaluation_environment() const;
 };
 
 /// A training map: a working map and its region graph (outliving the trainer).
-struct TrainingMap {
-  std::string name;
-  const map::GridMap* map = nullptr;
-  const seg::RegionGraph* graph = nullptr;
-};
+using TrainingMap = env::EnvMap;
 
 /// One row of train.csv.
 struct EpisodeLog {
@@ -159,14 +148,15 @@ struct EvalRow {
   double magdqn_coverage = 0.0;
 };
 
-/// MAG-DQN training with asynchronous decisions. Each episode draws (from the seed and the
-/// episode number alone) a map, a team size and a start cell, and runs the simulator with the
-/// MAG-DQN planner whose decisions are epsilon-greedy. Agent i's transition opens at its decision
-/// (s_i, a_i) and closes at its next decision (s'_i, the mask of s'_i) with the reward
-/// accumulated in between; it is pushed into the replay memory of agent i's network and
-/// updates_per_transition updates follow once the memory holds a batch. When every node counts
-/// explored (or the episode ends by a cap), every open transition closes as terminal.
-/// Deterministic for a seed; not thread-safe.
+/// MAG-DQN training (Algorithm 2 of Luo, Subagdja, Wang and Tan 2019, with asynchronous
+/// decisions) driving the environment: each episode draws (from the seed and the episode number
+/// alone) a map, a team size and a start cell, resets an env::Environment on them and answers
+/// its turns epsilon-greedily (QChooser) with each agent's network. The trainer owns what is
+/// learned: every transition the environment closes is discounted (gamma per decision, or
+/// gamma^(tau / mean edge length)), folded into an n-step return (NStepReturns) and pushed into
+/// the replay memory of its agent's network; updates_per_transition DQN updates follow once the
+/// memory holds a batch. Learning happens as each transition closes, before the agent's next
+/// choice. Deterministic for a seed; not thread-safe.
 class Trainer {
  public:
   /// Validates the config, builds each map's graph operator and the networks.
@@ -204,6 +194,10 @@ class Trainer {
   /// for each transition it closes. Adds each update's batch loss to `loss_sum`; returns the
   /// number of updates.
   std::int64_t learn(CollectedTransition transition, Rng& rng, double& loss_sum);
+  /// Each training map's graph operator, in the order of the maps.
+  const std::vector<std::shared_ptr<const ScaledLaplacian>>& graph_operators() const {
+    return operators_;
+  }
   /// Every network's online parameters, network 0 first, concatenated.
   std::vector<float> parameters() const;
   /// Sets every online network from parameters() of a trainer with the same config (the target
@@ -211,8 +205,8 @@ class Trainer {
   void set_parameters(std::span<const float> values);
   /// Sets the episode counter (a learner counts the episodes it has learned from).
   void set_episode(std::int64_t episode) { episode_ = episode; }
-  /// Greedy MAG-DQN (network 0, or network i for agent i when decentralised, as trained) against
-  /// Hungarian on `trials` held-out starts per map and team size.
+  /// Greedy MAG-DQN (network 0, or network i for agent i when decentralised, as trained) in the
+  /// evaluation environment against Hungarian on `trials` held-out starts per map and team size.
   std::vector<EvalRow> evaluate(int trials, const std::vector<int>& team_sizes) const;
 
   /// Writes networks, target networks, optimiser state, update counts, the replay memories and
@@ -224,8 +218,7 @@ class Trainer {
   void load_checkpoint(const std::filesystem::path& path);
 
  private:
-  class Session;
-  friend class Session;
+  class EpisodeSink;
   int network_for(int agent) const;
   /// Episode `episode`: learning into `learning` (null: not), or collecting into `collect`.
   EpisodeLog play(std::int64_t episode, Trainer* learning,
@@ -235,8 +228,6 @@ class Trainer {
   TrainConfig config_;
   std::vector<TrainingMap> maps_;
   std::vector<std::shared_ptr<const ScaledLaplacian>> operators_;
-  std::vector<double> distance_scale_;  ///< per map: mean edge length, cells
-  std::vector<double> cell_scale_;      ///< per map: mean segment size, cells
   std::vector<std::unique_ptr<DqnLearner>> learners_;
   std::vector<std::unique_ptr<ReplayBuffer>> replays_;
   std::int64_t episode_ = 0;

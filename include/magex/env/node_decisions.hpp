@@ -1,0 +1,75 @@
+// SPDX-License-Identifier: MIT
+#pragma once
+
+#include <cstdint>
+#include <span>
+#include <vector>
+
+#include "magex/env/decision_rule.hpp"
+#include "magex/map/grid_map.hpp"
+#include "magex/plan/node_tracker.hpp"
+#include "magex/plan/planner.hpp"
+#include "magex/seg/region_graph.hpp"
+#include "magex/sim/episode.hpp"
+#include "magex/sim/world.hpp"
+
+namespace magex::env {
+
+/// The decisions of an episode over region-graph nodes: which nodes count as explored (the
+/// shared plan::ExploredRule), the decision events and their turns under a DecisionRule, when an
+/// agent is asked again, and the clean-up fallback. The rules are plan::GraphPlanner's, so the
+/// learned policy and the classical graph planners target nodes alike:
+/// - every target is the centre cell of an unexplored node; an agent is asked again as soon as
+///   its target node counts as explored;
+/// - once every node counts explored but coverage is short of the target, idle agents follow the
+///   simulator's built-in rule (sim::NearestUndetectedController) and are asked again when
+///   their cell is detected.
+/// Used by the Environment (with a Simulation) and by the magdqn planner (on the World the
+/// simulator hands it). A value type: copying it copies the episode's node state.
+class NodeDecisions {
+ public:
+  /// Reads the explored rule from `planner` (validated by the caller).
+  NodeDecisions(const plan::PlannerConfig& planner, DecisionRule rule)
+      : planner_(planner), rule_(rule) {}
+
+  /// Starts an episode. Throws PlanningError when the graph does not match the map.
+  void reset(const map::GridMap& map, const seg::RegionGraph& graph, int num_agents);
+  /// Acts with another rule from the next event on.
+  void set_rule(DecisionRule rule) { rule_ = rule; }
+  DecisionRule rule() const { return rule_; }
+
+  /// After `agent` entered a cell (the simulator's should_replan): brings the node state up to
+  /// date; true when the agent should be asked again (its target node counts explored, or its
+  /// clean-up cell was detected).
+  bool on_agent_step(const sim::World& world, int agent);
+  /// A decision event for the simulator's idle agents. When every node counts explored, appends
+  /// the clean-up rule's assignments to `out` and returns false (no turns; `status` is kNoFrontier
+  /// when none was made). Otherwise starts the event's turns and returns true: call next_turn()
+  /// until it returns false, answering each turn with take().
+  bool begin_event(const sim::World& world, std::span<const int> idle,
+                   std::vector<sim::Assignment>& out, plan::PlanStatus& status);
+  /// The event's next turn; false when the event is complete.
+  bool next_turn() { return turns_.next(); }
+  const Turn& turn() const { return turns_.turn(); }
+  /// The current turn's choices (per row a node or -1, see DecisionTurns::take): appends an
+  /// assignment to the node's centre for each new target.
+  void take(std::span<const int> choices, std::vector<sim::Assignment>& out);
+
+  const plan::NodeTracker& tracker() const { return tracker_; }
+  /// Per agent, the node it heads for as the current event's observations mark it: its target
+  /// node, or -1 (idle, in clean-up, or under the team rule, where targets are chosen again).
+  std::span<const int> marked_targets() const { return marked_; }
+  /// The node whose centre `agent` heads for, or -1 (idle, or in clean-up).
+  int target_node(const sim::World& world, int agent) const;
+
+ private:
+  plan::PlannerConfig planner_;
+  DecisionRule rule_;
+  plan::NodeTracker tracker_;
+  std::vector<std::uint8_t> in_cleanup_;  ///< per agent: its target came from the clean-up rule
+  std::vector<int> marked_;
+  DecisionTurns turns_;
+  std::vector<std::pair<int, int>> assigned_;
+};
+
+}  // namespace magex::env
