@@ -43,12 +43,13 @@ FeatureMatrix random_state(int n, Rng& rng, std::vector<std::uint8_t>* valid) {
   for (auto& e : explored) e = rng.bernoulli(0.4) ? 1 : 0;
   const std::vector<int> others{static_cast<int>(rng.uniform_index(n)),
                                 static_cast<int>(rng.uniform_index(n))};
-  NodeStateView view;
+  env::NodeStateView view;
   view.explored = explored;
   view.other_agent_nodes = others;
   view.own_node = static_cast<int>(rng.uniform_index(n));
-  FeatureMatrix x;
-  fill_node_features(FeatureSet::kPaper, view, x);
+  FeatureMatrix x(n, feature_count(FeatureSet::kPaper));
+  env::fill_node_features(FeatureSet::kPaper, view,
+                          std::span<float>(x.data(), static_cast<std::size_t>(x.size())));
   if (valid != nullptr) {
     valid->resize(n);
     for (int v = 0; v < n; ++v) (*valid)[v] = explored[v] == 0 ? 1 : 0;

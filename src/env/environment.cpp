@@ -35,6 +35,8 @@ class Environment::Observer final : public sim::Controller {
   explicit Observer(Environment& env) : env_(&env) {}
   void decide(const sim::World&, std::span<const int>, std::vector<sim::Assignment>&) override {}
   bool should_replan(const sim::World& world, int agent) override {
+    if (env_->watcher_ != nullptr)
+      (void)env_->watcher_->should_replan(world, agent);
     return env_->on_agent_step(world, agent);
   }
 

@@ -13,9 +13,12 @@
 #include <string>
 #include <vector>
 
+#include "magex/core/binary_io.hpp"
+#include "magex/core/error.hpp"
 #include "magex/core/rng.hpp"
 #include "magex/dist/communicator.hpp"
 #include "magex/dist/eval.hpp"
+#include "magex/dist/train.hpp"
 #include "magex/exp/eval_runner.hpp"
 #include "magex/exp/trial.hpp"
 #include "magex/learn/register.hpp"
@@ -75,6 +78,18 @@ TEST(DistEval, PackedRowRoundTripsExactly) {
   EXPECT_EQ(back.status, row.status);
   EXPECT_EQ(back.explored_rule, row.explored_rule);
   EXPECT_EQ(exp::to_csv_line(back), exp::to_csv_line(row));
+}
+
+TEST(DistEval, ATruncatedRowIsAnInputErrorNamingTheSender) {
+  exp::TrialRow row;
+  row.map = "m";
+  const std::string bytes = dist::pack_row(row);
+  EXPECT_THAT(
+      [&] { dist::unpack_row(bytes.substr(0, bytes.size() / 2), "MPI message from rank 2"); },
+      ::testing::ThrowsMessage<InputError>(
+          ::testing::HasSubstr("MPI message from rank 2: not a usable trial row: truncated")));
+  EXPECT_THAT([&] { dist::unpack_row(bytes + "x"); },
+              ::testing::ThrowsMessage<InputError>(::testing::HasSubstr("trailing bytes")));
 }
 
 exp::EvalConfig small_sweep() {
@@ -189,6 +204,51 @@ TEST(DistTrainer, LearnerUpdatesOnceABatchIsStoredAndParametersTravel) {
   EXPECT_NE(learner.parameters(), actor.parameters());
   actor.set_parameters(learner.parameters());
   EXPECT_EQ(actor.parameters(), learner.parameters());
+}
+
+// An actor's episode message carries the log and every transition in the checkpoint's binary
+// form, exactly; cut short, it is one InputError naming the sender.
+TEST(DistTrainer, EpisodeMessagesRoundTripExactly) {
+  SmallTraining t;
+  t.config.mode = learn::TrainMode::kDecentralised;
+  const learn::Trainer trainer(t.config, t.maps());
+  std::vector<learn::CollectedTransition> out;
+  const learn::EpisodeLog log = trainer.collect_episode(2, out);
+  ASSERT_GT(out.size(), 2u);
+  const std::string bytes = dist::pack_episode(log, out);
+  BinaryReader in(bytes, "MPI message from rank 1", "not a usable episode message");
+  std::vector<learn::CollectedTransition> back;
+  const learn::EpisodeLog got = dist::unpack_episode(in, trainer, back);
+  EXPECT_EQ(got.episode, log.episode);
+  EXPECT_EQ(got.map, log.map);
+  EXPECT_EQ(got.agents, log.agents);
+  EXPECT_EQ(got.epsilon, log.epsilon);
+  EXPECT_EQ(got.episode_return, log.episode_return);
+  EXPECT_EQ(got.mean_distance, log.mean_distance);
+  EXPECT_EQ(got.coverage, log.coverage);
+  EXPECT_EQ(got.transitions, log.transitions);
+  EXPECT_EQ(got.status, log.status);
+  ASSERT_EQ(back.size(), out.size());
+  for (std::size_t i = 0; i < out.size(); ++i) {
+    SCOPED_TRACE(i);
+    EXPECT_EQ(back[i].network, out[i].network);
+    EXPECT_EQ(back[i].map, out[i].map);
+    const learn::Transition& a = out[i].transition;
+    const learn::Transition& b = back[i].transition;
+    EXPECT_EQ(b.state, a.state);
+    EXPECT_EQ(b.next_state, a.next_state);
+    EXPECT_EQ(b.action, a.action);
+    EXPECT_EQ(b.reward, a.reward);
+    EXPECT_EQ(b.discount, a.discount);
+    EXPECT_EQ(b.done, a.done);
+    EXPECT_EQ(b.next_valid, a.next_valid);
+    EXPECT_EQ(b.graph, trainer.graph_operators()[back[i].map]);
+  }
+  BinaryReader cut(bytes.substr(0, bytes.size() - 3), "MPI message from rank 1",
+                   "not a usable episode message");
+  EXPECT_THAT([&] { dist::unpack_episode(cut, trainer, back); },
+              ::testing::ThrowsMessage<InputError>(::testing::HasSubstr(
+                  "MPI message from rank 1: not a usable episode message: truncated")));
 }
 
 }  // namespace

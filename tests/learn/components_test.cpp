@@ -9,12 +9,23 @@
 #include "magex/core/error.hpp"
 #include "magex/learn/action_selection.hpp"
 #include "magex/learn/adam.hpp"
+#include "magex/learn/cheb_gcn.hpp"
 #include "magex/learn/epsilon_schedule.hpp"
 #include "magex/learn/node_features.hpp"
 #include "magex/learn/td_loss.hpp"
 
 namespace magex::learn {
 namespace {
+
+using env::NodeStateView;
+
+// The environment's features of `state` as the network reads them (n x F).
+FeatureMatrix features(FeatureSet set, const NodeStateView& state) {
+  const auto n = static_cast<int>(state.explored.size());
+  std::vector<float> out(static_cast<std::size_t>(n * feature_count(set)));
+  env::fill_node_features(set, state, out);
+  return Eigen::Map<const FeatureMatrix>(out.data(), n, feature_count(set));
+}
 
 TEST(TdLoss, SquaredAndHuberValuesAndGradients) {
   const std::vector<float> q{1.0f, 3.0f, -2.0f};
@@ -162,8 +173,7 @@ TEST(NodeFeatures, PaperOneHotWithPriorities) {
   state.explored = explored;
   state.other_agent_nodes = others;
   state.own_node = 1;
-  FeatureMatrix x;
-  fill_node_features(FeatureSet::kPaper, state, x);
+  FeatureMatrix x = features(FeatureSet::kPaper, state);
   FeatureMatrix expected(5, 4);
   expected << 1, 0, 0, 0,  //
       0, 0, 0, 1,          // own node wins over explored
@@ -184,13 +194,12 @@ TEST(NodeFeatures, DistanceAndExtendedColumns) {
   state.path_distance = distance;
   state.undetected_fraction = undetected;
   state.segment_cells = cells;
-  FeatureMatrix x;
-  fill_node_features(FeatureSet::kPaperDistance, state, x);
+  FeatureMatrix x = features(FeatureSet::kPaperDistance, state);
   ASSERT_EQ(x.cols(), 5);
   EXPECT_FLOAT_EQ(x(0, 4), 0.0f);
   EXPECT_FLOAT_EQ(x(1, 4), 1.0f);
   EXPECT_FLOAT_EQ(x(2, 4), 1.0f);  // unreachable
-  fill_node_features(FeatureSet::kExtended, state, x);
+  x = features(FeatureSet::kExtended, state);
   ASSERT_EQ(x.cols(), 7);
   EXPECT_FLOAT_EQ(x(1, 5), 0.25f);
   EXPECT_FLOAT_EQ(x(0, 6), 0.25f);
@@ -212,8 +221,7 @@ TEST(NodeFeatures, TerritoryColumnsAreDistancesInTenEdgeUnitsCapped) {
   state.path_distance = mine;
   state.other_distance = theirs;
   state.distance_unit = 5.0;  // 10 units = 50 cells
-  FeatureMatrix x;
-  fill_node_features(FeatureSet::kPaperTerritory, state, x);
+  FeatureMatrix x = features(FeatureSet::kPaperTerritory, state);
   ASSERT_EQ(x.cols(), 6);
   EXPECT_EQ(feature_count(parse_feature_set("paper+territory")), 6);
   // The one-hot is the paper's.
@@ -241,13 +249,11 @@ TEST(NodeFeatures, TeamColumnsAreTheTeamSizeAndTheUnexploredFractionInEveryRow) 
   state.other_distance = theirs;
   state.distance_unit = 5.0;
   state.team_size = 4;
-  FeatureMatrix team;
-  fill_node_features(FeatureSet::kPaperTerritoryTeam, state, team);
+  FeatureMatrix team = features(FeatureSet::kPaperTerritoryTeam, state);
   ASSERT_EQ(team.cols(), 8);
   EXPECT_EQ(feature_count(parse_feature_set("paper+territory+team")), 8);
   // The first six columns are paper+territory's...
-  FeatureMatrix territory;
-  fill_node_features(FeatureSet::kPaperTerritory, state, territory);
+  FeatureMatrix territory = features(FeatureSet::kPaperTerritory, state);
   EXPECT_EQ(team.leftCols(6), territory);
   // ...then 4 agents / 10 and 2 of 4 nodes unexplored, the same in every row.
   for (int v = 0; v < 4; ++v) {
@@ -256,7 +262,7 @@ TEST(NodeFeatures, TeamColumnsAreTheTeamSizeAndTheUnexploredFractionInEveryRow) 
   }
   // A huge team is capped.
   state.team_size = 500;
-  fill_node_features(FeatureSet::kPaperTerritoryTeam, state, team);
+  team = features(FeatureSet::kPaperTerritoryTeam, state);
   EXPECT_FLOAT_EQ(team(0, 6), static_cast<float>(kTeamColumnCap));
   // The set takes the distance prior on the same column as paper+territory.
   EXPECT_EQ(distance_prior(FeatureSet::kPaperTerritoryTeam, 1.0).size(), 8u);
@@ -274,11 +280,9 @@ TEST(NodeFeatures, ScaledColumnsAreTheTerritoryDistancesTimesTheTeamColumn) {
   state.other_distance = theirs;
   state.distance_unit = 5.0;
   state.team_size = 4;
-  FeatureMatrix scaled;
-  fill_node_features(parse_feature_set("paper+territory+scaled"), state, scaled);
+  FeatureMatrix scaled = features(parse_feature_set("paper+territory+scaled"), state);
   ASSERT_EQ(scaled.cols(), 8);
-  FeatureMatrix territory;
-  fill_node_features(FeatureSet::kPaperTerritory, state, territory);
+  FeatureMatrix territory = features(FeatureSet::kPaperTerritory, state);
   EXPECT_EQ(scaled.leftCols(6), territory);
   // 4 agents: 0.4 x (0, 0.5, 0.2) and 0.4 x (1, 0.1, 5 = the cap).
   const float own[] = {0.0f, 0.2f, 0.08f};
@@ -289,7 +293,7 @@ TEST(NodeFeatures, ScaledColumnsAreTheTerritoryDistancesTimesTheTeamColumn) {
   }
   // The team factor is capped as paper+territory+team's column.
   state.team_size = 500;
-  fill_node_features(FeatureSet::kPaperTerritoryScaled, state, scaled);
+  scaled = features(FeatureSet::kPaperTerritoryScaled, state);
   EXPECT_FLOAT_EQ(scaled(1, 6), static_cast<float>(kTeamColumnCap) * 0.5f);
   EXPECT_FLOAT_EQ(distance_prior(FeatureSet::kPaperTerritoryScaled, 1.0)[4], -10.0f);
   EXPECT_EQ(feature_set_name(FeatureSet::kPaperTerritoryScaled), "paper+territory+scaled");
@@ -310,12 +314,10 @@ TEST(NodeFeatures, FrontierColumnsAreScaledAndCappedAsTheTerritoryOnes) {
   state.distance_unit = 5.0;  // 10 units = 50 cells
   state.frontier_distance = my_frontier;
   state.other_frontier_distance = their_frontier;
-  FeatureMatrix x;
-  fill_node_features(FeatureSet::kPaperTerritoryFrontier, state, x);
+  FeatureMatrix x = features(FeatureSet::kPaperTerritoryFrontier, state);
   ASSERT_EQ(x.cols(), 8);
   EXPECT_EQ(parse_feature_set("paper+territory+frontier"), FeatureSet::kPaperTerritoryFrontier);
-  FeatureMatrix territory;
-  fill_node_features(FeatureSet::kPaperTerritory, state, territory);
+  FeatureMatrix territory = features(FeatureSet::kPaperTerritory, state);
   EXPECT_EQ(x.leftCols(6), territory);
   const auto cap = static_cast<float>(kTerritoryCap);
   EXPECT_FLOAT_EQ(x(0, 6), 0.1f);

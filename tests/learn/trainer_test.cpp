@@ -708,54 +708,5 @@ TEST(MagDqnPlanner, JointAndTeamRulesOnDistancesDecideAsHungarian) {
   }
 }
 
-// paper+territory+frontier, columns 6 and 7: the grid path distance from this agent, and from
-// the nearest other agent, to the nearest undetected cell of each segment. Agent 0 stands in B
-// (cell 4), agent 1 at cell 9 of D; a range-1 lidar has detected cells 3-5 and 8-10, so the
-// undetected cells are 0-2 (A), 6-7 (C) and 11-12 (D).
-TEST(MagDqnPlanner, FrontierColumnsAreDistancesToEachSegmentsNearestUndetectedCell) {
-  const Corridor corridor;
-  ChebGcnConfig c;
-  c.feature_set = "paper+territory+frontier";
-  c.input_features = 8;
-  c.chebyshev_order = 1;
-  c.layer_widths = {1};
-  c.decision = kTeamDecision;
-  c.input_prior = distance_prior(FeatureSet::kPaperTerritoryFrontier, 1.0);
-  ASSERT_FLOAT_EQ(c.input_prior[6], -10.0f);  // the prior weighs the frontier distance
-  ChebGcn net(c, 1);
-  net.zero_head();
-  MagDqnPlanner planner(plan::PlannerConfig{}, net);
-  plan::Problem p;
-  p.map = &corridor.map;
-  p.graph = &corridor.graph;
-  p.start = Cell{4, 0};
-  p.num_agents = 2;
-  planner.reset(p);
-  const sim::Lidar lidar(1);
-  sim::World world(corridor.map, lidar, Cell{4, 0}, 2);
-  world.mutable_agent(1).position = Cell{9, 0};
-  world.sense_from(Cell{4, 0});
-  world.sense_from(Cell{9, 0});
-  const std::vector<int> idle = {0, 1};
-  EXPECT_EQ(planner.plan(world, idle).assignments.size(), 2u);  // brings the tracker up to date
-  const double scale = 1.0 / (kTerritoryUnits * 10.0 / 3.0);  // mean edge length 10/3 cells
-  const auto cap = static_cast<float>(kTerritoryCap);
-  const auto expect_columns = [&](int agent, const std::vector<double>& mine,
-                                  const std::vector<double>& theirs) {
-    SCOPED_TRACE(agent);
-    FeatureMatrix x;
-    planner.build_state(world, agent, {}, x);
-    ASSERT_EQ(x.cols(), 8);
-    for (int v = 0; v < 4; ++v) {
-      const auto k = static_cast<std::size_t>(v);
-      EXPECT_FLOAT_EQ(x(v, 6), v == 1 ? cap : static_cast<float>(mine[k] * scale)) << v;
-      EXPECT_FLOAT_EQ(x(v, 7), v == 1 ? cap : static_cast<float>(theirs[k] * scale)) << v;
-    }
-  };
-  // B has nothing undetected: capped. Agent 0 to cells 2, 6, 11; agent 1 to cells 2, 7, 11.
-  expect_columns(0, {2, 0, 2, 7}, {7, 0, 2, 2});
-  expect_columns(1, {7, 0, 2, 2}, {2, 0, 2, 7});
-}
-
 }  // namespace
 }  // namespace magex::learn

@@ -112,6 +112,11 @@ class Environment {
   /// allow. Precondition: !done().
   void step(std::span<const int> choices);
 
+  /// Shows every cell an agent enters to `watcher` too (its should_replan is asked, its answer
+  /// ignored): a teacher planner acting in the environment keeps its own node state up to date
+  /// this way, as the simulator would keep it. Null for none; it must outlive the episodes.
+  void set_watcher(sim::Controller* watcher) { watcher_ = watcher; }
+
   /// No turn is left: the episode has ended (then result() holds its outcome).
   bool done() const { return done_; }
   /// The current turn. Precondition: !done().
@@ -177,6 +182,7 @@ class Environment {
   DetectionCredit credit_;
   RewardFunction reward_;
   std::optional<sim::Simulation> simulation_;
+  sim::Controller* watcher_ = nullptr;
   bool done_ = true;
   bool all_explored_reported_ = false;
   std::vector<sim::Assignment> assignments_;  ///< the current event's, applied when it is done

@@ -23,11 +23,12 @@ namespace magex::learn {
 std::shared_ptr<const ScaledLaplacian> region_graph_operator(const seg::RegionGraph& graph);
 
 /// MAG-DQN (Luo, Subagdja, Wang and Tan 2019, "Multi-Agent Collaborative Exploration through
-/// Graph-based Deep Reinforcement Learning", IEEE ICA, Sections III and IV) as a plan::Planner:
-/// a thin adapter from a trained Policy to the planner interface. Each idle agent gets the
-/// region-graph node with the largest Q(s_i, v) of a Chebyshev graph-convolutional Q-network,
-/// where s_i holds, per node, the one-hot {unexplored, explored, occupied or targeted by another
-/// agent, occupied by agent i} (feature set "paper"; see env::FeatureSet for the richer sets).
+/// Graph-based Deep Reinforcement Learning", IEEE ICA, Sections II-C and III-B) as a
+/// plan::Planner: a thin adapter from a trained Policy to the planner interface. Each idle agent
+/// gets the region-graph node with the largest Q(s_i, v) of a Chebyshev graph-convolutional
+/// Q-network, where s_i holds, per node, the one-hot {unexplored, explored, occupied or targeted
+/// by another agent, occupied by agent i} (feature set "paper"; see env::FeatureSet for the
+/// richer sets).
 ///
 /// The environment's pieces do the rest, exactly as in training: env::NodeDecisions (the
 /// explored rule, the decision events and their turns under the model's env::DecisionRule,
