@@ -5,6 +5,7 @@
 #include <cmath>
 #include <limits>
 #include <string>
+#include <vector>
 
 #include "magex/core/check.hpp"
 #include "magex/core/error.hpp"
@@ -532,5 +533,38 @@ void BasicChebGcn<Scalar>::backward_chosen(const Laplacian& graph, std::span<con
 
 template class BasicChebGcn<float>;
 template class BasicChebGcn<double>;
+
+ChebGcn with_chebyshev_order(const ChebGcn& network, int order) {
+  const ChebGcnConfig& from = network.config();
+  if (order < from.chebyshev_order) {
+    throw ConfigError("chebyshev_order", std::to_string(order),
+                      "must be >= the model's K = " + std::to_string(from.chebyshev_order));
+  }
+  ChebGcnConfig to = from;
+  to.chebyshev_order = order;
+  ChebGcn out(to, 0);
+  const std::span<const float> p = network.parameters();
+  std::vector<float> q;
+  q.reserve(out.parameter_count());
+  std::size_t at = 0;
+  int in = from.input_features;
+  for (int width : from.layer_widths) {
+    // Theta is K F_in x F_out, row k F_in + f: the blocks of T_0 .. T_{K-1}, then the bias.
+    const std::size_t block = static_cast<std::size_t>(in) * static_cast<std::size_t>(width);
+    const std::size_t kept = static_cast<std::size_t>(from.chebyshev_order) * block;
+    q.insert(q.end(), p.begin() + static_cast<std::ptrdiff_t>(at),
+             p.begin() + static_cast<std::ptrdiff_t>(at + kept));
+    q.insert(q.end(), static_cast<std::size_t>(order - from.chebyshev_order) * block, 0.0f);
+    at += kept;
+    q.insert(q.end(), p.begin() + static_cast<std::ptrdiff_t>(at),
+             p.begin() + static_cast<std::ptrdiff_t>(at + static_cast<std::size_t>(width)));
+    at += static_cast<std::size_t>(width);
+    in = width;
+  }
+  q.insert(q.end(), p.begin() + static_cast<std::ptrdiff_t>(at), p.end());  // head, state value
+  MAGEX_CHECK_EQ(q.size(), out.parameter_count());
+  std::copy(q.begin(), q.end(), out.parameters().begin());
+  return out;
+}
 
 }  // namespace magex::learn

@@ -422,5 +422,47 @@ TEST(ChebGcnConfig, RejectsAPriorOfTheWrongSize) {
   EXPECT_THROW(c.validate(), ConfigError);
 }
 
+// A network written at a higher Chebyshev order with the added orders' weights zero computes
+// the same Q-values (up to float rounding of a longer sum) on any graph, for one or two layers,
+// a prior and a state value; a lower order is refused.
+TEST(ChebGcn, AHigherOrderWithZeroWeightsComputesTheSameQValues) {
+  for (const std::vector<int>& widths : {std::vector<int>{1}, std::vector<int>{4, 3}}) {
+    for (int from : {1, 2}) {
+      ChebGcnConfig c = custom_config(3, from, widths);
+      c.input_prior = {0.0f, -2.0f, 0.5f};
+      c.state_value = true;
+      ChebGcn net(c, 5 + from);
+      for (float& v : net.parameters())
+        v *= 2.0f;  // mix active and inactive ReLUs
+      const ChebGcn wider = with_chebyshev_order(net, from + 2);
+      EXPECT_EQ(wider.config().chebyshev_order, from + 2);
+      ChebGcnConfig expected_shape = c;
+      expected_shape.chebyshev_order = from + 2;
+      EXPECT_EQ(wider.config(), expected_shape);
+      ChebGcn::Workspace ws;
+      for (int n : {1, 5, 12}) {
+        const ScaledLaplacian graph = n == 1
+                                          ? ScaledLaplacian(Eigen::MatrixXd::Constant(1, 1, -1.0))
+                                          : random_laplacian(n, 0.3, n);
+        const FeatureMatrix x = random_features(n, 3, 100 + n, -1.0, 1.0);
+        ChebGcn::Vector a;
+        ChebGcn::Vector b;
+        net.q_values(graph, x, ws, a);
+        wider.q_values(graph, x, ws, b);
+        ASSERT_EQ(a.size(), b.size());
+        for (int v = 0; v < n; ++v)
+          EXPECT_NEAR(a(v), b(v), 1e-5f * (1.0f + std::abs(a(v)))) << "node " << v << ", n " << n;
+        EXPECT_EQ(net.state_value(x), wider.state_value(x));
+      }
+    }
+  }
+  ChebGcnConfig c = custom_config(3, 3, {2});
+  EXPECT_EQ(with_chebyshev_order(ChebGcn(c, 1), 3).parameters().size(),
+            ChebGcn(c, 1).parameter_count());
+  EXPECT_THAT([&] { with_chebyshev_order(ChebGcn(c, 1), 2); },
+              ::testing::ThrowsMessage<ConfigError>(
+                  ::testing::HasSubstr("'chebyshev_order' = 2: must be >= the model's K = 3")));
+}
+
 }  // namespace
 }  // namespace magex::learn

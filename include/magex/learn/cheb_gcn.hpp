@@ -191,4 +191,11 @@ using ChebGcn = BasicChebGcn<float>;
 extern template class BasicChebGcn<float>;
 extern template class BasicChebGcn<double>;
 
+/// `network` as a network of Chebyshev order `order` >= its own K that computes the same
+/// Q-values: each layer keeps its Theta_0 .. Theta_{K-1} and bias, the added Theta_K ..
+/// Theta_{order-1} (the weights of T_K(L~) ..) are zero, the head and state value are kept. A
+/// fine-tuning start for a higher order. Throws ConfigError (key 'chebyshev_order') for an order
+/// below the network's.
+ChebGcn with_chebyshev_order(const ChebGcn& network, int order);
+
 }  // namespace magex::learn
