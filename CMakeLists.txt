@@ -83,6 +83,8 @@ magex_add_module(plan DEPS magex::core magex::map magex::graph magex::seg magex:
 magex_add_module(env DEPS magex::core magex::map magex::graph magex::seg magex::sim magex::plan)
 magex_add_module(learn DEPS magex::core magex::graph magex::seg magex::sim magex::plan magex::env
                  EXTERNAL Eigen3::Eigen nlohmann_json::nlohmann_json)
+# The product model (models/magdqn.json) is looked up in the source tree too (learn/product_model).
+target_compile_definitions(magex_learn PRIVATE MAGEX_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 magex_add_module(exp DEPS magex::core magex::map magex::graph magex::seg magex::sim magex::plan
                  magex::learn magex::viz EXTERNAL nlohmann_json::nlohmann_json)
 
@@ -111,6 +113,9 @@ message(STATUS "magex: MPI ${MAGEX_WITH_MPI}")
 file(GLOB cli_sources CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/apps/cli/*.cpp)
 add_executable(magex ${cli_sources})
 target_link_libraries(magex PRIVATE magex::exp magex::dist CLI11::CLI11 magex_options)
+
+install(TARGETS magex RUNTIME DESTINATION bin)
+install(FILES models/magdqn.json DESTINATION share/magex/models)
 
 if(MAGEX_BUILD_TESTS)
   enable_testing()

@@ -3,7 +3,8 @@
 
 namespace magex::learn {
 
-/// Adds the learned planners ("magdqn") to plan::PlannerRegistry. Idempotent and thread-safe
+/// Adds the learned planners ("magdqn") to plan::PlannerRegistry. Without a model path in its
+/// config, "magdqn" loads the product model (product_model_path()). Idempotent and thread-safe
 /// (the registry locks); call once before creating planners by name.
 void register_planners();
 
