@@ -199,9 +199,8 @@ PreparedTraining prepare_training(const TrainingRunConfig& config, bool quiet) {
 namespace {
 
 // Warns once per network whose ReLU units all died (Trainer::constant_networks): it can no
-// longer learn, and its greedy policy is the prior's alone. Session 4's seed-4 run was one.
-// The warning also goes into the manifest, where a run under -q still shows it. Returns
-// whether it gave a new one.
+// longer learn, and its greedy policy is the prior's alone. The warning also goes into the
+// manifest, where a run under -q still shows it. Returns whether it gave a new one.
 bool warn_of_constant_networks(const learn::Trainer& trainer, std::int64_t done,
                                std::vector<bool>& warned, Manifest& manifest) {
   bool added = false;

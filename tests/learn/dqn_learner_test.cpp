@@ -182,7 +182,7 @@ TEST(DqnLearner, LossFallsOnATinyFixedSeedRegression) {
   }
 }
 
-// Session 4's seed-4 run: the one ReLU unit died, leaving Hungarian's costs plus a constant.
+// A network whose one ReLU unit died, leaving Hungarian's costs plus a constant.
 TEST(DqnLearner, ANetworkWhoseUnitsDiedIsToldFromOneThatStillDependsOnItsInput) {
   const auto graph = path_graph(4);
   ReplayBuffer memory(8);

@@ -27,10 +27,10 @@ void save_model(const std::filesystem::path& path, const ChebGcn& network);
 ChebGcn load_model(const std::filesystem::path& path,
                    const std::optional<ChebGcnConfig>& expected = std::nullopt);
 
-/// Two networks for two regimes of crowding (session 9): `sparse` decides while the team has
-/// fewer than `threshold` agents per region-graph node, `crowded` from there on. Both read the
-/// same state (feature set and input prior) and act by the same decision rule; their K, widths
-/// and state value may differ.
+/// Two networks for two regimes of crowding: `sparse` decides while the team has fewer than
+/// `threshold` agents per region-graph node, `crowded` from there on. Both read the same state
+/// (feature set and input prior) and act by the same decision rule; their K, widths and state
+/// value may differ.
 struct SwitchedModel {
   ChebGcn sparse;
   ChebGcn crowded;
