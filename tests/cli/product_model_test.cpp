@@ -268,8 +268,8 @@ TEST(ProductModel, DecidesAsItsQValuesComputedIndependently) {
 }
 
 // The fine-tuning recipe's K = 2 start: the K = 1 half written at K = 2 by `magex extend-model`
-// is the file k2init.py wrote for the committed K = 2 model (tests/data/extend_model), which
-// differs from magex's JSON only in the spaces Python puts after ',' and ':'.
+// holds the reference network of tests/data/extend_model (the shipped crowded half's start), whose
+// JSON was written with a space after ',' and ':'.
 TEST(ExtendModel, WritesTheFileTheFineTuningRecipeStartsFrom) {
   const fs::path data = kSource / "tests" / "data" / "extend_model";
   const auto dir = testing::make_temp_dir("extend");
