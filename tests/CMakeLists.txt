@@ -28,12 +28,41 @@ function(magex_add_tests module)
     add_dependencies(magex_${module}_tests magex)
   endif()
   gtest_discover_tests(magex_${module}_tests DISCOVERY_TIMEOUT 60
-                       PROPERTIES LABELS "unit" ENVIRONMENT "OPENBLAS_NUM_THREADS=1")
+                       PROPERTIES LABELS "unit;${module}" ENVIRONMENT "OPENBLAS_NUM_THREADS=1")
+  set_property(GLOBAL APPEND PROPERTY MAGEX_TEST_TARGETS magex_${module}_tests)
 endfunction()
 
 foreach(module core map graph seg sim plan learn viz exp cli dist)
   magex_add_tests(${module})
 endforeach()
+
+# Test labels (STYLE.md section 7, docs/testing.md). Every test has one kind, `unit` or
+# `property`, and the name of its module (core, map, ..., cli); the patterns below (CMake
+# regular expressions on the test's name, Suite.Test) give the kind and two more labels:
+#   property  seeded loops over generated maps or random inputs, checked against a rule or a
+#             brute force;
+#   mpi       starts magex under mpirun (make asan skips them: Open MPI's own allocations show
+#             as LeakSanitizer leaks);
+#   slow      takes long in Release or under the sanitizers (ctest's times, docs/testing.md):
+#             make test and make asan skip them, make test-slow (and so CI) runs them in the
+#             Release build.
+# ctest reads tests/magex_test_labels.cmake (from labels.cmake.in) after the discovered tests,
+# so the labels follow the names of the tests a binary holds when it is built.
+set(MAGEX_PROPERTY_TESTS
+  "^PlannerProperties\\."
+  "^Hungarian\\.(EqualsBruteForce|NeverWorseThanGreedy)"
+  "^RunEpisode\\.EveryEpisodeOn"
+  "On(Random|Generated)[A-Za-z]*$"
+  "OverManySeeds$")
+set(MAGEX_MPI_TESTS
+  "^Mpi(Eval|Train)\\.")
+set(MAGEX_SLOW_TESTS
+  "^Reproduce\\.QuickRun")
+get_property(MAGEX_TEST_TARGETS GLOBAL PROPERTY MAGEX_TEST_TARGETS)
+configure_file(${CMAKE_CURRENT_SOURCE_DIR}/labels.cmake.in
+               ${CMAKE_CURRENT_BINARY_DIR}/magex_test_labels.cmake @ONLY)
+set_property(DIRECTORY APPEND PROPERTY TEST_INCLUDE_FILES
+             ${CMAKE_CURRENT_BINARY_DIR}/magex_test_labels.cmake)
 
 # tests/cli/mpi_test.cpp starts magex under mpirun when magex was built with MPI.
 if(TARGET magex_cli_tests AND MAGEX_WITH_MPI)
