@@ -17,6 +17,8 @@ option(MAGEX_SANITIZE "Build with address and undefined-behaviour sanitizers" OF
 # Opt-in: -march=native lets Eigen use AVX2/FMA (the network meets its speed targets with it,
 # docs/learn.md). Off by default: results then depend on the CPU's instruction set.
 option(MAGEX_NATIVE "Optimise for this machine's CPU (-march=native)" OFF)
+# Precompiled headers change no generated code, only the time to compile (docs/testing.md).
+option(MAGEX_PCH "Precompile GoogleTest and GoogleMock once for all the test binaries" ON)
 
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(PNG REQUIRED)

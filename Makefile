@@ -1,11 +1,12 @@
 # SPDX-License-Identifier: MIT
 # Entry points: `make demo` (set up, build, run the main job), `make test` (set up, build, run
-# the tests). Both work on a fresh Debian machine as root.
+# the tests). Both work on a fresh Debian machine as root. What each test target runs, the test
+# labels and the format check: docs/testing.md.
 BUILD_DIR ?= build/release
 JOBS ?= $(shell nproc)
 CMAKE_FLAGS ?=
 
-.PHONY: all setup build demo test test-all bench asan clean
+.PHONY: all setup build demo test test-slow test-all bench asan format-check format format-base clean
 
 all: build
 
@@ -21,8 +22,13 @@ build: setup $(BUILD_DIR)/CMakeCache.txt
 demo: build
 	$(BUILD_DIR)/magex reproduce --quick --out runs/demo-$$(date -u +%Y%m%d-%H%M%S)
 
+# The Release suite without the tests labelled slow (tests/CMakeLists.txt lists them);
+# test-slow runs only those, test-all every test.
 test: build
 	cd $(BUILD_DIR) && ctest --output-on-failure -j$(JOBS) -LE slow --timeout 600
+
+test-slow: build
+	cd $(BUILD_DIR) && ctest --output-on-failure -j$(JOBS) -L slow --timeout 1800
 
 test-all: build
 	cd $(BUILD_DIR) && ctest --output-on-failure -j$(JOBS) --timeout 1800
@@ -32,21 +38,36 @@ bench: setup
 	cmake --build build/bench -j$(JOBS)
 	@for b in build/bench/bench/magex_*_bench; do echo "== $$b"; $$b --benchmark_min_time=0.2; done
 
-# The debug-asan suite (CMakePresets.json's preset of that name): Debug, address and
+# The sanitizer suite (CMakePresets.json's debug-asan preset): Debug, address and
 # undefined-behaviour sanitizers; any UBSan report fails (-fno-sanitize-recover=undefined,
-# halt_on_error), LeakSanitizer runs with tests/lsan.supp. CI runs it after `make test`. It skips
-# the tests labelled slow, as `make test` does, and the MPI tests (Mpi*: Open MPI's own
-# allocations, in libmpi and the plugins it loads, show as leaks; `make test` runs them) and
-# Reproduce.QuickRun* (the whole pipeline with its trainings, about 10 minutes under ASan; its
-# parts are each tested under ASan, and `make test` runs it).
+# halt_on_error), LeakSanitizer runs with tests/lsan.supp. CI runs it after `make test`. It
+# builds and runs the module tests only (ASAN_SKIP_MODULES=cli: not the program nor its tests,
+# which `make test` runs; `make asan ASAN_SKIP_MODULES=` builds and runs them too), and skips the
+# tests labelled slow (`make test-slow` runs them) and mpi (Open MPI's own allocations, in libmpi
+# and the plugins it loads, show as leaks).
+ASAN_SKIP_MODULES ?= cli
 ASAN_ENV = ASAN_OPTIONS=detect_leaks=1:strict_string_checks=1 \
   UBSAN_OPTIONS=halt_on_error=1:print_stacktrace=1 \
   LSAN_OPTIONS=suppressions=$(CURDIR)/tests/lsan.supp
 
 asan: setup
-	cmake -S . -B build/asan -DCMAKE_BUILD_TYPE=Debug -DMAGEX_SANITIZE=ON -DMAGEX_BUILD_TESTS=ON
-	cmake --build build/asan -j$(JOBS)
-	cd build/asan && $(ASAN_ENV) ctest --output-on-failure -j$(JOBS) -LE slow -E '^(Mpi|Reproduce\.QuickRun)' --timeout 1200
+	cmake -S . -B build/asan -DCMAKE_BUILD_TYPE=Debug -DMAGEX_SANITIZE=ON -DMAGEX_BUILD_TESTS=ON \
+	  -DMAGEX_SKIP_TEST_MODULES="$(ASAN_SKIP_MODULES)"
+	cmake --build build/asan -j$(JOBS) --target magex_tests
+	cd build/asan && $(ASAN_ENV) ctest --output-on-failure -j$(JOBS) -LE '^(slow|mpi)$$' --timeout 1200
+
+# The format check (.ci/format-check): clang-format 14 on the C++ lines changed since
+# .ci/format-base (or FORMAT_BASE=<commit or ref>); `make format` rewrites those lines in the
+# working tree (stage or commit first), `make format-base` moves the base to HEAD.
+format-check:
+	@bash .ci/format-check
+
+format:
+	@bash .ci/format-check --fix
+
+format-base:
+	@sed -i -E 's/^[0-9a-f]{40}$$/'"$$(git rev-parse HEAD)"'/' .ci/format-base
+	@echo "format-base: .ci/format-base is now $$(git rev-parse --short=12 HEAD); commit it"
 
 clean:
 	rm -rf build

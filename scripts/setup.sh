@@ -10,6 +10,7 @@ packages=(
   libpng-dev libcairo2-dev
   libgtest-dev libgmock-dev libbenchmark-dev
   libopenmpi-dev openmpi-bin
+  clang-format-14
 )
 if [[ "${MAGEX_SETUP_EXTRA:-}" != "" ]]; then
   read -r -a extra <<<"${MAGEX_SETUP_EXTRA}"

@@ -2,38 +2,59 @@
 find_package(GTest REQUIRED)
 include(GoogleTest)
 
-# One test binary per module: magex_<module>_tests from tests/<module>/*_test.cpp.
+# One test binary per module: magex_<module>_tests from tests/<module>/*_test.cpp, for the
+# modules of MAGEX_TEST_MODULES less those of MAGEX_SKIP_TEST_MODULES (the sanitizer suite leaves
+# out cli: make asan). The target magex_tests builds them all.
 # Tests see MAGEX_SHARED_DIR (the shared dataset, may be absent) and MAGEX_CLI (the program).
+set(MAGEX_TEST_MODULES core map graph seg sim plan learn viz exp cli dist)
+set(MAGEX_SKIP_TEST_MODULES "" CACHE STRING
+    "Modules whose tests are not built (a list, e.g. cli: then the program is not built either)")
 get_filename_component(MAGEX_SHARED_DIR_DEFAULT "${PROJECT_SOURCE_DIR}/../shared" ABSOLUTE)
 set(MAGEX_SHARED_DIR "${MAGEX_SHARED_DIR_DEFAULT}" CACHE PATH "Folder holding maps/ and paper/")
+
+# tests/support, compiled once for every test binary. With MAGEX_PCH, the GoogleTest and
+# GoogleMock headers are precompiled here once and every test binary reuses them.
+add_library(magex_test_support STATIC ${CMAKE_CURRENT_SOURCE_DIR}/support/test_support.cpp)
+target_include_directories(magex_test_support PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/support)
+target_link_libraries(magex_test_support PUBLIC magex::map GTest::gtest GTest::gmock
+                      PRIVATE magex_options)
+target_compile_definitions(magex_test_support PUBLIC
+  MAGEX_SHARED_DIR="${MAGEX_SHARED_DIR}"
+  MAGEX_CLI="$<TARGET_FILE:magex>"
+  MAGEX_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+if(MAGEX_PCH)
+  target_precompile_headers(magex_test_support PRIVATE <gmock/gmock.h> <gtest/gtest.h>)
+endif()
+add_custom_target(magex_tests)
 
 function(magex_add_tests module)
   file(GLOB sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${module}/*_test.cpp)
   if(NOT sources)
     return()
   endif()
-  add_executable(magex_${module}_tests ${sources} ${CMAKE_CURRENT_SOURCE_DIR}/support/test_support.cpp)
-  target_include_directories(magex_${module}_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/support)
+  add_executable(magex_${module}_tests ${sources})
   set(lib magex::${module})
   if(module STREQUAL "cli")
     set(lib magex::exp)
   endif()
-  target_link_libraries(magex_${module}_tests PRIVATE ${lib} magex::map GTest::gtest GTest::gmock
+  target_link_libraries(magex_${module}_tests PRIVATE ${lib} magex_test_support
                         GTest::gtest_main magex_options)
-  target_compile_definitions(magex_${module}_tests PRIVATE
-    MAGEX_SHARED_DIR="${MAGEX_SHARED_DIR}"
-    MAGEX_CLI="$<TARGET_FILE:magex>"
-    MAGEX_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+  if(MAGEX_PCH)
+    target_precompile_headers(magex_${module}_tests REUSE_FROM magex_test_support)
+  endif()
   if(module STREQUAL "cli")
     add_dependencies(magex_${module}_tests magex)
   endif()
+  add_dependencies(magex_tests magex_${module}_tests)
   gtest_discover_tests(magex_${module}_tests DISCOVERY_TIMEOUT 60
                        PROPERTIES LABELS "unit;${module}" ENVIRONMENT "OPENBLAS_NUM_THREADS=1")
   set_property(GLOBAL APPEND PROPERTY MAGEX_TEST_TARGETS magex_${module}_tests)
 endfunction()
 
-foreach(module core map graph seg sim plan learn viz exp cli dist)
-  magex_add_tests(${module})
+foreach(module IN LISTS MAGEX_TEST_MODULES)
+  if(NOT module IN_LIST MAGEX_SKIP_TEST_MODULES)
+    magex_add_tests(${module})
+  endif()
 endforeach()
 
 # Test labels (STYLE.md section 7, docs/testing.md). Every test has one kind, `unit` or
@@ -57,7 +78,13 @@ set(MAGEX_PROPERTY_TESTS
 set(MAGEX_MPI_TESTS
   "^Mpi(Eval|Train)\\.")
 set(MAGEX_SLOW_TESTS
-  "^Reproduce\\.QuickRun")
+  "^Reproduce\\.(QuickRun|TeamRecipe)"
+  "^Eval\\.KilledRunResumesToTheSameResults$"
+  "^MpiEval\\."
+  "^MpiTrain\\.ActorsAndLearner"
+  "^TrainCrash\\."
+  "^PlannerProperties\\.(LowerBoundHoldsAcross|FinishGeneratedFloorPlans)"
+  "^SharedMaps\\.EveryMapReadsWithoutError$")
 get_property(MAGEX_TEST_TARGETS GLOBAL PROPERTY MAGEX_TEST_TARGETS)
 configure_file(${CMAKE_CURRENT_SOURCE_DIR}/labels.cmake.in
                ${CMAKE_CURRENT_BINARY_DIR}/magex_test_labels.cmake @ONLY)
