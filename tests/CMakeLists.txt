@@ -47,7 +47,7 @@ function(magex_add_tests module)
   endif()
   add_dependencies(magex_tests magex_${module}_tests)
   gtest_discover_tests(magex_${module}_tests DISCOVERY_TIMEOUT 60
-                       PROPERTIES LABELS "unit;${module}" ENVIRONMENT "OPENBLAS_NUM_THREADS=1")
+                       PROPERTIES ENVIRONMENT "OPENBLAS_NUM_THREADS=1")
   set_property(GLOBAL APPEND PROPERTY MAGEX_TEST_TARGETS magex_${module}_tests)
 endfunction()
 
@@ -83,8 +83,10 @@ set(MAGEX_SLOW_TESTS
   "^MpiEval\\."
   "^MpiTrain\\.ActorsAndLearner"
   "^TrainCrash\\."
-  "^PlannerProperties\\.(LowerBoundHoldsAcross|FinishGeneratedFloorPlans)"
-  "^SharedMaps\\.EveryMapReadsWithoutError$")
+  "^PlannerProperties\\.(LowerBoundHoldsAcross|Finish(GeneratedFloorPlans|FloorPlansSegmented|RandomMaps))"
+  "^SharedMaps\\.EveryMapReadsWithoutError$"
+  "^Floorplan\\.EveryFreeCellIsConnectedOverManySeeds$"
+  "^DistEval\\.SweepRunsAnySubsetOfJobsToTheSameRows$")
 get_property(MAGEX_TEST_TARGETS GLOBAL PROPERTY MAGEX_TEST_TARGETS)
 configure_file(${CMAKE_CURRENT_SOURCE_DIR}/labels.cmake.in
                ${CMAKE_CURRENT_BINARY_DIR}/magex_test_labels.cmake @ONLY)
