@@ -10,6 +10,7 @@ packages=(
   libpng-dev libcairo2-dev libgif-dev
   libgtest-dev libgmock-dev libbenchmark-dev
   libopenmpi-dev openmpi-bin
+  clang-format-14
   # headless browser for the viewer page's test (tests/cli/view_browser_test.cpp skips without it)
   chromium
 )
