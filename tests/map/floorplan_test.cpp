@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "magex/core/error.hpp"
+#include "magex/core/rng.hpp"
 #include "magex/map/map_ops.hpp"
 
 namespace magex::map {
@@ -58,6 +59,51 @@ std::vector<int> narrowest_runs(const GridMap& map) {
       out.push_back(std::min(horizontal[i], vertical[i]));
   }
   return out;
+}
+
+/// FNV-1a of the map's ASCII picture: pins a map's every cell in one number.
+std::uint64_t map_hash(const GridMap& map) {
+  return hash_string(map.to_ascii());
+}
+
+TEST(Floorplan, DefaultMapsAreUnchanged) {
+  // Committed results, tests and trained models use these maps: the defaults of every new field
+  // must keep them cell for cell. The values were computed before the styles, shapes and
+  // furniture fields existed.
+  struct Pinned {
+    FloorplanConfig config;
+    std::uint64_t seed;
+    std::uint64_t hash;
+  };
+  std::vector<Pinned> pinned;
+  for (const std::uint64_t seed : {0ull, 1ull, 42ull})
+    pinned.push_back({FloorplanConfig{}, seed, 0});
+  for (const std::uint64_t seed : {3ull, 17ull})
+    pinned.push_back({random_floorplan_config(seed, 50, 120), seed, 0});
+  FloorplanConfig big;
+  big.width_cells = 300;
+  big.height_cells = 360;
+  big.clutter_density = 0.08;
+  pinned.push_back({big, 7, 0});
+  FloorplanConfig small;
+  small.width_cells = 40;
+  small.height_cells = 40;
+  small.min_room_side_cells = 20;
+  small.max_room_side_cells = 20;
+  small.door_width_cells = 6;
+  small.corridor_width_cells = 10;
+  pinned.push_back({small, 5, 0});
+  const std::vector<std::uint64_t> expected = {16732846479288216139ull, 8770130143576958030ull,
+                                               15958399256454609308ull, 5369292489314485017ull,
+                                               7996730580392025059ull,  6321551579205784804ull,
+                                               9788573384977984399ull};
+  ASSERT_EQ(pinned.size(), expected.size());
+  for (std::size_t i = 0; i < pinned.size(); ++i) {
+    const GridMap map = generate_floorplan(pinned[i].config, pinned[i].seed);
+    EXPECT_EQ(map_hash(map), expected[i])
+        << "map " << i << " (" << pinned[i].config.width_cells << "x"
+        << pinned[i].config.height_cells << ", seed " << pinned[i].seed << ")";
+  }
 }
 
 TEST(Floorplan, SameSeedGivesTheSameMap) {
