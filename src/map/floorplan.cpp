@@ -508,7 +508,7 @@ class FloorplanBuilder {
 
   /// Decides what each block becomes. Outline cuts take blocks in a random order while the cut
   /// area stays within outline_cut_share of the blocks' area (so never the last block); a hall
-  /// needs both interior sides of at least a room's side.
+  /// needs interior sides from one room's side up to three rooms' sides.
   void decide_blocks() {
     kinds_.assign(blocks_.size(), BlockKind::kRooms);
     lab_block_.assign(blocks_.size(), 0);
@@ -541,8 +541,10 @@ class FloorplanBuilder {
       const Rect& r = blocks_[b].rect;
       const int inner_w = width_of(r) - 2;
       const int inner_h = height_of(r) - 2;
-      if (halls && rng_.bernoulli(config_.hall_share) && std::min(inner_w, inner_h) >= min_room())
+      if (halls && rng_.bernoulli(config_.hall_share) && std::min(inner_w, inner_h) >= min_room() &&
+          std::max(inner_w, inner_h) <= 3 * max_room()) {
         kinds_[b] = BlockKind::kHall;
+      }
     }
   }
 
@@ -1203,42 +1205,36 @@ class FloorplanBuilder {
     return placed;
   }
 
-  /// Lab shelves: parallel solid rows along the hall's longer side, one or two cells thick,
-  /// 3 to 5 cells of aisle between them, standing free or against one end wall.
+  /// Lab shelves: parallel rows along the hall's longer side, one or two cells thick, 3 to 5
+  /// cells of aisle between rows; each row is a run of shelves 6 to 20 cells long with cross
+  /// aisles of 3 to 5 cells, aligned from row to row. A shelf keeps two cells from walls,
+  /// partitions and pillars, so no aisle is closed at one end.
   long long shelf_rows(const Rect& in, long long budget) {
     Rng& rng = furniture_rng_;
     const bool along_x = width_of(in) >= height_of(in);
-    const int span_lo = along_x ? in.x0 : in.y0;
-    const int span_hi = along_x ? in.x1 : in.y1;
-    const int span = span_hi - span_lo + 1;
+    const int span_lo = (along_x ? in.x0 : in.y0) + 3;
+    const int span_hi = (along_x ? in.x1 : in.y1) - 3;
     const int across_lo = along_x ? in.y0 + 3 : in.x0 + 3;
     const int across_hi = along_x ? in.y1 - 3 : in.x1 - 3;
-    if (span < 12)
+    if (span_hi - span_lo + 1 < 6)
       return 0;
     const int thick = rng.bernoulli(0.5) ? 1 : 2;
     const int aisle = static_cast<int>(rng.uniform_int(3, 5));
-    const int margin = static_cast<int>(rng.uniform_int(3, std::max(3, span / 4)));
-    const bool against_end = rng.bernoulli(0.3);
-    const int lo = against_end ? span_lo : span_lo + margin;
-    const int hi = span_hi - margin;
+    std::vector<Segment> shelves;  // along the row, shared by every row
+    for (int u = span_lo; u <= span_hi;) {
+      const int length = static_cast<int>(rng.uniform_int(6, 20));
+      const int hi = std::min(u + length - 1, span_hi);
+      if (hi - u + 1 >= 4)
+        shelves.push_back(Segment{u, hi});
+      u = hi + 1 + static_cast<int>(rng.uniform_int(3, 5));
+    }
     long long placed = 0;
-    const auto slice = [&](int u, int a) {
-      return along_x ? Rect{u, a, u, a + thick - 1} : Rect{a, u, a + thick - 1, u};
-    };
     for (int a = across_lo; a + thick - 1 <= across_hi && placed < budget; a += thick + aisle) {
-      // A row breaks where a pillar, partition or door clearance is in the way: each unbroken
-      // run of at least four cells becomes one shelf.
-      int run_lo = lo;
-      for (int u = lo; u <= hi + 1; ++u) {
-        if (u <= hi && furniture_fits(slice(u, a), 1))
-          continue;
-        const int run_hi = u - 1;
-        if (run_hi - run_lo + 1 >= 4) {
-          const Rect r = along_x ? Rect{run_lo, a, run_hi, a + thick - 1}
-                                 : Rect{a, run_lo, a + thick - 1, run_hi};
+      for (const Segment& shelf : shelves) {
+        const Rect r = along_x ? Rect{shelf.lo, a, shelf.hi, a + thick - 1}
+                               : Rect{a, shelf.lo, a + thick - 1, shelf.hi};
+        if (all_free(clipped(grown(r, 2), in)))
           placed += place_furniture(r, 1);
-        }
-        run_lo = u + 1;
       }
     }
     return placed;
