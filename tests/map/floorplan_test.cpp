@@ -5,12 +5,14 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <map>
 #include <set>
 #include <string>
 #include <vector>
 
 #include "magex/core/error.hpp"
 #include "magex/core/rng.hpp"
+#include "magex/map/distance_field.hpp"
 #include "magex/map/map_ops.hpp"
 
 namespace magex::map {
@@ -235,7 +237,7 @@ TEST(Floorplan, ValidateNamesTheFieldValueAndRange) {
     FloorplanConfig config;
     std::string message;
   };
-  std::vector<Case> cases(8);
+  std::vector<Case> cases(8);  // grown below for the fields of styles, shapes and furniture
   cases[0].config.width_cells = 39;
   cases[0].message = "'width_cells' = 39: must be in 40..400 cells";
   cases[1].config.height_cells = 401;
@@ -253,6 +255,28 @@ TEST(Floorplan, ValidateNamesTheFieldValueAndRange) {
   cases[6].message = "'door_width_cells' = 5: must be <= min_room_side_cells (4)";
   cases[7].config.clutter_density = 0.5;
   cases[7].message = "'clutter_density' = 0.5: must be in [0, 0.2]";
+  cases.resize(17);
+  cases[8].config.style = static_cast<BuildingStyle>(3);
+  cases[8].message = "'style' = 3: must be office, lab or mixed";
+  cases[9].config.hall_share = 1.5;
+  cases[9].message = "'hall_share' = 1.5: must be in [0, 1]";
+  cases[10].config.pillar_spacing_cells = 5;
+  cases[10].message = "'pillar_spacing_cells' = 5: must be 0 (no pillars) or in 6..40 cells";
+  cases[11].config.pillar_spacing_cells = 41;
+  cases[11].message = "'pillar_spacing_cells' = 41: must be 0 (no pillars) or in 6..40 cells";
+  cases[12].config.irregular_room_share = -0.1;
+  cases[12].message = "'irregular_room_share' = -0.1: must be in [0, 1]";
+  cases[13].config.outline_cut_share = 0.7;
+  cases[13].message = "'outline_cut_share' = 0.7: must be in [0, 0.6]";
+  cases[14].config.wall_thickness_cells = 3;
+  cases[14].message = "'wall_thickness_cells' = 3: must be 1 or 2 cells";
+  cases[15].config.wall_thickness_cells = 2;
+  cases[15].config.corridor_width_cells = 2;
+  cases[15].message =
+      "'corridor_width_cells' = 2: must be >= 3 with wall_thickness_cells = 2 (a corridor loses "
+      "a cell)";
+  cases[16].config.furniture_share = 0.005;
+  cases[16].message = "'furniture_share' = 0.005: must be in [0.01, 0.3]";
   for (const Case& c : cases) {
     try {
       c.config.validate();
@@ -277,6 +301,321 @@ TEST(Floorplan, SmallestMapWithLargeRoomsStillWorks) {
     EXPECT_EQ(count_components(map), 1) << map.to_ascii();
     EXPECT_GT(map.count_free(), 20u * 20u);
   }
+}
+
+// ---- styles, shapes, outline, walls and furniture ------------------------------------------
+
+/// True when every border cell of the map is an obstacle.
+bool closed_outer_wall(const GridMap& map) {
+  for (int x = 0; x < map.width(); ++x) {
+    if (map.is_free(Cell{x, 0}) || map.is_free(Cell{x, map.height() - 1}))
+      return false;
+  }
+  for (int y = 0; y < map.height(); ++y) {
+    if (map.is_free(Cell{0, y}) || map.is_free(Cell{map.width() - 1, y}))
+      return false;
+  }
+  return true;
+}
+
+/// Number of free cells of `subset` that are not free in `superset`.
+std::size_t free_outside(const GridMap& subset, const GridMap& superset) {
+  std::size_t n = 0;
+  for (std::size_t i = 0; i < subset.size(); ++i) {
+    if (subset.is_free(i) && !superset.is_free(i))
+      ++n;
+  }
+  return n;
+}
+
+/// Obstacle components (8-connected) that touch neither the border nor a wall: pillars,
+/// clutter, free-standing furniture.
+int free_standing_obstacles(const GridMap& map) {
+  GridMap inverted(map.width(), map.height());
+  for (std::size_t i = 0; i < map.size(); ++i)
+    inverted.set(i, map.is_free(i) ? Occupancy::kObstacle : Occupancy::kFree);
+  std::vector<int> label(map.size(), -1);
+  int count = 0;
+  for (std::size_t start = 0; start < map.size(); ++start) {
+    if (!inverted.is_free(start) || label[start] >= 0)
+      continue;
+    bool touches_border = false;
+    std::size_t cells = 0;
+    std::vector<std::size_t> stack{start};
+    label[start] = 0;
+    while (!stack.empty()) {
+      const Cell c = map.cell(stack.back());
+      stack.pop_back();
+      ++cells;
+      touches_border = touches_border || c.x == 0 || c.y == 0 || c.x == map.width() - 1 ||
+                       c.y == map.height() - 1;
+      for (int dy = -1; dy <= 1; ++dy) {
+        for (int dx = -1; dx <= 1; ++dx) {
+          const Cell n{c.x + dx, c.y + dy};
+          if (inverted.is_free(n) && label[map.index(n)] < 0) {
+            label[map.index(n)] = 0;
+            stack.push_back(map.index(n));
+          }
+        }
+      }
+    }
+    if (!touches_border && cells <= 8)
+      ++count;
+  }
+  return count;
+}
+
+TEST(Floorplan, TrainingPlansAreConnectedClosedAndInBoundsOverManySeeds) {
+  for (std::uint64_t seed = 0; seed < 150; ++seed) {
+    FloorplanConfig config = random_training_floorplan(seed, 60, 240);
+    ASSERT_NO_THROW(config.validate()) << "seed " << seed;
+    for (const bool furnished : {false, true}) {
+      config.furnished = furnished;
+      const GridMap map = generate_floorplan(config, seed);
+      ASSERT_EQ(map.width(), config.width_cells);
+      ASSERT_EQ(map.height(), config.height_cells);
+      ASSERT_GE(map.width(), 60);
+      ASSERT_LE(map.width(), 240);
+      ASSERT_GE(map.height(), 60);
+      ASSERT_LE(map.height(), 240);
+      ASSERT_GT(map.count_free(), 100u) << "seed " << seed;
+      ASSERT_TRUE(closed_outer_wall(map)) << "seed " << seed << "\n" << map.to_ascii();
+      ASSERT_EQ(count_components(map), 1)
+          << "seed " << seed << (furnished ? " furnished" : " empty") << "\n"
+          << map.to_ascii();
+    }
+  }
+}
+
+TEST(Floorplan, EveryFeatureAtItsLimitKeepsOneComponent) {
+  for (std::uint64_t seed = 0; seed < 60; ++seed) {
+    FloorplanConfig config;
+    config.width_cells = 40 + static_cast<int>(seed * 37 % 200);
+    config.height_cells = 40 + static_cast<int>(seed * 53 % 200);
+    config.style = static_cast<BuildingStyle>(seed % 3);
+    config.hall_share = seed % 2 == 0 ? 1.0 : 0.5;
+    config.pillar_spacing_cells = seed % 4 == 0 ? 0 : 6 + static_cast<int>(seed % 35);
+    config.irregular_room_share = 1.0;
+    config.outline_cut_share = 0.6;
+    config.wall_thickness_cells = 1 + static_cast<int>(seed % 2);
+    config.corridor_width_cells = 3 + static_cast<int>(seed % 3);
+    config.door_width_cells = 2 + static_cast<int>(seed % 3);
+    config.clutter_density = 0.05;
+    config.furnished = true;
+    config.furniture_share = 0.3;
+    const GridMap map = generate_floorplan(config, seed);
+    ASSERT_TRUE(closed_outer_wall(map)) << "seed " << seed;
+    ASSERT_EQ(count_components(map), 1) << "seed " << seed << "\n" << map.to_ascii();
+  }
+}
+
+TEST(Floorplan, FurnishedPlanIsTheEmptyOneWithFurnitureAdded) {
+  std::vector<double> losses;
+  for (std::uint64_t seed = 0; seed < 60; ++seed) {
+    FloorplanConfig config = random_training_floorplan(seed);
+    config.furnished = false;
+    const GridMap empty = generate_floorplan(config, seed);
+    config.furnished = true;
+    const GridMap furnished = generate_floorplan(config, seed);
+    ASSERT_EQ(free_outside(furnished, empty), 0u) << "seed " << seed;
+    const double loss = 1.0 - static_cast<double>(furnished.count_free()) / empty.count_free();
+    EXPECT_GT(loss, 0.02) << "seed " << seed;
+    EXPECT_LT(loss, 0.25) << "seed " << seed;
+    losses.push_back(loss);
+  }
+  std::sort(losses.begin(), losses.end());
+  // The dataset's furnished maps lose 10 to 15 % of their free cells at 0.3 m (docs/map.md).
+  EXPECT_GT(losses[losses.size() / 2], 0.07);
+  EXPECT_LT(losses[losses.size() / 2], 0.16);
+}
+
+TEST(Floorplan, FurnitureNeverForcesLongDetours) {
+  // Doors and passages stay clear: the walk between two cells of the furnished plan is never
+  // much longer than in the empty plan (a cabinet or a table is walked round, not a building).
+  for (std::uint64_t seed = 0; seed < 40; ++seed) {
+    FloorplanConfig config = random_training_floorplan(seed);
+    config.furnished = false;
+    const GridMap empty = generate_floorplan(config, seed);
+    config.furnished = true;
+    const GridMap furnished = generate_floorplan(config, seed);
+    const std::vector<Cell> cells = furnished.free_cells();
+    const Cell source = cells[cells.size() / 2];
+    const DistanceField before(empty, source);
+    const DistanceField after(furnished, source);
+    double sum = 0.0;
+    double worst = 0.0;
+    int n = 0;
+    for (const Cell c : cells) {
+      if (before.distance(c) < 20.0)
+        continue;
+      const double ratio = after.distance(c) / before.distance(c);
+      sum += ratio;
+      worst = std::max(worst, ratio);
+      ++n;
+    }
+    ASSERT_GT(n, 0);
+    EXPECT_LT(sum / n, 1.15) << "seed " << seed;
+    EXPECT_LT(worst, 2.0) << "seed " << seed;
+  }
+}
+
+TEST(Floorplan, StylesAndFurnitureAreDeterministicForASeed) {
+  for (const std::uint64_t seed : {0ull, 7ull, 99ull}) {
+    const FloorplanConfig config = random_training_floorplan(seed);
+    const FloorplanConfig again = random_training_floorplan(seed);
+    EXPECT_EQ(config.width_cells, again.width_cells);
+    EXPECT_EQ(config.style, again.style);
+    EXPECT_EQ(config.furnished, again.furnished);
+    EXPECT_EQ(config.furniture_share, again.furniture_share);
+    EXPECT_EQ(generate_floorplan(config, seed), generate_floorplan(again, seed));
+  }
+  FloorplanConfig config = random_training_floorplan(3);
+  config.furnished = true;
+  EXPECT_NE(generate_floorplan(config, 3), generate_floorplan(config, 4));
+}
+
+TEST(Floorplan, ThickWallsOnlyTakeCellsFromTheThinPlan) {
+  // Thickness draws nothing from the generator, so before clutter (whose placement depends on
+  // the cells it finds free) the thick plan is the thin one with walls grown: a subset of its
+  // free cells, up to a third fewer.
+  for (std::uint64_t seed = 0; seed < 20; ++seed) {
+    FloorplanConfig config = random_training_floorplan(seed);
+    config.furnished = false;
+    config.clutter_density = 0.0;
+    config.wall_thickness_cells = 1;
+    const GridMap thin = generate_floorplan(config, seed);
+    config.wall_thickness_cells = 2;
+    const GridMap thick = generate_floorplan(config, seed);
+    EXPECT_EQ(free_outside(thick, thin), 0u) << "seed " << seed;
+    const double kept = static_cast<double>(thick.count_free()) / thin.count_free();
+    EXPECT_GT(kept, 0.65) << "seed " << seed;
+    EXPECT_LT(kept, 0.97) << "seed " << seed;
+  }
+}
+
+TEST(Floorplan, EachFeatureChangesThePlanTheWayItSays) {
+  FloorplanConfig base;
+  base.width_cells = 180;
+  base.height_cells = 150;
+  base.clutter_density = 0.0;
+  std::size_t plain_free = 0;
+  std::size_t cut_free = 0;
+  int plain_obstacles = 0;
+  int pillar_obstacles = 0;
+  std::size_t office_free = 0;
+  std::size_t hall_free = 0;
+  for (std::uint64_t seed = 0; seed < 10; ++seed) {
+    const GridMap plain = generate_floorplan(base, seed);
+    plain_free += plain.count_free();
+    plain_obstacles += free_standing_obstacles(plain);
+
+    FloorplanConfig cut = base;
+    cut.outline_cut_share = 0.5;
+    cut_free += generate_floorplan(cut, seed).count_free();
+
+    FloorplanConfig halls = base;
+    halls.style = BuildingStyle::kLab;
+    halls.hall_share = 1.0;
+    office_free += generate_floorplan(base, seed).count_free();
+    hall_free += generate_floorplan(halls, seed).count_free();
+    halls.pillar_spacing_cells = 8;
+    pillar_obstacles += free_standing_obstacles(generate_floorplan(halls, seed));
+  }
+  // Cutting up to half of the area leaves clearly less free space.
+  EXPECT_LT(static_cast<double>(cut_free), 0.85 * static_cast<double>(plain_free));
+  // Halls replace room walls with open floor.
+  EXPECT_GT(hall_free, office_free);
+  // Pillars stand free in the halls (a default plan has only short wall pieces between doors).
+  EXPECT_GT(pillar_obstacles, plain_obstacles + 10 * 50);
+}
+
+TEST(Floorplan, IrregularRoomsAreMergedOrCut) {
+  // A cut corner is a solid block: obstacle cells with no free cell among their eight
+  // neighbours, which one-cell walls never have. A merge removes a wall between two rooms:
+  // fewer wall cells with free cells on both sides.
+  const auto count = [](const GridMap& map, int& solid, int& thin_wall) {
+    for (int y = 1; y + 1 < map.height(); ++y) {
+      for (int x = 1; x + 1 < map.width(); ++x) {
+        if (map.is_free(Cell{x, y}))
+          continue;
+        int free = 0;
+        for (int dy = -1; dy <= 1; ++dy) {
+          for (int dx = -1; dx <= 1; ++dx)
+            free += map.is_free(Cell{x + dx, y + dy}) ? 1 : 0;
+        }
+        solid += free == 0 ? 1 : 0;
+        const bool across_x = map.is_free(Cell{x - 1, y}) && map.is_free(Cell{x + 1, y});
+        const bool across_y = map.is_free(Cell{x, y - 1}) && map.is_free(Cell{x, y + 1});
+        thin_wall += across_x || across_y ? 1 : 0;
+      }
+    }
+  };
+  FloorplanConfig base;
+  base.width_cells = 160;
+  base.height_cells = 140;
+  base.clutter_density = 0.0;
+  FloorplanConfig irregular = base;
+  irregular.irregular_room_share = 1.0;
+  int plain_solid = 0;
+  int plain_walls = 0;
+  int shaped_solid = 0;
+  int shaped_walls = 0;
+  for (std::uint64_t seed = 0; seed < 10; ++seed) {
+    count(generate_floorplan(base, seed), plain_solid, plain_walls);
+    count(generate_floorplan(irregular, seed), shaped_solid, shaped_walls);
+  }
+  EXPECT_EQ(plain_solid, 0);
+  EXPECT_GT(shaped_solid, 10 * 20) << "expected corner cuts";
+  EXPECT_LT(shaped_walls, plain_walls * 9 / 10) << "expected merged rooms";
+}
+
+TEST(Floorplan, TrainingDistributionMatchesItsDocumentation) {
+  std::map<BuildingStyle, int> styles;
+  int furnished = 0;
+  int common = 0;
+  int thick = 0;
+  const int n = 1000;
+  for (std::uint64_t seed = 0; seed < static_cast<std::uint64_t>(n); ++seed) {
+    const FloorplanConfig c = random_training_floorplan(seed);
+    ASSERT_NO_THROW(c.validate()) << "seed " << seed;
+    EXPECT_GE(std::min(c.width_cells, c.height_cells), 60);
+    EXPECT_LE(std::max(c.width_cells, c.height_cells), 360);
+    EXPECT_LE(2 * std::max(c.width_cells, c.height_cells),
+              7 * std::min(c.width_cells, c.height_cells))
+        << "aspect ratio above 3.5, seed " << seed;
+    ++styles[c.style];
+    furnished += c.furnished ? 1 : 0;
+    thick += c.wall_thickness_cells == 2 ? 1 : 0;
+    common += c.width_cells >= 80 && c.width_cells <= 200 ? 1 : 0;
+    EXPECT_GE(c.furniture_share, 0.1);
+    EXPECT_LE(c.furniture_share, 0.24);
+  }
+  // Binomial standard deviations at n = 1000 are below 1.6 %; allow about four.
+  EXPECT_NEAR(styles[BuildingStyle::kOffice] / double(n), 0.45, 0.06);
+  EXPECT_NEAR(styles[BuildingStyle::kLab] / double(n), 0.30, 0.06);
+  EXPECT_NEAR(styles[BuildingStyle::kMixed] / double(n), 0.25, 0.06);
+  EXPECT_NEAR(furnished / double(n), 0.5, 0.06);
+  EXPECT_NEAR(thick / double(n), 0.6, 0.06);
+  // 80 % drawn from [80, 200] plus the part of the wide draws that lands there (40 %).
+  EXPECT_NEAR(common / double(n), 0.8 + 0.2 * 121.0 / 301.0, 0.06);
+
+  const FloorplanConfig narrow = random_training_floorplan(5, 90, 90);
+  EXPECT_EQ(narrow.width_cells, 90);
+  EXPECT_EQ(narrow.height_cells, 90);
+  EXPECT_THROW(random_training_floorplan(1, 39, 100), ConfigError);
+  EXPECT_THROW(random_training_floorplan(1, 100, 401), ConfigError);
+  try {
+    (void)random_training_floorplan(1, 200, 100);
+    FAIL() << "expected a ConfigError";
+  } catch (const ConfigError& e) {
+    EXPECT_THAT(e.what(), HasSubstr("'min_side' = 200: must be <= max_side (100)"));
+  }
+}
+
+TEST(Floorplan, StyleNames) {
+  EXPECT_STREQ(building_style_name(BuildingStyle::kOffice), "office");
+  EXPECT_STREQ(building_style_name(BuildingStyle::kLab), "lab");
+  EXPECT_STREQ(building_style_name(BuildingStyle::kMixed), "mixed");
 }
 
 }  // namespace
