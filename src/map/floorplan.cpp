@@ -1019,9 +1019,9 @@ class FloorplanBuilder {
     for (int failures = 0; placed < budget && failures < 100;) {
       const double kind = rng.uniform01();
       long long got = 0;
-      if (kind < 0.45) {
+      if (kind < 0.6) {
         got = wall_unit(in, lab);
-      } else if (kind < 0.9) {
+      } else if (kind < 0.95) {
         got = desk_set(in);
       } else {
         got = chair(in);
@@ -1418,7 +1418,7 @@ FloorplanConfig random_training_floorplan(std::uint64_t seed, int min_side, int 
   c.irregular_room_share = rng.uniform(0.0, 0.35);
   c.outline_cut_share = rng.bernoulli(0.75) ? rng.uniform(0.15, 0.55) : 0.0;
   c.furnished = rng.bernoulli(0.5);
-  c.furniture_share = rng.uniform(0.1, 0.24);
+  c.furniture_share = rng.uniform(0.12, 0.26);
   return c;
 }
 

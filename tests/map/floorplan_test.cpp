@@ -587,8 +587,8 @@ TEST(Floorplan, TrainingDistributionMatchesItsDocumentation) {
     furnished += c.furnished ? 1 : 0;
     thick += c.wall_thickness_cells == 2 ? 1 : 0;
     common += c.width_cells >= 80 && c.width_cells <= 200 ? 1 : 0;
-    EXPECT_GE(c.furniture_share, 0.1);
-    EXPECT_LE(c.furniture_share, 0.24);
+    EXPECT_GE(c.furniture_share, 0.12);
+    EXPECT_LE(c.furniture_share, 0.26);
   }
   // Binomial standard deviations at n = 1000 are below 1.6 %; allow about four.
   EXPECT_NEAR(styles[BuildingStyle::kOffice] / double(n), 0.45, 0.06);
