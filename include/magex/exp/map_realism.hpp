@@ -26,7 +26,9 @@ struct MapRealism {
   /// (seg::segment_visibility): below 1 when rooms are irregular or furniture blocks the view.
   double centre_visible_share = 0.0;
   /// Mean over sampled free cells of the share of the free cells within lidar range that are
-  /// visible from the cell (an isovist): how open the space is, whatever the segmentation.
+  /// visible from the cell: how open the space is, whatever the segmentation. The isovist of
+  /// M. L. Benedikt, "To take hold of space: isovists and isovist fields", Environment and
+  /// Planning B 6(1), 1979, cut to the lidar's range and counted in cells.
   double isovist_share = 0.0;
   /// Mean over free cells of the chessboard distance to the nearest obstacle, cells: wide for
   /// halls, small for corridors, small rooms and furnished rooms.
