@@ -770,7 +770,6 @@ class FloorplanBuilder {
       const int oy1 = std::min(a.y1, b.y1);
       const int ox0 = std::max(a.x0, b.x0);
       const int ox1 = std::min(a.x1, b.x1);
-      const std::size_t before = options.size();
       if (a.x1 + 2 == b.x0 && oy1 - oy0 + 1 >= 3)
         options.push_back(Opening{true, a.x1 + 1, oy0, oy1});
       if (b.x1 + 2 == a.x0 && oy1 - oy0 + 1 >= 3)
@@ -780,7 +779,6 @@ class FloorplanBuilder {
       if (b.y1 + 2 == a.y0 && ox1 - ox0 + 1 >= 3)
         options.push_back(Opening{false, a.y0 - 1, ox0, ox1});
       partner.resize(options.size(), j);
-      (void)before;
     }
     if (options.empty())
       return false;
