@@ -15,8 +15,10 @@ option(MAGEX_BUILD_BENCH "Build the Google Benchmark binaries" OFF)
 option(MAGEX_WERROR "Treat warnings as errors" OFF)
 option(MAGEX_SANITIZE "Build with address and undefined-behaviour sanitizers" OFF)
 # Opt-in: -march=native lets Eigen use AVX2/FMA (the network meets its speed targets with it,
-# docs/learn.md). Off by default: results then depend on the CPU's instruction set.
+# docs/learning.md). Off by default: results then depend on the CPU's instruction set.
 option(MAGEX_NATIVE "Optimise for this machine's CPU (-march=native)" OFF)
+# Precompiled headers change no generated code, only the time to compile (docs/testing.md).
+option(MAGEX_PCH "Precompile GoogleTest and GoogleMock once for all the test binaries" ON)
 
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(PNG REQUIRED)
@@ -26,6 +28,7 @@ find_package(yaml-cpp REQUIRED)
 find_package(Threads REQUIRED)
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(CAIRO REQUIRED IMPORTED_TARGET cairo)
+find_package(GIF 5 REQUIRED)  # giflib (Debian: libgif-dev), for the animated episode GIF
 
 add_library(magex_options INTERFACE)
 target_compile_options(magex_options INTERFACE -Wall -Wextra -Wpedantic -Wshadow)
@@ -78,14 +81,17 @@ magex_add_module(graph DEPS magex::core EXTERNAL Eigen3::Eigen)
 magex_add_module(sim DEPS magex::core magex::map)
 magex_add_module(seg DEPS magex::core magex::map magex::graph EXTERNAL nlohmann_json::nlohmann_json)
 magex_add_module(viz DEPS magex::core magex::map magex::graph magex::seg magex::sim
-                 EXTERNAL PkgConfig::CAIRO)
+                 EXTERNAL PkgConfig::CAIRO GIF::GIF)
 magex_add_module(plan DEPS magex::core magex::map magex::graph magex::seg magex::sim)
-magex_add_module(learn DEPS magex::core magex::graph magex::seg magex::sim magex::plan
+magex_add_module(env DEPS magex::core magex::map magex::graph magex::seg magex::sim magex::plan)
+magex_add_module(learn DEPS magex::core magex::graph magex::seg magex::sim magex::plan magex::env
                  EXTERNAL Eigen3::Eigen nlohmann_json::nlohmann_json)
+# The product model (models/magdqn.json) is looked up in the source tree too (learn/product_model).
+target_compile_definitions(magex_learn PRIVATE MAGEX_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 magex_add_module(exp DEPS magex::core magex::map magex::graph magex::seg magex::sim magex::plan
                  magex::learn magex::viz EXTERNAL nlohmann_json::nlohmann_json)
 
-# MPI (issue 8, docs/dist.md): optional, on by default when an MPI (Debian: libopenmpi-dev) is
+# MPI (docs/distributed.md): optional, on by default when an MPI (Debian: libopenmpi-dev) is
 # found. mpi.h is included by src/dist/communicator.cpp only; without MPI, magex::dist is a stub
 # (one rank) and magex builds and runs as before.
 find_package(MPI COMPONENTS CXX QUIET)
@@ -111,6 +117,9 @@ file(GLOB cli_sources CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/apps/cli/*.cpp)
 add_executable(magex ${cli_sources})
 target_link_libraries(magex PRIVATE magex::exp magex::dist CLI11::CLI11 magex_options)
 
+install(TARGETS magex RUNTIME DESTINATION bin)
+install(FILES models/magdqn.json DESTINATION share/magex/models)
+
 if(MAGEX_BUILD_TESTS)
   enable_testing()
   add_subdirectory(tests)
@@ -119,7 +128,7 @@ if(MAGEX_BUILD_BENCH)
   add_subdirectory(bench)
 endif()
 
-# libFuzzer targets (fuzz/, docs/fuzzing.md): clang only; every magex library is built with the
+# libFuzzer targets (fuzz/, docs/testing.md): clang only; every magex library is built with the
 # fuzzer's coverage instrumentation plus address and undefined-behaviour sanitizers.
 option(MAGEX_BUILD_FUZZ "Build the libFuzzer targets in fuzz/ (needs clang)" OFF)
 if(MAGEX_BUILD_FUZZ)

@@ -4,7 +4,7 @@
 // and office_g (303 x 364), both cropped and min-pooled by 6 (generated floor plans of those
 // sizes without the shared dataset); the Hungarian solver on 10 x 60 matrices; and the makespan
 // lower bound on lab_f_scan. MAG-DQN decides with the committed model and with the hand-set
-// frontier probe (models/), so the frontier features' distance fields are measured too.
+// frontier probe (tests/data/models/), so the frontier features' distance fields are measured too.
 #include <benchmark/benchmark.h>
 
 #include <filesystem>
@@ -171,7 +171,7 @@ const bool kRegistered = [] {
   }
   for (const auto& [label, model] :
        {std::pair<std::string, std::string>{"magdqn", "models/magdqn.json"},
-        {"magdqn-frontier", "models/probes/frontier_territory_team.json"}}) {
+        {"magdqn-frontier", "tests/data/models/frontier_territory_team.json"}}) {
     plan::PlannerConfig config;
     config.model_path = std::string(MAGEX_SOURCE_DIR) + "/" + model;
     planners.push_back({label, config});

@@ -18,7 +18,7 @@ namespace {
 std::string g_command_line;
 
 // An error while MPI ranks depend on each other ends them all, so that none is left waiting
-// (docs/dist.md); otherwise the exit code as usual.
+// (docs/distributed.md); otherwise the exit code as usual.
 int failed(int code) {
   if (magex::dist::is_interdependent()) magex::dist::abort_all(code);
   return code;
@@ -75,7 +75,7 @@ const std::string& command_line() { return g_command_line; }
 
 int main(int argc, char** argv) {
   // MPI when started by mpirun (magex::dist); nothing at all otherwise.
-  std::optional<magex::dist::Session> mpi;
+  std::optional<magex::dist::MpiRuntime> mpi;
   try {
     mpi.emplace(argc, argv);
   } catch (const magex::Error& e) {

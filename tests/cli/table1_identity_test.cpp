@@ -54,7 +54,7 @@ TEST(Table1Identity, FrontierPaperRowsReproduce) {
 TEST(Table1Identity, ShippedModelRowsReproduce) {
   MAGEX_REQUIRE_SHARED_MAPS(maps);
   expect_rows_reproduce(maps, "hungarian,magdqn", "--model " + source_file("models/magdqn.json"),
-                        "results/magdqn-team/table1-switch-s3");
+                        "results/table1-magdqn");
 }
 
 const std::string kHeader =

@@ -52,21 +52,21 @@ TEST(Table1Full, FrontierPaper) {
 TEST(Table1Full, ShippedModel) {
   MAGEX_REQUIRE_SHARED_MAPS(maps);
   expect_sweep_reproduces(maps, "hungarian,magdqn", "--model " + source_file("models/magdqn.json"),
-                          "results/magdqn-team/table1-switch-s3", 1200);
+                          "results/table1-magdqn", 1200);
 }
 
-// results/table1-magdqn was made with an earlier shipped model (models/magdqn.json as of commit
-// bf44772, a paper+distance network); give its path in MAGEX_TABLE1_MAGDQN_MODEL
-// (git show bf44772:models/magdqn.json > /tmp/magdqn-bf44772.json).
-TEST(Table1Full, EarlierModel) {
+TEST(Table1Full, PaperRecipeModel) {
   MAGEX_REQUIRE_SHARED_MAPS(maps);
-  const char* model = std::getenv("MAGEX_TABLE1_MAGDQN_MODEL");
-  if (model == nullptr || !std::filesystem::exists(model)) {
-    GTEST_SKIP() << "set MAGEX_TABLE1_MAGDQN_MODEL to the model of results/table1-magdqn "
-                    "(git show bf44772:models/magdqn.json)";
-  }
-  expect_sweep_reproduces(maps, "hungarian,magdqn", std::string("--model ") + model,
-                          "results/table1-magdqn", 1200);
+  expect_sweep_reproduces(maps, "hungarian,magdqn",
+                          "--model " + source_file("models/magdqn-paper.json"),
+                          "results/table1-magdqn-paper", 1200);
+}
+
+TEST(Table1Full, SparseHalf) {
+  MAGEX_REQUIRE_SHARED_MAPS(maps);
+  expect_sweep_reproduces(maps, "hungarian,magdqn",
+                          "--model " + source_file("tests/data/models/magdqn-sparse.json"),
+                          "results/table1-magdqn-sparse", 1200);
 }
 
 }  // namespace
