@@ -18,7 +18,7 @@ option(MAGEX_SANITIZE "Build with address and undefined-behaviour sanitizers" OF
 # docs/learning.md). Off by default: results then depend on the CPU's instruction set.
 option(MAGEX_NATIVE "Optimise for this machine's CPU (-march=native)" OFF)
 # Precompiled headers change no generated code, only the time to compile (docs/testing.md).
-option(MAGEX_PCH "Precompile GoogleTest and GoogleMock once for all the test binaries" ON)
+option(MAGEX_PCH "Precompile GoogleTest and GoogleMock once for the test binaries, CLI11 for magex" ON)
 
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(PNG REQUIRED)
@@ -116,6 +116,10 @@ message(STATUS "magex: MPI ${MAGEX_WITH_MPI}")
 file(GLOB cli_sources CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/apps/cli/*.cpp)
 add_executable(magex ${cli_sources})
 target_link_libraries(magex PRIVATE magex::exp magex::dist CLI11::CLI11 magex_options)
+if(MAGEX_PCH)
+  # CLI11 is header-only and every command's file includes it (through commands.hpp).
+  target_precompile_headers(magex PRIVATE <CLI/CLI.hpp> <nlohmann/json.hpp>)
+endif()
 
 install(TARGETS magex RUNTIME DESTINATION bin)
 install(FILES models/magdqn.json DESTINATION share/magex/models)
