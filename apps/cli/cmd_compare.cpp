@@ -1,7 +1,7 @@
 // SPDX-License-Identifier: MIT
 // `magex compare`: per-map and per-team-size ratios of planners to a baseline from the trials.csv
 // files of `magex eval` (exp::compare_trials), pooled over the files, with standard errors and,
-// with --limit, the count of cells above a ratio.
+// with --limit, the count of cells above a ratio; --metric makespan divides makespans instead.
 #include <cstdio>
 #include <memory>
 #include <string>
@@ -18,6 +18,7 @@ struct CompareOptions {
   std::string baseline = "hungarian";
   std::string planners;
   std::string limit;
+  std::string metric = "mean-distance";
 };
 
 void run(const CompareOptions& o) {
@@ -26,8 +27,8 @@ void run(const CompareOptions& o) {
     inputs.push_back(exp::parse_compare_input(text));
   const std::vector<exp::RatioLimit> limits =
       o.limit.empty() ? std::vector<exp::RatioLimit>{} : exp::parse_ratio_limits(o.limit);
-  const exp::Comparison comparison =
-      exp::compare_trials(inputs, o.baseline, split_list(o.planners), limits);
+  const exp::Comparison comparison = exp::compare_trials(
+      inputs, o.baseline, split_list(o.planners), limits, exp::parse_compare_metric(o.metric));
   const std::string text = exp::comparison_markdown(comparison);
   std::fwrite(text.data(), 1, text.size(), stdout);
 }
@@ -49,6 +50,9 @@ void add_compare_command(CLI::App& parent) {
   app->add_option("--limit", o->limit,
                   "mark and count the per-map cells above a ratio: RATIO, or AGENTS:RATIO items "
                   "such as 1-3:1.05,4-10:1");
+  app->add_option("--metric", o->metric,
+                  "what is divided: mean-distance (per agent) or makespan, in cells")
+      ->capture_default_str();
   app->callback([o] { run(*o); });
 }
 

@@ -148,11 +148,20 @@ std::pair<int, int> Comparison::cells_above_limit(const std::string& planner) co
   return {above, limited};
 }
 
+CompareMetric parse_compare_metric(const std::string& text) {
+  if (text == "mean-distance")
+    return CompareMetric::mean_distance;
+  if (text == "makespan")
+    return CompareMetric::makespan;
+  throw ConfigError("metric", "'" + text + "'", "mean-distance or makespan");
+}
+
 Comparison compare_trials(const std::vector<CompareInput>& inputs, const std::string& baseline,
                           const std::vector<std::string>& planners,
-                          const std::vector<RatioLimit>& limits) {
+                          const std::vector<RatioLimit>& limits, CompareMetric metric) {
   Comparison result;
   result.baseline = baseline;
+  result.metric = metric;
   result.has_limits = !limits.empty();
   std::map<TrialKey, Sample> base;
   std::map<std::string, std::map<TrialKey, Sample>> others;
@@ -162,8 +171,8 @@ Comparison compare_trials(const std::vector<CompareInput>& inputs, const std::st
     const std::filesystem::path file = trials_file(input.path);
     for (const TrialRow& row : read_trials_csv(file)) {
       const TrialKey key{row.map, row.agents, row.seed, row.trial};
-      const Sample sample{row.mean_distance, row.start_x, row.start_y, row.status == "ok",
-                          file.string()};
+      const double value = metric == CompareMetric::makespan ? row.makespan : row.mean_distance;
+      const Sample sample{value, row.start_x, row.start_y, row.status == "ok", file.string()};
       if (std::find(result.maps.begin(), result.maps.end(), row.map) == result.maps.end()) {
         result.maps.push_back(row.map);
       }
@@ -268,10 +277,12 @@ std::string comparison_markdown(const Comparison& c) {
       most = std::max(most, cell.pairs);
     }
     out += "### " + planner + " / " + c.baseline + "\n\n";
-    out += "Mean distance per agent, ratio of sums over the same starts \u00b1 standard error; " +
-           (fewest == most ? std::to_string(most)
-                           : std::to_string(fewest) + "-" + std::to_string(most)) +
-           " starts per map and team size.\n\n| map |";
+    out +=
+        std::string(c.metric == CompareMetric::makespan ? "Makespan" : "Mean distance per agent") +
+        ", ratio of sums over the same starts \u00b1 standard error; " +
+        (fewest == most ? std::to_string(most)
+                        : std::to_string(fewest) + "-" + std::to_string(most)) +
+        " starts per map and team size.\n\n| map |";
     for (int a : c.agents)
       out += " " + std::to_string(a) + " |";
     out += "\n|---|";

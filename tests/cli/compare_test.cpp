@@ -88,6 +88,29 @@ TEST(Compare, PoolsFilesIntoOneRatioOfSumsWithItsStandardError) {
   EXPECT_EQ(c.find("magdqn", "b", 1), nullptr);
 }
 
+TEST(Compare, MakespanMetricDividesMakespans) {
+  fs::path dir = testing::make_temp_dir("compare-makespan");
+  exp::TrialRow h = row("a", "hungarian", 2, 0, 1, 100.0);
+  h.makespan = 150.0;
+  exp::TrialRow m = row("a", "magdqn", 2, 0, 1, 90.0);
+  m.makespan = 120.0;
+  write_trials(dir, {h, m});
+  const exp::Comparison c =
+      exp::compare_trials({{dir, ""}}, "hungarian", {}, {}, exp::CompareMetric::makespan);
+  EXPECT_DOUBLE_EQ(c.find("magdqn", "a", 2)->ratio, 120.0 / 150.0);
+  EXPECT_THAT(exp::comparison_markdown(c), HasSubstr("Makespan, ratio of sums"));
+  const exp::Comparison d = exp::compare_trials({{dir, ""}}, "hungarian", {}, {});
+  EXPECT_DOUBLE_EQ(d.find("magdqn", "a", 2)->ratio, 90.0 / 100.0);
+  EXPECT_EQ(exp::parse_compare_metric("makespan"), exp::CompareMetric::makespan);
+  EXPECT_EQ(exp::parse_compare_metric("mean-distance"), exp::CompareMetric::mean_distance);
+  try {
+    exp::parse_compare_metric("distance");
+    FAIL() << "expected a ConfigError";
+  } catch (const ConfigError& e) {
+    EXPECT_THAT(e.what(), HasSubstr("mean-distance or makespan"));
+  }
+}
+
 TEST(Compare, LimitsMarkAndCountThePerMapCellsAboveThem) {
   Fixture f;
   const exp::Comparison c = exp::compare_trials({{f.seed1, ""}, {f.seed2, ""}}, "hungarian", {},

@@ -33,6 +33,13 @@ struct RatioLimit {
 /// sizes listed twice.
 std::vector<RatioLimit> parse_ratio_limits(const std::string& text);
 
+/// What a comparison divides: a trial's mean distance per agent or its makespan (both in cells,
+/// trials.csv's `mean_distance` and `makespan` columns).
+enum class CompareMetric { mean_distance, makespan };
+
+/// Parses `mean-distance` or `makespan`; throws ConfigError (key `metric`) on anything else.
+CompareMetric parse_compare_metric(const std::string& text);
+
 /// One planner on one map (or on every map, `map` = "all maps") at one team size, against the
 /// baseline on the same starts.
 struct RatioCell {
@@ -40,7 +47,7 @@ struct RatioCell {
   std::string map;
   int agents = 0;
   int pairs = 0;       ///< trials of the planner matched with the baseline's on the same start
-  double ratio = 0.0;  ///< sum of the planner's mean distances / sum of the baseline's
+  double ratio = 0.0;  ///< sum of the planner's metric / sum of the baseline's
   /// Standard error of `ratio` over the starts (delta method for a ratio of paired means:
   /// sd(a_i - ratio b_i) / (sqrt(n) mean(b))); empty for fewer than two pairs.
   std::optional<double> standard_error;
@@ -52,6 +59,7 @@ struct RatioCell {
 /// appear, team sizes ascending.
 struct Comparison {
   std::string baseline;
+  CompareMetric metric = CompareMetric::mean_distance;
   std::vector<std::string> planners;
   std::vector<std::string> maps;
   std::vector<int> agents;
@@ -67,14 +75,15 @@ struct Comparison {
 
 /// Reads every input and compares each planner (all but `baseline`, or only `planners` when not
 /// empty) with `baseline`, trial by trial: a trial is keyed by (map, agents, seed, trial), the
-/// baseline must have run the same start, and the ratio of a cell is the planner's summed mean
-/// distance per agent over the baseline's. Inputs with different seeds pool into one cell.
-/// Throws InputError for unreadable files, a trial of a planner without the baseline on its
-/// start, two different baseline results for one trial, and one planner's trial given twice
-/// (label the inputs); ConfigError for an absent baseline or planner.
+/// baseline must have run the same start, and the ratio of a cell is the planner's summed
+/// `metric` (mean distance per agent, or makespan) over the baseline's. Inputs with different seeds
+/// pool into one cell. Throws InputError for unreadable files, a trial of a planner without the
+/// baseline on its start, two different baseline results for one trial, and one planner's trial
+/// given twice (label the inputs); ConfigError for an absent baseline or planner.
 Comparison compare_trials(const std::vector<CompareInput>& inputs, const std::string& baseline,
                           const std::vector<std::string>& planners,
-                          const std::vector<RatioLimit>& limits);
+                          const std::vector<RatioLimit>& limits,
+                          CompareMetric metric = CompareMetric::mean_distance);
 
 /// The comparison as Markdown: one table per planner (rows: maps, then all maps; columns: team
 /// sizes; cells `ratio ± standard error`, `*` after a cell above its limit), then, with limits,
