@@ -19,6 +19,8 @@ double mean_edge_length(const seg::RegionGraph& graph) {
 void ObservationBuilder::reset(const seg::RegionGraph& graph) {
   distance_unit_ = mean_edge_length(graph);
   frontier_stamp_.reset();
+  centre_graph_ = nullptr;
+  centre_from_.clear();
 }
 
 void ObservationBuilder::build(const sim::World& world, const plan::NodeTracker& t,
@@ -56,18 +58,20 @@ void ObservationBuilder::build(const sim::World& world, const plan::NodeTracker&
   if (has_territory_columns(set_)) {
     // Grid path distances, as Hungarian's costs: from the cell an agent stands in, or enters
     // next when moving, to each node's centre (fields from the centres stay in the cache).
-    const auto from = [&](int j) { return world.agent(j).planning_cell(); };
+    update_centre_distances(world, t);
+    const auto row = [&](int j) {
+      return centre_distance_.begin() +
+             static_cast<std::ptrdiff_t>(j) * static_cast<std::ptrdiff_t>(n);
+    };
+    std::copy(row(agent), row(agent) + n, distance_.begin());
     other_distance_.assign(static_cast<std::size_t>(n), kInf);
-    for (int v = 0; v < n; ++v) {
-      const map::DistanceField& field = world.distances().field(t.centre(v));
-      const auto k = static_cast<std::size_t>(v);
-      if (field.reachable(from(agent)))
-        distance_[k] = field.distance(from(agent));
-      for (int j = 0; j < world.num_agents(); ++j) {
-        if (j == agent)
-          continue;
-        if (field.reachable(from(j)))
-          other_distance_[k] = std::min(other_distance_[k], field.distance(from(j)));
+    for (int j = 0; j < world.num_agents(); ++j) {
+      if (j == agent)
+        continue;
+      const auto theirs = row(j);
+      for (int v = 0; v < n; ++v) {
+        const auto k = static_cast<std::size_t>(v);
+        other_distance_[k] = std::min(other_distance_[k], theirs[v]);
       }
     }
   } else if (own >= 0) {
@@ -99,6 +103,37 @@ void ObservationBuilder::build(const sim::World& world, const plan::NodeTracker&
     view.frontier_distance = agent_frontier_[static_cast<std::size_t>(agent)];
   view.other_frontier_distance = other_frontier_;
   fill_node_features(set_, view, out);
+}
+
+void ObservationBuilder::update_centre_distances(const sim::World& world,
+                                                 const plan::NodeTracker& tracker) {
+  // A pure function of the agents' planning cells and the node centres: computed once for every
+  // agent's observation of a decision event (each node's field looked up once, not once per
+  // observing agent), recomputed whenever a planning cell differs.
+  const int n = tracker.num_nodes();
+  const int agents = world.num_agents();
+  bool same = centre_graph_ == &tracker.graph() && centre_nodes_ == n &&
+              static_cast<int>(centre_from_.size()) == agents;
+  for (int j = 0; j < agents && same; ++j)
+    same = centre_from_[static_cast<std::size_t>(j)] == world.agent(j).planning_cell();
+  if (same)
+    return;
+  centre_graph_ = &tracker.graph();
+  centre_nodes_ = n;
+  centre_from_.resize(static_cast<std::size_t>(agents));
+  for (int j = 0; j < agents; ++j)
+    centre_from_[static_cast<std::size_t>(j)] = world.agent(j).planning_cell();
+  constexpr double kInf = std::numeric_limits<double>::infinity();
+  centre_distance_.assign(static_cast<std::size_t>(agents) * static_cast<std::size_t>(n), kInf);
+  for (int v = 0; v < n; ++v) {
+    const map::DistanceField& field = world.distances().field(tracker.centre(v));
+    for (int j = 0; j < agents; ++j) {
+      const Cell from = centre_from_[static_cast<std::size_t>(j)];
+      if (field.reachable(from))
+        centre_distance_[static_cast<std::size_t>(j) * static_cast<std::size_t>(n) +
+                         static_cast<std::size_t>(v)] = field.distance(from);
+    }
+  }
 }
 
 void ObservationBuilder::update_frontier_distances(const sim::World& world,

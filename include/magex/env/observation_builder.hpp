@@ -45,6 +45,7 @@ class ObservationBuilder {
 
  private:
   void update_frontier_distances(const sim::World& world, const plan::NodeTracker& tracker);
+  void update_centre_distances(const sim::World& world, const plan::NodeTracker& tracker);
 
   FeatureSet set_;
   double distance_unit_ = 1.0;
@@ -60,6 +61,13 @@ class ObservationBuilder {
   std::optional<std::pair<double, std::size_t>> frontier_stamp_;
   std::vector<std::vector<double>> agent_frontier_;
   std::vector<double> other_frontier_;
+  // paper+territory and the sets built on it: agent j's path distance to node v's centre at
+  // [j * nodes + v] (infinity when unreachable), for the planning cells centre_from_ on
+  // centre_graph_.
+  const seg::RegionGraph* centre_graph_ = nullptr;
+  int centre_nodes_ = 0;
+  std::vector<Cell> centre_from_;
+  std::vector<double> centre_distance_;
 };
 
 }  // namespace magex::env
