@@ -111,6 +111,14 @@ void BM_PlanDecision(benchmark::State& state, const std::string& name,
   problem.start = f.start;
   problem.num_agents = kAgents;
   problem.seed = 3;
+  if (!cold) {
+    // One untimed decision first: the fields it computes are what "warm" means (without it, a
+    // map whose decisions are slow runs few iterations and the first, cold, one dominates).
+    auto world = f.make_world(warm_context);
+    auto planner = plan::PlannerRegistry::instance().create(name, config);
+    planner->reset(problem);
+    benchmark::DoNotOptimize(planner->plan(*world, idle).assignments.data());
+  }
   for (auto _ : state) {
     state.PauseTiming();
     auto world = f.make_world(cold ? std::make_shared<const sim::MapContext>(f.map, kRangeCells)
