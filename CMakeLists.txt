@@ -67,6 +67,37 @@ function(magex_add_module name)
   target_link_libraries(magex_${name} PUBLIC ${ARG_DEPS} ${ARG_EXTERNAL} PRIVATE magex_options)
 endfunction()
 
+# The Python module (python/, docs/python.md): pybind11 over Debian's /usr/bin/python3 (the
+# interpreter that sees python3-numpy and python3-torch), on by default when both are found. Its
+# libraries are linked into a shared module, so every magex library is compiled position
+# independent then.
+if(NOT DEFINED Python3_EXECUTABLE AND EXISTS /usr/bin/python3)
+  set(Python3_EXECUTABLE /usr/bin/python3)
+endif()
+find_package(Python3 3.9 QUIET COMPONENTS Interpreter Development.Module NumPy)
+if(Python3_FOUND)
+  set(PYBIND11_FINDPYTHON ON)
+  find_package(pybind11 2.6 CONFIG QUIET)
+endif()
+# Not under the sanitizers or the fuzzer: an instrumented module cannot load into the plain
+# interpreter.
+if(Python3_FOUND AND pybind11_FOUND AND NOT MAGEX_SANITIZE AND NOT MAGEX_BUILD_FUZZ)
+  set(MAGEX_BUILD_PYTHON_DEFAULT ON)
+else()
+  set(MAGEX_BUILD_PYTHON_DEFAULT OFF)
+endif()
+option(MAGEX_BUILD_PYTHON "Build the Python module (pybind11, python3-dev, python3-numpy)"
+       ${MAGEX_BUILD_PYTHON_DEFAULT})
+if(MAGEX_BUILD_PYTHON AND NOT (Python3_FOUND AND pybind11_FOUND))
+  message(FATAL_ERROR "MAGEX_BUILD_PYTHON=ON but pybind11 or Python 3 with NumPy was not found; "
+                      "install pybind11-dev python3-dev python3-numpy (scripts/setup.sh does) "
+                      "or configure with -DMAGEX_BUILD_PYTHON=OFF")
+endif()
+if(MAGEX_BUILD_PYTHON)
+  set(CMAKE_POSITION_INDEPENDENT_CODE ON)
+endif()
+message(STATUS "magex: Python module ${MAGEX_BUILD_PYTHON} (${Python3_EXECUTABLE})")
+
 magex_add_module(core EXTERNAL Threads::Threads)
 execute_process(COMMAND git rev-parse --short=12 HEAD WORKING_DIRECTORY ${PROJECT_SOURCE_DIR}
                 OUTPUT_VARIABLE MAGEX_GIT_COMMIT OUTPUT_STRIP_TRAILING_WHITESPACE ERROR_QUIET)
@@ -119,6 +150,10 @@ target_link_libraries(magex PRIVATE magex::exp magex::dist CLI11::CLI11 magex_op
 
 install(TARGETS magex RUNTIME DESTINATION bin)
 install(FILES models/magdqn.json DESTINATION share/magex/models)
+
+if(MAGEX_BUILD_PYTHON)
+  add_subdirectory(python)
+endif()
 
 if(MAGEX_BUILD_TESTS)
   enable_testing()

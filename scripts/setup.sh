@@ -11,6 +11,8 @@ packages=(
   libgtest-dev libgmock-dev libbenchmark-dev
   libopenmpi-dev openmpi-bin
   clang-format-14
+  # the Python module (docs/python.md) and its PyTorch example
+  pybind11-dev python3-dev python3-numpy python3-torch
   # headless browser for the viewer page's test (tests/cli/view_browser_test.cpp skips without it)
   chromium
 )

@@ -112,3 +112,19 @@ set_property(DIRECTORY APPEND PROPERTY TEST_INCLUDE_FILES
 if(TARGET magex_cli_tests AND MAGEX_WITH_MPI)
   target_compile_definitions(magex_cli_tests PRIVATE MAGEX_TEST_MPI=1)
 endif()
+
+# The Python module's tests (tests/python, unittest from the standard library; docs/python.md):
+# one ctest test per file, labelled unit and python, run by /usr/bin/python3 (the module's
+# interpreter) on the module and program of this build. They need the program, so a build
+# without the cli tests (make asan) leaves them out.
+if(MAGEX_BUILD_PYTHON AND NOT "cli" IN_LIST MAGEX_SKIP_TEST_MODULES)
+  add_dependencies(magex_tests magex_python magex)
+  foreach(name maps environment errors cli_identity examples)
+    add_test(NAME Python.${name}
+             COMMAND ${Python3_EXECUTABLE} -m unittest -v test_${name}
+             WORKING_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR}/python)
+    set_tests_properties(Python.${name} PROPERTIES
+      LABELS "unit;python"
+      ENVIRONMENT "MAGEX_PYTHON_DIR=${PROJECT_BINARY_DIR}/python;MAGEX_CLI=$<TARGET_FILE:magex>;MAGEX_SHARED_DIR=${MAGEX_SHARED_DIR};OPENBLAS_NUM_THREADS=1;PYTHONDONTWRITEBYTECODE=1")
+  endforeach()
+endif()
