@@ -62,14 +62,17 @@ function(magex_add_module name)
   endif()
   add_library(magex_${name} STATIC ${sources})
   add_library(magex::${name} ALIAS magex_${name})
+  if(MAGEX_BUILD_PYTHON)
+    set_target_properties(magex_${name} PROPERTIES POSITION_INDEPENDENT_CODE ON)
+  endif()
   target_include_directories(magex_${name} PUBLIC ${PROJECT_SOURCE_DIR}/include
                                            PRIVATE ${PROJECT_SOURCE_DIR}/src)
   target_link_libraries(magex_${name} PUBLIC ${ARG_DEPS} ${ARG_EXTERNAL} PRIVATE magex_options)
 endfunction()
 
 # The Python module (python/, docs/python.md): pybind11 over Debian's /usr/bin/python3 (the
-# interpreter that sees python3-numpy and python3-torch), on by default when both are found. Its
-# libraries are linked into a shared module, so every magex library is compiled position
+# interpreter that sees python3-numpy and python3-torch), on by default when both are found. The
+# libraries are linked into a shared module, so they (not the programs) are compiled position
 # independent then.
 if(NOT DEFINED Python3_EXECUTABLE AND EXISTS /usr/bin/python3)
   set(Python3_EXECUTABLE /usr/bin/python3)
@@ -92,9 +95,6 @@ if(MAGEX_BUILD_PYTHON AND NOT (Python3_FOUND AND pybind11_FOUND))
   message(FATAL_ERROR "MAGEX_BUILD_PYTHON=ON but pybind11 or Python 3 with NumPy was not found; "
                       "install pybind11-dev python3-dev python3-numpy (scripts/setup.sh does) "
                       "or configure with -DMAGEX_BUILD_PYTHON=OFF")
-endif()
-if(MAGEX_BUILD_PYTHON)
-  set(CMAKE_POSITION_INDEPENDENT_CODE ON)
 endif()
 message(STATUS "magex: Python module ${MAGEX_BUILD_PYTHON} (${Python3_EXECUTABLE})")
 

@@ -76,7 +76,8 @@ class Environment(unittest.TestCase):
         self.assertEqual(obs.shape[0], 0)
         self.assertTrue(ended.all())  # every agent's last transition closed at the end
         result = info["result"]
-        self.assertEqual(result, env.result)
+        self.assertEqual(result["mean_distance"], env.result["mean_distance"])
+        np.testing.assert_array_equal(result["agent_distance"], env.result["agent_distance"])
         self.assertEqual(result["status"], "ok")
         self.assertEqual(result["coverage"], 1.0)
         self.assertTrue(env.detected[self.world.grid == 1].all())
