@@ -63,7 +63,10 @@ function(magex_add_module name)
   add_library(magex_${name} STATIC ${sources})
   add_library(magex::${name} ALIAS magex_${name})
   if(MAGEX_BUILD_PYTHON)
+    # -fno-semantic-interposition: the compiler may still inline and call directly within a
+    # library, as without PIC (nothing interposes magex's functions).
     set_target_properties(magex_${name} PROPERTIES POSITION_INDEPENDENT_CODE ON)
+    target_compile_options(magex_${name} PRIVATE -fno-semantic-interposition)
   endif()
   target_include_directories(magex_${name} PUBLIC ${PROJECT_SOURCE_DIR}/include
                                            PRIVATE ${PROJECT_SOURCE_DIR}/src)

@@ -33,8 +33,11 @@ test-slow: build
 test-all: build
 	cd $(BUILD_DIR) && ctest --output-on-failure -j$(JOBS) --timeout 1800
 
+# Without the Python module, so the benchmarked libraries are not position independent, as when
+# bench/baselines were recorded.
 bench: setup
-	cmake -S . -B build/bench -DCMAKE_BUILD_TYPE=Release -DMAGEX_BUILD_BENCH=ON -DMAGEX_BUILD_TESTS=OFF
+	cmake -S . -B build/bench -DCMAKE_BUILD_TYPE=Release -DMAGEX_BUILD_BENCH=ON -DMAGEX_BUILD_TESTS=OFF \
+	  -DMAGEX_BUILD_PYTHON=OFF
 	cmake --build build/bench -j$(JOBS)
 	@for b in build/bench/bench/magex_*_bench; do echo "== $$b"; $$b --benchmark_min_time=0.2; done
 

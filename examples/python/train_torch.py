@@ -6,10 +6,11 @@ The policy scores every region-graph node from the node features of the acting a
 (paper+territory: the one-hot node state and two path distances) with one Chebyshev graph
 convolution of order 2 over the map's scaled Laplacian (Defferrard, Bresson and Vandergheynst
 2016, as MAG-DQN uses it), then a masked softmax over the turn's valid nodes. It is trained with
-REINFORCE (Williams 1992) on the paper's sequential decisions: each decision's return is the sum
-of the rewards of that agent's transitions from it on ('team-mean-distance': minus the team's
-walking per agent), normalised over the episode. Every training step is one episode from a new
-start on the generated floor plan, then one Adam update.
+REINFORCE (Williams 1992) on the paper's sequential decisions: each decision's return is the
+discounted sum (--gamma) of the rewards of that agent's transitions from it on (the reward
+'distance': minus the agent's walking in mean edge lengths, plus the terminal bonus), less the
+episode's mean return. Every training step is one episode from a new start on the generated
+floor plan, then one Adam update.
 
 After training, the greedy policy (argmax) and the Hungarian planner explore from the same
 evaluation starts (`magex eval`'s trial starts of seed 0) and the ratio of their mean distances
@@ -54,11 +55,15 @@ def choose(policy, laplacian, obs, valid, greedy, generator=None):
     scores = policy(torch.from_numpy(obs[0]), laplacian)
     scores = scores.masked_fill(~torch.from_numpy(valid), float("-inf"))
     dist = torch.distributions.Categorical(logits=scores)
-    node = torch.argmax(scores) if greedy else torch.multinomial(dist.probs, 1, generator=generator)[0]
+    if greedy:
+        node = torch.argmax(scores)
+    else:
+        node = torch.multinomial(dist.probs, 1, generator=generator)[0]
     return int(node), dist.log_prob(node)
 
 
-def episode(env, policy, laplacian, world, agents, greedy, seed=None, start=None, generator=None):
+def episode(env, policy, laplacian, world, agents, greedy, seed=None, start=None, generator=None,
+            gamma=0.0):
     """Plays one episode; returns (log-probabilities, returns per decision, mean distance)."""
     obs, info = env.reset(world, agents, seed=seed, start=start)
     decisions = []  # (agent, log-probability), in order
@@ -76,7 +81,7 @@ def episode(env, policy, laplacian, world, agents, greedy, seed=None, start=None
     for agent, _ in decisions:
         k = seen[agent]
         seen[agent] += 1
-        returns.append(sum(rewards[agent][k:]))
+        returns.append(sum(r * gamma**i for i, r in enumerate(rewards[agent][k:])))
     return [lp for _, lp in decisions], returns, env.result["mean_distance"]
 
 
@@ -86,6 +91,7 @@ def main():
     parser.add_argument("--agents", type=int, default=4, help="team size")
     parser.add_argument("--eval-starts", type=int, default=5, help="evaluation starts")
     parser.add_argument("--lr", type=float, default=0.01, help="Adam learning rate")
+    parser.add_argument("--gamma", type=float, default=0.5, help="discount per transition")
     parser.add_argument("--seed", type=int, default=1, help="seed of the network and the starts")
     args = parser.parse_args()
     if args.steps < 0 or args.agents < 1 or args.eval_starts < 1:
@@ -96,17 +102,17 @@ def main():
     generator = torch.Generator().manual_seed(args.seed)
     world = magex.generate_floorplan(seed=1)
     laplacian = torch.tensor(world.scaled_laplacian(), dtype=torch.float32)
-    env = magex.Environment(decision="sequential", features="paper+territory",
-                            reward="team-mean-distance")
-    policy = ChebPolicy(env_features(env, world, args.agents))
+    env = magex.Environment(decision="sequential", features="paper+territory", reward="distance")
+    policy = ChebPolicy(env.feature_count)
     optimiser = torch.optim.Adam(policy.parameters(), lr=args.lr)
-    print(f"training on {world} with {args.agents} agents for {args.steps} episodes")
+    print(f"training on {world} with {args.agents} agents for {args.steps} episodes",
+          flush=True)
 
     t0 = time.monotonic()
     for step in range(1, args.steps + 1):
         logps, returns, distance = episode(env, policy, laplacian, world, args.agents,
                                            greedy=False, seed=1000 * args.seed + step,
-                                           generator=generator)
+                                           generator=generator, gamma=args.gamma)
         g = torch.tensor(returns)
         advantage = (g - g.mean()) / (g.std() + 1e-6) if len(returns) > 1 else g * 0
         loss = -(torch.stack(logps) * advantage).sum()
@@ -115,7 +121,7 @@ def main():
         optimiser.step()
         if step % max(1, args.steps // 10) == 0 or step == args.steps:
             print(f"  step {step:4d}: {distance:7.1f} cells per agent  "
-                  f"({time.monotonic() - t0:.0f} s)")
+                  f"({time.monotonic() - t0:.0f} s)", flush=True)
 
     learned, hungarian = [], []
     for trial in range(args.eval_starts):
@@ -127,12 +133,6 @@ def main():
     ratio = np.mean(learned) / np.mean(hungarian)
     print(f"greedy policy {np.mean(learned):.1f}, hungarian {np.mean(hungarian):.1f} cells per "
           f"agent over {args.eval_starts} starts: ratio to hungarian {ratio:.3f}")
-
-
-def env_features(env, world, agents):
-    """Features per node F (known once the environment has been reset on the map)."""
-    env.reset(world, agents, seed=0)
-    return env.feature_count
 
 
 if __name__ == "__main__":

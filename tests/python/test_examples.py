@@ -19,7 +19,8 @@ def run_example(*args):
     env = {k: v for k, v in os.environ.items() if not k.startswith(("MAGEX_", "PYTHON"))}
     # The examples find build/release/python on their own; a build elsewhere is passed on.
     module_dir = os.environ.get("MAGEX_PYTHON_DIR")
-    if module_dir and os.path.realpath(module_dir) != os.path.realpath(ROOT / "build/release/python"):
+    default_dir = os.path.realpath(ROOT / "build/release/python")
+    if module_dir and os.path.realpath(module_dir) != default_dir:
         env["PYTHONPATH"] = module_dir
     p = subprocess.run([str(ROOT / "examples/python" / args[0]), *args[1:]], cwd=ROOT, env=env,
                        capture_output=True, text=True)
