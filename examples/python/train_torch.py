@@ -17,7 +17,7 @@ evaluation starts (`magex eval`'s trial starts of seed 0) and the ratio of their
 per agent is printed: below 1 the policy walks less than Hungarian.
 
 Run from the repository root after `make build`:
-    examples/python/train_torch.py              # the default: 400 steps, a few minutes
+    examples/python/train_torch.py              # the default: 300 steps, a few minutes
     examples/python/train_torch.py --steps 10   # a quick check (the test runs this)
 """
 import argparse
@@ -87,7 +87,7 @@ def episode(env, policy, laplacian, world, agents, greedy, seed=None, start=None
 
 def main():
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    parser.add_argument("--steps", type=int, default=400, help="training episodes (updates)")
+    parser.add_argument("--steps", type=int, default=300, help="training episodes (updates)")
     parser.add_argument("--agents", type=int, default=4, help="team size")
     parser.add_argument("--eval-starts", type=int, default=5, help="evaluation starts")
     parser.add_argument("--lr", type=float, default=0.01, help="Adam learning rate")
