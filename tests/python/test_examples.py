@@ -41,7 +41,7 @@ class Examples(unittest.TestCase):
 
     @unittest.skipUnless(HAVE_TORCH, "PyTorch (python3-torch) is not installed")
     def test_train_torch_runs_ten_steps_and_prints_its_ratio_to_hungarian(self):
-        out = run_example("train_torch.py", "--steps", "10", "--eval-starts", "2")
+        out = run_example("train_torch.py", "--steps", "10", "--eval-starts", "1")
         self.assertRegex(out, r"step +10: ")
         m = re.search(r"ratio to hungarian ([0-9.]+)$", out, re.M)
         self.assertIsNotNone(m, out)
