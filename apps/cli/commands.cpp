@@ -152,6 +152,32 @@ void add_planner_options(CLI::App& app, plan::PlannerConfig& config) {
       ->capture_default_str();
   app.add_option("--model", config.model_path, "learned planners: the model file")
       ->type_name("FILE");
+  app.add_option_function<std::string>(
+         "--graph-target",
+         [&config](const std::string& text) {
+           config.graph_target = plan::parse_graph_target(text);
+         },
+         "graph planners: what an assigned node means, centre (walk to its centre; default) or "
+         "frontier (its nearest undetected cell, retargeted when seen)")
+      ->type_name("TARGET");
+  app.add_option_function<std::string>(
+         "--graph-redecide",
+         [&config](const std::string& text) {
+           config.graph_redecide = plan::parse_graph_redecide(text);
+         },
+         "graph planners under --graph-target frontier: seen (decide again whenever a target "
+         "cell is seen; default) or explored (keep the region until it counts explored)")
+      ->type_name("RULE");
+  app.add_option("--rollout-base", config.rollout_base, "rollout: the base planner")
+      ->capture_default_str();
+  app.add_option("--rollout-candidates", config.rollout_candidates,
+                 "rollout: next-best nodes tried per deciding agent, >= 0")
+      ->capture_default_str();
+  app.add_flag("--rollout-stop", config.rollout_stop,
+               "rollout: also try 'this agent stops here' for each deciding agent");
+  app.add_option("--rollout-makespan-weight", config.rollout_makespan_weight,
+                 "rollout: cost = mean distance per agent + weight x makespan, >= 0")
+      ->capture_default_str();
 }
 
 std::pair<int, int> parse_agent_range(const std::string& text) {

@@ -73,6 +73,11 @@ TrialOutcome run_trial(const PreparedMap& prepared, const std::string& planner_n
   problem.start = start;
   problem.num_agents = agents;
   problem.seed = trial_seed;
+  problem.sim = sim_config;
+  if (prepared.context != nullptr &&
+      prepared.context->sensor_range_cells() == sim_config.sensor_range_cells) {
+    problem.context = prepared.context;
+  }
   planner->reset(problem);
   plan::PlannerController controller(*planner);
   TrialOutcome out;

@@ -19,9 +19,7 @@ void GraphFrontierPlanner::assign_nodes(const sim::World& world, std::span<const
     for (int k : available) {  // ascending ids; strict < keeps the lowest id on ties
       if (taken[static_cast<std::size_t>(k)])
         continue;
-      // From the centre's field, which the map's store keeps for every episode: path distances
-      // are exactly symmetric, so this is the agent's distance to the centre.
-      const double d = world.distances().field(tracker().centre(k)).distance(from);
+      const double d = node_distance(world, from, k);
       if (d < best_d) {
         best_d = d;
         best = k;

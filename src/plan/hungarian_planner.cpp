@@ -10,7 +10,11 @@ namespace magex::plan {
 
 void HungarianPlanner::assign_nodes(const sim::World& world, std::span<const int> idle_agents,
                                     const std::vector<int>& available, PlanResult& out) {
-  if (config().hungarian_reassign_all) {
+  // Under frontier targets with the kExplored rule every agent keeps its region until it counts
+  // explored, so only the agents without one are assigned.
+  const bool keep_regions =
+      frontier_targets() && config().graph_redecide == GraphRedecide::kExplored;
+  if (config().hungarian_reassign_all && !keep_regions) {
     reassign_all(world, out);
     return;
   }
@@ -22,14 +26,13 @@ void HungarianPlanner::assign_nodes(const sim::World& world, std::span<const int
   const int cols = static_cast<int>(available.size());
   std::vector<double> cost(static_cast<std::size_t>(rows) * static_cast<std::size_t>(cols));
   for (int j = 0; j < cols; ++j) {
-    // Targetable nodes have reachable centres, and every agent is in the start's component. The
-    // centres' fields stay in the map's store, and distances are exactly symmetric.
-    const map::DistanceField& field =
-        world.distances().field(tracker().centre(available[static_cast<std::size_t>(j)]));
+    // Targetable nodes have reachable centres (or undetected cells), and every agent is in the
+    // start's component.
+    const int node = available[static_cast<std::size_t>(j)];
     for (int i = 0; i < rows; ++i) {
       cost[static_cast<std::size_t>(i) * static_cast<std::size_t>(cols) +
            static_cast<std::size_t>(j)] =
-          field.distance(world.agent(agents[static_cast<std::size_t>(i)]).position);
+          node_distance(world, world.agent(agents[static_cast<std::size_t>(i)]).position, node);
     }
   }
   const AssignmentSolution solution = solve_assignment(cost, rows, cols);
@@ -41,23 +44,21 @@ void HungarianPlanner::assign_nodes(const sim::World& world, std::span<const int
 }
 
 void HungarianPlanner::reassign_all(const sim::World& world, PlanResult& out) {
-  const std::vector<int> nodes = tracker().unexplored_nodes();
+  const std::vector<int>& nodes = targetable_nodes();
   const int rows = world.num_agents();
   const int cols = static_cast<int>(nodes.size());
   if (cols == 0)
     return;
   std::vector<double> cost(static_cast<std::size_t>(rows) * static_cast<std::size_t>(cols));
   for (int j = 0; j < cols; ++j) {
-    // Fields from the node centres are reused across events (the cache keeps them), whereas
-    // fields from moving agents would be new at every event; distances are symmetric.
-    const map::DistanceField& field =
-        world.distances().field(tracker().centre(nodes[static_cast<std::size_t>(j)]));
+    // Under centre targets, fields from the node centres are reused across events (the cache
+    // keeps them); under frontier targets one field per agent serves every node.
+    const int node = nodes[static_cast<std::size_t>(j)];
     for (int i = 0; i < rows; ++i) {
-      const sim::AgentState& a = world.agent(i);
       // A moving agent finishes its step first: cost from the cell it enters next.
-      const Cell from = a.planning_cell();
+      const Cell from = world.agent(i).planning_cell();
       cost[static_cast<std::size_t>(i) * static_cast<std::size_t>(cols) +
-           static_cast<std::size_t>(j)] = field.distance(from);
+           static_cast<std::size_t>(j)] = node_distance(world, from, node);
     }
   }
   const AssignmentSolution solution = solve_assignment(cost, rows, cols);

@@ -52,14 +52,13 @@ void MtspPlanner::assign_nodes(const sim::World& world, std::span<const int> idl
       from = *s.target;
       rp.start_cost[static_cast<std::size_t>(a)] = world.distances().distance(from, s.position);
     }
-    // From the centres' fields, which the map's store keeps for every episode: path distances
-    // are exactly symmetric.
+    // Centre targets: from the centres' fields, which the map's store keeps for every episode
+    // (path distances are exactly symmetric). Frontier targets: to each node's nearest
+    // undetected cell from `from`; the legs between nodes stay centre to centre.
     for (int v = 0; v < n; ++v) {
       rp.agent_to_node[static_cast<std::size_t>(a) * static_cast<std::size_t>(n) +
                        static_cast<std::size_t>(v)] =
-          world.distances()
-              .field(tracker().centre(available[static_cast<std::size_t>(v)]))
-              .distance(from);
+          node_distance(world, from, available[static_cast<std::size_t>(v)]);
     }
   }
   const std::uint64_t seed = mix_seed(problem().seed, {events_++});

@@ -12,6 +12,7 @@
 #include "magex/plan/hungarian_planner.hpp"
 #include "magex/plan/mtsp_planner.hpp"
 #include "magex/plan/nearest_planner.hpp"
+#include "magex/plan/rollout_planner.hpp"
 
 namespace magex::plan {
 
@@ -33,6 +34,30 @@ ExploredRule parse_explored_rule(const std::string& text) {
   throw ConfigError("explored_rule", "'" + text + "'", "expected 'centre' or 'segment'");
 }
 
+std::string to_string(GraphTarget target) {
+  return target == GraphTarget::kFrontier ? "frontier" : "centre";
+}
+
+GraphTarget parse_graph_target(const std::string& text) {
+  if (text == "centre")
+    return GraphTarget::kCentre;
+  if (text == "frontier")
+    return GraphTarget::kFrontier;
+  throw ConfigError("graph_target", "'" + text + "'", "expected 'centre' or 'frontier'");
+}
+
+std::string to_string(GraphRedecide redecide) {
+  return redecide == GraphRedecide::kExplored ? "explored" : "seen";
+}
+
+GraphRedecide parse_graph_redecide(const std::string& text) {
+  if (text == "seen")
+    return GraphRedecide::kSeen;
+  if (text == "explored")
+    return GraphRedecide::kExplored;
+  throw ConfigError("graph_redecide", "'" + text + "'", "expected 'seen' or 'explored'");
+}
+
 void PlannerConfig::validate() const {
   // Written as negated ranges so that NaN fails too.
   if (!(explored_fraction > 0.0 && explored_fraction <= 1.0)) {
@@ -47,6 +72,17 @@ void PlannerConfig::validate() const {
   }
   if (mtsp_iterations < 0) {
     throw ConfigError("mtsp_iterations", std::to_string(mtsp_iterations), "must be >= 0");
+  }
+  if (rollout_candidates < 0) {
+    throw ConfigError("rollout_candidates", std::to_string(rollout_candidates), "must be >= 0");
+  }
+  if (!(rollout_makespan_weight >= 0.0 && std::isfinite(rollout_makespan_weight))) {
+    throw ConfigError("rollout_makespan_weight", format_number(rollout_makespan_weight),
+                      "must be finite and >= 0");
+  }
+  if (rollout_base.empty() || rollout_base == "rollout") {
+    throw ConfigError("rollout_base", "'" + rollout_base + "'",
+                      "must name a registered planner other than rollout");
   }
 }
 
@@ -81,6 +117,10 @@ PlannerRegistry::PlannerRegistry() {
       [](const PlannerConfig& c) { return std::make_unique<HungarianPlanner>(c); });
   add("mtsp", "min-max multi-agent routes over the unexplored nodes, replanned",
       [](const PlannerConfig& c) { return std::make_unique<MtspPlanner>(c); });
+  add("rollout",
+      "fortified rollout over a graph planner (--rollout-base): each candidate played to the end "
+      "(Bertsekas, Tsitsiklis and Wu 1997)",
+      [](const PlannerConfig& c) { return std::make_unique<RolloutPlanner>(c); });
   add("nearest", "nearest undetected cell not taken by another agent (simulator rule)",
       [](const PlannerConfig&) { return std::make_unique<NearestPlanner>(); });
 }

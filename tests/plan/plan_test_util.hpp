@@ -167,6 +167,7 @@ inline sim::EpisodeResult run_trial(const std::string& planner_name, const Plann
   problem.start = start;
   problem.num_agents = agents;
   problem.seed = seed;
+  problem.sim = sim_config;
   planner->reset(problem);
   PlannerController controller(*planner);
   return sim::run_episode(m, start, agents, controller, sim_config);

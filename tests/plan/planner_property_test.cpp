@@ -96,6 +96,28 @@ TEST(PlannerProperties, FinishRandomMapsWithFullCoverage) {
   }
 }
 
+TEST(PlannerProperties, FrontierTargetsFinishRandomMapsAndFloorPlans) {
+  // Both re-decide rules, both explored rules, a fraction below 1 (clean-up) now and then.
+  for (std::uint64_t seed = 0; seed < 16; ++seed) {
+    PlannerConfig config;
+    config.graph_target = GraphTarget::kFrontier;
+    config.graph_redecide = seed % 2 == 0 ? GraphRedecide::kSeen : GraphRedecide::kExplored;
+    config.explored_rule =
+        (seed / 2) % 2 == 0 ? ExploredRule::kSegmentDetected : ExploredRule::kCentreVisited;
+    if (seed % 5 == 4)
+      config.explored_fraction = 0.6;
+    check_scenario(random_scenario(200 + seed), 1 + static_cast<int>(seed % 6), config,
+                   2 + static_cast<int>(seed % 9));
+  }
+  for (std::uint64_t seed = 0; seed < 3; ++seed) {
+    PlannerConfig config;
+    config.graph_target = GraphTarget::kFrontier;
+    config.graph_redecide = seed == 1 ? GraphRedecide::kExplored : GraphRedecide::kSeen;
+    for (int agents : {1, 5, 10})
+      check_scenario(floorplan_scenario(seed), agents, config, 10);
+  }
+}
+
 TEST(PlannerProperties, FinishWhenNodesCountExploredEarly) {
   // A fraction below 1 marks nodes explored with cells undetected: the clean-up must finish.
   PlannerConfig config;

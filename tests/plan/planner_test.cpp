@@ -87,10 +87,9 @@ TEST(PlannerConfig, RejectsNegativeMtspIterations) {
 }
 
 TEST(PlannerRegistry, ListsTheBuiltInPlannersSorted) {
-  EXPECT_EQ(
-      PlannerRegistry::instance().names(),
-      (std::vector<std::string>{"frontier", "frontier-paper", "graph-frontier", "hungarian", "mtsp",
-                                "nearest"}));
+  EXPECT_EQ(PlannerRegistry::instance().names(),
+            (std::vector<std::string>{"frontier", "frontier-paper", "graph-frontier", "hungarian",
+                                      "mtsp", "nearest", "rollout"}));
 }
 
 TEST(PlannerRegistry, UnknownNameListsTheKnownOnes) {
@@ -98,7 +97,7 @@ TEST(PlannerRegistry, UnknownNameListsTheKnownOnes) {
       config_error([] { (void)PlannerRegistry::instance().create("hungarain", PlannerConfig{}); });
   EXPECT_EQ(msg,
             "unknown planner 'hungarain'; known: frontier, frontier-paper, graph-frontier, "
-            "hungarian, mtsp, nearest");
+            "hungarian, mtsp, nearest, rollout");
 }
 
 TEST(PlannerRegistry, CreatesEachPlannerUnderItsOwnName) {

@@ -27,6 +27,8 @@ namespace magex::plan {
 /// With PlannerConfig::hungarian_reassign_all every decision event re-solves the assignment of
 /// all agents to all unexplored nodes (path distance from each agent's cell, or the cell it is
 /// stepping into); a busy agent whose node changes is retargeted, the others keep going.
+/// Under GraphTarget::kFrontier with GraphRedecide::kExplored agents keep their regions until
+/// they count explored, so an event assigns only the agents without one (the idle-only rule).
 class HungarianPlanner final : public GraphPlanner {
  public:
   using GraphPlanner::GraphPlanner;

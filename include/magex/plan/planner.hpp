@@ -13,6 +13,8 @@
 #include "magex/map/grid_map.hpp"
 #include "magex/seg/region_graph.hpp"
 #include "magex/sim/episode.hpp"
+#include "magex/sim/map_context.hpp"
+#include "magex/sim/sim_config.hpp"
 #include "magex/sim/world.hpp"
 
 namespace magex::plan {
@@ -28,6 +30,28 @@ std::string to_string(ExploredRule rule);
 /// Parses "centre" or "segment"; throws ConfigError otherwise.
 ExploredRule parse_explored_rule(const std::string& text);
 
+/// What a graph planner's agent heads for once it is assigned a region-graph node; one rule for
+/// every graph planner (graph-frontier, hungarian, mtsp, and rollout over them).
+enum class GraphTarget {
+  kCentre,    ///< the node's centre cell (Luo et al. 2019; the default)
+  kFrontier,  ///< the region's nearest undetected reachable cell from the agent, retargeted when
+              ///< seen
+};
+/// "centre" or "frontier".
+std::string to_string(GraphTarget target);
+/// Parses "centre" or "frontier"; throws ConfigError otherwise.
+GraphTarget parse_graph_target(const std::string& text);
+
+/// Under GraphTarget::kFrontier, which event re-decides an agent's node.
+enum class GraphRedecide {
+  kSeen,      ///< a new decision whenever the agent's target cell is seen (the default)
+  kExplored,  ///< the agent keeps its region (next nearest undetected cell) until it is explored
+};
+/// "seen" or "explored".
+std::string to_string(GraphRedecide redecide);
+/// Parses "seen" or "explored"; throws ConfigError otherwise.
+GraphRedecide parse_graph_redecide(const std::string& text);
+
 /// Settings of the planners; each planner reads the fields it needs.
 struct PlannerConfig {
   ExploredRule explored_rule = ExploredRule::kSegmentDetected;
@@ -42,6 +66,12 @@ struct PlannerConfig {
   /// makes it equal to graph-frontier.
   bool hungarian_reassign_all = true;
   std::string model_path;  ///< learned planners: the model file
+  GraphTarget graph_target = GraphTarget::kCentre;      ///< graph planners: what a target is
+  GraphRedecide graph_redecide = GraphRedecide::kSeen;  ///< graph planners under kFrontier
+  std::string rollout_base = "hungarian";  ///< rollout: the base planner's registered name
+  int rollout_candidates = 2;              ///< rollout: next-best nodes tried per agent, >= 0
+  bool rollout_stop = false;               ///< rollout: also try "this agent stops here"
+  double rollout_makespan_weight = 0.0;    ///< rollout: cost = mean distance + w makespan, >= 0
   /// Throws ConfigError naming the field when out of range.
   void validate() const;
 };
@@ -53,6 +83,10 @@ struct Problem {
   Cell start;
   int num_agents = 1;
   std::uint64_t seed = 0;  ///< the trial's own stream, for stochastic planners
+  /// The episode's simulator settings and (optionally) its map context, for planners that
+  /// simulate the episode themselves (rollout); without a context, MapContext::shared is used.
+  sim::SimConfig sim;
+  std::shared_ptr<const sim::MapContext> context;
 };
 
 /// What a planner needs and is.
