@@ -7,8 +7,11 @@
 // frontier probe (tests/data/models/), so the frontier features' distance fields are measured too.
 #include <benchmark/benchmark.h>
 
+#include <algorithm>
+#include <chrono>
 #include <filesystem>
 #include <memory>
+#include <span>
 #include <string>
 #include <utility>
 #include <vector>
@@ -23,8 +26,10 @@
 #include "magex/plan/planner.hpp"
 #include "magex/seg/region_graph_builder.hpp"
 #include "magex/seg/segmenter.hpp"
+#include "magex/sim/episode.hpp"
 #include "magex/sim/lidar.hpp"
 #include "magex/sim/map_context.hpp"
+#include "magex/sim/simulation.hpp"
 #include "magex/sim/world.hpp"
 
 namespace {
@@ -160,14 +165,96 @@ void BM_MakespanLowerBound(benchmark::State& state) {
 }
 BENCHMARK(BM_MakespanLowerBound)->Unit(benchmark::kMillisecond);
 
+// The rollout planner's decision time: the first state.range(1) decision events of an episode on
+// lab_f_scan/6 from the fixture's start with state.range(0) agents, rollout over hungarian with
+// frontier targets (2 candidates per deciding agent), every event timed; the counters give the
+// median and the largest per event, the events, and the mean distance walked by then. (Early
+// events are the dearest: their rollouts are the longest.)
+class TimedController final : public sim::Controller {
+ public:
+  explicit TimedController(plan::Planner& planner) : inner_(planner) {}
+  void decide(const sim::World& world, std::span<const int> idle,
+              std::vector<sim::Assignment>& out) override {
+    const auto t0 = std::chrono::steady_clock::now();
+    inner_.decide(world, idle, out);
+    ms.push_back(
+        std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count());
+  }
+  bool should_replan(const sim::World& world, int agent) override {
+    return inner_.should_replan(world, agent);
+  }
+  std::vector<double> ms;
+
+ private:
+  plan::PlannerController inner_;
+};
+
+void BM_RolloutEpisode(benchmark::State& state) {
+  const Fixture& f = fixture();
+  const int agents = static_cast<int>(state.range(0));
+  const int events = static_cast<int>(state.range(1));
+  const auto context = std::make_shared<const sim::MapContext>(f.map, kRangeCells);
+  std::vector<Cell> centres;
+  for (const auto& node : f.graph.nodes)
+    centres.push_back(node.centre);
+  context->distances()->keep(centres);
+  sim::SimConfig sc;
+  sc.record_trace = false;
+  std::vector<double> ms;
+  double mean = 0.0;
+  for (auto _ : state) {
+    plan::PlannerConfig config;
+    config.graph_target = plan::GraphTarget::kFrontier;
+    config.rollout_base = "hungarian";
+    auto planner = plan::PlannerRegistry::instance().create("rollout", config);
+    plan::Problem problem;
+    problem.map = &context->map();
+    problem.graph = &f.graph;
+    problem.start = f.start;
+    problem.num_agents = agents;
+    problem.seed = 3;
+    problem.sim = sc;
+    problem.context = context;
+    planner->reset(problem);
+    TimedController controller(*planner);
+    sim::Simulation simulation(context, f.start, agents, sc);
+    std::vector<sim::Assignment> out;
+    for (int event = 0; event < events && !simulation.done(); ++event) {
+      out.clear();
+      controller.decide(simulation.world(), simulation.idle_agents(), out);
+      simulation.step(out, &controller);
+    }
+    mean = simulation.take_result().mean_distance;
+    ms = controller.ms;
+  }
+  std::sort(ms.begin(), ms.end());
+  state.counters["median_ms"] = ms.empty() ? 0.0 : ms[ms.size() / 2];
+  state.counters["max_ms"] = ms.empty() ? 0.0 : ms.back();
+  state.counters["events"] = static_cast<double>(ms.size());
+  state.counters["mean_distance"] = mean;
+  state.SetLabel(f.map_name);
+}
+BENCHMARK(BM_RolloutEpisode)
+    ->Args({1, 12})
+    ->Args({4, 12})
+    ->Args({10, 12})
+    ->Iterations(1)
+    ->Unit(benchmark::kSecond);
+
 const bool kRegistered = [] {
   // MAG-DQN under the team rule: the committed model (paper+territory: the centre fields
   // Hungarian's costs use) and the hand-set frontier probe (paper+territory+frontier: one more
   // distance field per agent and event), so the cost of the frontier columns is measured.
   std::vector<std::pair<std::string, plan::PlannerConfig>> planners;
   for (const std::string& name : exp::planner_registry().names()) {
-    if (name != "magdqn")
+    if (name != "magdqn" && name != "rollout")  // rollout: BM_RolloutEpisode
       planners.push_back({name, plan::PlannerConfig{}});
+  }
+  // The graph planners under frontier targets (one field per agent instead of the centres').
+  for (const std::string name : {"graph-frontier", "hungarian", "mtsp"}) {
+    plan::PlannerConfig config;
+    config.graph_target = plan::GraphTarget::kFrontier;
+    planners.push_back({name + "@frontier", config});
   }
   for (const auto& [label, model] :
        {std::pair<std::string, std::string>{"magdqn", "models/magdqn.json"},
@@ -179,7 +266,8 @@ const bool kRegistered = [] {
   for (int which = 0; which < 2; ++which) {
     for (const bool cold : {false, true}) {
       for (const auto& [label, config] : planners) {
-        const std::string name = label.rfind("magdqn", 0) == 0 ? "magdqn" : label;
+        const std::string name =
+            label.rfind("magdqn", 0) == 0 ? "magdqn" : label.substr(0, label.find('@'));
         const std::string bench = std::string("BM_PlanDecision/") +
                                   (which == 0 ? "lab_f_scan" : "office_g") +
                                   (cold ? "/cold/" : "/warm/") + label;

@@ -74,6 +74,8 @@ void add_eval_command(CLI::App& parent) {
   app->add_flag("--no-wall-time", o->no_wall_time,
                 "leave trials.csv's wall_s empty, so the file is byte-identical for one seed");
   app->add_flag("--fail-fast", o->config.fail_fast, "stop at the first failed trial");
+  app->add_flag("--team-lower-bound", o->config.team_lower_bound,
+                "lower_bound column: the team-aware makespan bound per start and team size");
   app->add_option("--out", o->out,
                   "output folder; rerunning with the same folder resumes (default runs/eval-<utc>)")
       ->type_name("DIR");

@@ -99,7 +99,7 @@ nlohmann::json EvalConfig::identity() const {
         {"floorplan_size", {m.floorplan.width_cells, m.floorplan.height_cells}},
     });
   }
-  return {
+  nlohmann::json out = {
       {"maps", maps_json},
       {"agents", {agents_min, agents_max}},
       {"trials", trials},
@@ -118,6 +118,21 @@ nlohmann::json EvalConfig::identity() const {
       {"model", planner.model_path},
       {"segmentation", segmentation.to_json()},
   };
+  // Written only when they differ from the defaults, so results made before they existed keep
+  // their identity.
+  if (planner.graph_target != plan::GraphTarget::kCentre) {
+    out["graph_target"] = plan::to_string(planner.graph_target);
+    out["graph_redecide"] = plan::to_string(planner.graph_redecide);
+  }
+  if (team_lower_bound)
+    out["lower_bound"] = "team";
+  if (std::find(planners.begin(), planners.end(), "rollout") != planners.end()) {
+    out["rollout_base"] = planner.rollout_base;
+    out["rollout_candidates"] = planner.rollout_candidates;
+    out["rollout_stop"] = planner.rollout_stop;
+    out["rollout_makespan_weight"] = planner.rollout_makespan_weight;
+  }
+  return out;
 }
 
 EvalSweep::EvalSweep(const EvalConfig& config) : config_(config) {
@@ -142,6 +157,14 @@ EvalSweep::EvalSweep(const EvalConfig& config) : config_(config) {
       const Cell start = trial_start(maps_[m].map, maps_[m].name, config_.seed, t);
       starts_[m].push_back({start, plan::makespan_lower_bound(*maps_[m].context, start,
                                                               config_.sim.coverage_target)});
+      if (config_.team_lower_bound) {
+        for (int a : team_sizes(config_)) {
+          starts_[m].back().team_bounds.push_back(
+              plan::team_makespan_lower_bound(*maps_[m].context, start, a,
+                                              config_.sim.coverage_target)
+                  .bound);
+        }
+      }
     }
   }
   for (std::size_t m = 0; m < maps_.size(); ++m) {
@@ -185,6 +208,8 @@ TrialRow EvalSweep::run(std::size_t j) const {
     row.status = std::string("error:") + e.what();
   }
   row.lower_bound = si.lower_bound;
+  if (config_.team_lower_bound)
+    row.lower_bound = si.team_bounds.at(static_cast<std::size_t>(job.agents - config_.agents_min));
   if (config_.wall_time) row.wall_s = std::chrono::duration<double>(Clock::now() - t0).count();
   return row;
 }

@@ -34,6 +34,9 @@ struct EvalConfig {
   int threads = 0;          ///< 0: all cores; results do not depend on it
   bool wall_time = true;    ///< fill trials.csv's wall_s (the only column that varies run to run)
   bool fail_fast = false;   ///< stop at the first failed trial instead of recording it
+  /// Write plan::team_makespan_lower_bound (per start and team size) to trials.csv's
+  /// lower_bound column instead of the any-team plan::makespan_lower_bound.
+  bool team_lower_bound = false;
   /// Throws ConfigError: empty or inverted agent range, zero trials, unknown or no planners.
   void validate() const;
   /// Everything that determines the results (not threads): compared on resume.
@@ -83,6 +86,7 @@ class EvalSweep {
   struct StartInfo {
     Cell start;
     double lower_bound;
+    std::vector<double> team_bounds;  // per team size from agents_min, when asked for
   };
   EvalConfig config_;
   std::vector<PreparedMap> maps_;
