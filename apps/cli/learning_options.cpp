@@ -24,6 +24,9 @@ void add_learning_options(CLI::App& app, learn::TrainConfig& config, LearningOpt
   app.add_flag("--state-value", config.network.state_value,
                "learn a state value V(s) from the mean node features beside the per-node "
                "advantages (dueling); decisions use the advantages, recorded in the model file");
+  app.add_flag("--learned-prior", config.network.learned_prior,
+               "make the distance prior's weights parameters of the network, started from "
+               "--distance-prior and trained with the rest; recorded in the model file");
   app.add_option("--decision", config.network.decision,
                  "how Q-values become targets: sequential (the paper's: idle agents in index "
                  "order), joint (the idle agents together, maximising their summed Q) or team "

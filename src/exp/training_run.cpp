@@ -110,6 +110,8 @@ nlohmann::json training_identity(const learn::TrainConfig& c) {
     identity["n_step"] = c.n_step;
   if (c.network.state_value)
     identity["state_value"] = true;
+  if (c.network.learned_prior)
+    identity["learned_prior"] = true;
   if (c.min_agents_per_node > 0.0)
     identity["min_agents_per_node"] = c.min_agents_per_node;
   return identity;

@@ -62,7 +62,8 @@ std::size_t ChebGcnConfig::parameter_count() const {
     in = out;
   }
   return count + static_cast<std::size_t>(in) + 1 +
-         (state_value ? static_cast<std::size_t>(input_features) : 0);
+         (state_value ? static_cast<std::size_t>(input_features) : 0) +
+         (learned_prior ? static_cast<std::size_t>(input_features) : 0);
 }
 
 namespace {
@@ -185,9 +186,17 @@ BasicChebGcn<Scalar>::BasicChebGcn(const ChebGcnConfig& config, std::uint64_t se
   }
   head_ = offset;
   glorot(head_, static_cast<std::size_t>(in), in, 1.0);
-  prior_.assign(config_.input_prior.begin(), config_.input_prior.end());
   value_ = head_ + static_cast<std::size_t>(in) + 1;  // u starts at zero: V(s) = 0
-  MAGEX_CHECK_EQ(value_ + (config_.state_value ? config_.input_features : 0), parameters_.size());
+  prior_offset_ = value_ + (config_.state_value ? config_.input_features : 0);
+  if (config_.learned_prior) {
+    // The learned prior starts from the given one (zero without one).
+    for (std::size_t f = 0; f < config_.input_prior.size(); ++f)
+      parameters_[prior_offset_ + f] = static_cast<Scalar>(config_.input_prior[f]);
+    MAGEX_CHECK_EQ(prior_offset_ + config_.input_features, parameters_.size());
+  } else {
+    prior_.assign(config_.input_prior.begin(), config_.input_prior.end());
+    MAGEX_CHECK_EQ(prior_offset_, parameters_.size());
+  }
 }
 
 template <typename Scalar>
@@ -267,7 +276,8 @@ void BasicChebGcn<Scalar>::q_values(const Laplacian& graph, const Matrix& featur
   q.resize(graph.nodes());
   q.noalias() = ws.head_in * w;
   q.array() += parameters_[head_ + layers_.back().out];
-  if (!prior_.empty()) q.noalias() += features * prior_vector();
+  if (has_prior())
+    q.noalias() += features * prior_vector();
 }
 
 template <typename Scalar>
@@ -307,7 +317,7 @@ void BasicChebGcn<Scalar>::q_values_batch(const Laplacian& graph,
     ws.q.array() += c;
     // ws.q holds node-major n x B; callers want one row per state.
     q = Eigen::Map<const Matrix>(ws.q.data(), n, batch).transpose();
-    if (!prior_.empty()) {
+    if (has_prior()) {
       for (int b = 0; b < batch; ++b) q.row(b).noalias() += (*states[b] * prior_vector()).transpose();
     }
     return;
@@ -332,7 +342,7 @@ void BasicChebGcn<Scalar>::q_values_batch(const Laplacian& graph,
     const int row = ws.support[i];
     q(row % batch, row / batch) = ws.q(static_cast<Eigen::Index>(i)) + c;
   }
-  if (!prior_.empty()) {
+  if (has_prior()) {
     for (std::size_t i = 0; i < ws.support.size(); ++i) {
       const int row = ws.support[i];
       q(row % batch, row / batch) += states[row % batch]->row(row / batch).dot(prior_vector());
@@ -428,8 +438,13 @@ void BasicChebGcn<Scalar>::forward_chosen(const Laplacian& graph,
   q.resize(batch);
   q.noalias() = ws.head_in * w;
   q.array() += parameters_[head_ + layer.out];
-  if (!prior_.empty()) {
+  if (has_prior()) {
     for (int b = 0; b < batch; ++b) q(b) += states[b]->row(actions[b]).dot(prior_vector());
+  }
+  if (config_.learned_prior) {
+    ws.chosen_inputs.resize(batch, config_.input_features);
+    for (int b = 0; b < batch; ++b)
+      ws.chosen_inputs.row(b) = states[b]->row(actions[b]);
   }
   if (config_.state_value) {
     ws.state_means.resize(batch, config_.input_features);
@@ -468,6 +483,13 @@ void BasicChebGcn<Scalar>::backward_chosen(const Laplacian& graph, std::span<con
     MAGEX_CHECK_EQ(ws.state_means.rows(), batch);
     Eigen::Map<Vector>(gradient.data() + value_, config_.input_features).noalias() +=
         ws.state_means.transpose() * dq;
+  }
+
+  // Learned prior: q_b += X_b[a_b] . p; X_b[a_b] is block 0 of stacked[0]'s chosen rows.
+  if (config_.learned_prior) {
+    MAGEX_CHECK_EQ(ws.chosen_inputs.rows(), batch);
+    Eigen::Map<Vector>(gradient.data() + prior_offset_, config_.input_features).noalias() +=
+        ws.chosen_inputs.transpose() * dq;
   }
 
   // Head: q_b = h_b . w + c.
@@ -526,6 +548,85 @@ void BasicChebGcn<Scalar>::backward_chosen(const Laplacian& graph, std::span<con
     if (l == 0) break;
     Matrix& grad_in = ws.grad_stacked[l];
     grad_in.noalias() = ws.grad_pre[l] * theta_of(layer).transpose();
+    chebyshev_backward<Scalar>(graph, grad_in, batch, layer.in, order);
+    ws.grad_pre[l - 1] = grad_in.leftCols(layer.in).array() * relu_mask<Scalar>(ws.pre[l - 1]);
+  }
+}
+
+template <typename Scalar>
+void BasicChebGcn<Scalar>::forward_all(const Laplacian& graph,
+                                       std::span<const Matrix* const> states, Workspace& ws,
+                                       Matrix& q) const {
+  const int batch = static_cast<int>(states.size());
+  const int n = graph.nodes();
+  const int features = config_.input_features;
+  prepare(graph, batch, ws);
+  stack_inputs(states, ws);
+  forward_layers(graph, static_cast<int>(layers_.size()), ws);
+  const int top = layers_.back().out;
+  const Eigen::Map<const Vector> w(parameters_.data() + head_, top);
+  ws.q.resize(ws.head_in.rows());
+  ws.q.noalias() = ws.head_in * w;
+  ws.q.array() += parameters_[head_ + top];
+  q = Eigen::Map<const Matrix>(ws.q.data(), n, batch).transpose();
+  ws.state_means.resize(batch, features);
+  for (int b = 0; b < batch; ++b) {
+    const Matrix& x = *states[b];
+    if (has_prior())
+      q.row(b).noalias() += (x * prior_vector()).transpose();
+    ws.state_means.row(b) = x.colwise().mean();
+    if (config_.state_value)
+      q.row(b).array() += ws.state_means.row(b).dot(value_vector().transpose());
+  }
+}
+
+template <typename Scalar>
+void BasicChebGcn<Scalar>::backward_all(const Laplacian& graph, const Matrix& grad_q, Workspace& ws,
+                                        std::span<Scalar> gradient) const {
+  const int batch = ws.batch;
+  const int n = ws.nodes;
+  const int features = config_.input_features;
+  MAGEX_CHECK_EQ(graph.nodes(), n);
+  MAGEX_CHECK_EQ(grad_q.rows(), batch);
+  MAGEX_CHECK_EQ(grad_q.cols(), n);
+  MAGEX_CHECK_EQ(gradient.size(), parameters_.size());
+  const int order = config_.chebyshev_order;
+  const int last = static_cast<int>(layers_.size()) - 1;
+  // Node-major d loss / d q: row v B + b, the layout of the stacked matrices.
+  Vector dq(static_cast<Eigen::Index>(n) * batch);
+  for (int v = 0; v < n; ++v)
+    for (int b = 0; b < batch; ++b)
+      dq(static_cast<Eigen::Index>(v) * batch + b) = grad_q(b, v);
+  // State value: q(b, v) += mean row of s_b . u for every v. Learned prior: q(b, v) += X_b[v] . p,
+  // and X_b[v] is row v B + b of block 0 of stacked[0].
+  if (config_.state_value) {
+    const Vector row_sums = grad_q.rowwise().sum();
+    Eigen::Map<Vector>(gradient.data() + value_, features).noalias() +=
+        ws.state_means.transpose() * row_sums;
+  }
+  if (config_.learned_prior) {
+    Eigen::Map<Vector>(gradient.data() + prior_offset_, features).noalias() +=
+        ws.stacked[0].leftCols(features).transpose() * dq;
+  }
+  const LayerView& top = layers_[last];
+  const Eigen::Map<const Vector> w(parameters_.data() + head_, top.out);
+  Eigen::Map<Vector>(gradient.data() + head_, top.out).noalias() += ws.head_in.transpose() * dq;
+  gradient[head_ + top.out] += dq.sum();
+  ws.grad_pre[last].noalias() = dq * w.transpose();
+  ws.grad_pre[last].array() *= relu_mask<Scalar>(ws.pre[last]);
+  for (int l = last; l >= 0; --l) {
+    const LayerView& layer = layers_[l];
+    const Eigen::Map<const Matrix> theta(parameters_.data() + layer.theta,
+                                         static_cast<Eigen::Index>(order) * layer.in, layer.out);
+    Eigen::Map<Matrix>(gradient.data() + layer.theta, static_cast<Eigen::Index>(order) * layer.in,
+                       layer.out)
+        .noalias() += ws.stacked[l].transpose() * ws.grad_pre[l];
+    Eigen::Map<Vector>(gradient.data() + layer.bias, layer.out) +=
+        ws.grad_pre[l].colwise().sum().transpose();
+    if (l == 0)
+      break;
+    Matrix& grad_in = ws.grad_stacked[l];
+    grad_in.noalias() = ws.grad_pre[l] * theta.transpose();
     chebyshev_backward<Scalar>(graph, grad_in, batch, layer.in, order);
     ws.grad_pre[l - 1] = grad_in.leftCols(layer.in).array() * relu_mask<Scalar>(ws.pre[l - 1]);
   }

@@ -115,6 +115,8 @@ nlohmann::json network_json(const ChebGcn& network) {
   if (config.decision != kSequentialDecision)
     doc["decision"] = config.decision;
   if (config.state_value) doc["state_value"] = true;
+  if (config.learned_prior)
+    doc["learned_prior"] = true;
   doc["parameter_count"] = network.parameter_count();
   nlohmann::json params = nlohmann::json::array();
   for (float p : network.parameters()) params.push_back(p);
@@ -149,6 +151,13 @@ ChebGcn network_from_json(const nlohmann::json& doc, const std::string& where,
                                   ", expected true or false");
     }
     config.state_value = it->get<bool>();
+  }
+  if (const auto it = doc.find("learned_prior"); it != doc.end()) {
+    if (!it->is_boolean()) {
+      throw InputError(where, "field 'learned_prior' has the wrong type: " + it->dump() +
+                                  ", expected true or false");
+    }
+    config.learned_prior = it->get<bool>();
   }
   try {
     config.validate();
@@ -187,6 +196,12 @@ ChebGcn network_from_json(const nlohmann::json& doc, const std::string& where,
       throw InputError(where, "built " + with(config.state_value) +
                                   " a state value, the options ask for a network " +
                                   with(expected->state_value) + " one (--state-value)");
+    }
+    if (config.learned_prior != expected->learned_prior) {
+      const auto with = [](bool on) { return on ? std::string("with") : std::string("without"); };
+      throw InputError(where, "built " + with(config.learned_prior) +
+                                  " a learned prior, the options ask for a network " +
+                                  with(expected->learned_prior) + " one (--learned-prior)");
     }
     if (config.decision != expected->decision) {
       throw InputError(where, "built for decision rule '" + config.decision +

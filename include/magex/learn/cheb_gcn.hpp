@@ -36,6 +36,12 @@ struct ChebGcnConfig {
   /// "paper+territory" and -kTerritoryUnits on column 4 it is minus the path distance in mean
   /// edge lengths, the distance reward of reaching v, so the network learns the rest.
   std::vector<float> input_prior;
+  /// The prior's weights are parameters of the network (the last F_0 of the flat vector),
+  /// initialised from input_prior (zero when it is empty) and trained with everything else:
+  /// Q(s, v) += X[v] . p with p learned, "a learned residual on a classical score" learned
+  /// through and through. Recorded in model files as "learned_prior"; off by default (the fixed
+  /// prior of the committed models).
+  bool learned_prior = false;
   /// How the planner turns Q-values into targets, recorded in model files (absent = sequential):
   /// "sequential" (the paper's: idle agents pick their argmax in index order), "joint" (the idle
   /// agents of an event together, maximising the sum of their Q-values) or "team" (at every
@@ -57,7 +63,7 @@ struct ChebGcnConfig {
   /// decision rule.
   void validate() const;
   /// Number of parameters: sum over layers of K F_in F_out + F_out, plus F_last + 1 for the head,
-  /// plus F_0 for the state value when state_value is set.
+  /// plus F_0 for the state value when state_value is set, plus F_0 for a learned prior.
   std::size_t parameter_count() const;
   bool operator==(const ChebGcnConfig&) const = default;
 };
@@ -88,6 +94,7 @@ struct ChebGcnWorkspace {
   RowMatrix<Scalar> head_in;               ///< activations entering the head
   RowMatrix<Scalar> q_rows;                ///< masked single-state output
   RowMatrix<Scalar> state_means;           ///< per state of the last forward_chosen: its mean row
+  RowMatrix<Scalar> chosen_inputs;         ///< forward_chosen with a learned prior: X_b[a_b]
   Eigen::Matrix<Scalar, Eigen::Dynamic, 1> q;  ///< head output
   int nodes = 0;
   int batch = 0;
@@ -123,10 +130,16 @@ class BasicChebGcn {
   std::span<const Scalar> parameters() const { return parameters_; }
   std::size_t parameter_count() const { return parameters_.size(); }
   /// Sets the head's weights and offset (and the state value's weights) to zero, so every output
-  /// is the input prior alone.
+  /// is the input prior alone (a learned prior keeps its current weights).
   void zero_head() {
-    std::fill(parameters_.begin() + static_cast<std::ptrdiff_t>(head_), parameters_.end(),
-              Scalar(0));
+    std::fill(parameters_.begin() + static_cast<std::ptrdiff_t>(head_),
+              parameters_.begin() + static_cast<std::ptrdiff_t>(prior_offset_), Scalar(0));
+  }
+  /// The prior's weights as they act now: the learned ones (ChebGcnConfig::learned_prior), the
+  /// fixed input_prior, or empty for none.
+  std::vector<Scalar> prior_weights() const {
+    const auto p = prior_vector();
+    return std::vector<Scalar>(p.data(), p.data() + p.size());
   }
 
   /// Q(s, v) for every node v of one state: `features` is n x F_0; q becomes size n. With a
@@ -158,6 +171,18 @@ class BasicChebGcn {
   void backward_chosen(const Laplacian& graph, std::span<const Scalar> grad_q, Workspace& ws,
                        std::span<Scalar> gradient) const;
 
+  /// Q(s_b, v) at every node of B states sharing one graph, keeping in `ws` what backward_all
+  /// needs: q becomes B x n (row b = state b), with the state value V(s_b) included (unlike
+  /// q_values_batch, whose rows are the advantages). For losses over every node of a state
+  /// (imitation: a softmax over the valid nodes, a regression on teacher values).
+  void forward_all(const Laplacian& graph, std::span<const Matrix* const> states, Workspace& ws,
+                   Matrix& q) const;
+
+  /// Adds d loss / d parameters to `gradient`, given d loss / d q (B x n, as forward_all's q)
+  /// for the last forward_all call on `ws` (same graph).
+  void backward_all(const Laplacian& graph, const Matrix& grad_q, Workspace& ws,
+                    std::span<Scalar> gradient) const;
+
  private:
   struct LayerView {
     std::size_t theta = 0;  ///< offset of Theta in parameters_
@@ -174,9 +199,14 @@ class BasicChebGcn {
   std::vector<LayerView> layers_;
   std::size_t head_ = 0;  ///< offset of the head weights; the offset c follows them
   std::size_t value_ = 0;  ///< offset of the state value's weights u (with state_value)
+  /// Offset of a learned prior's weights (parameters_.size() without one).
+  std::size_t prior_offset_ = 0;
   std::vector<Scalar> parameters_;
-  std::vector<Scalar> prior_;  ///< config_.input_prior in Scalar
+  std::vector<Scalar> prior_;  ///< config_.input_prior in Scalar (fixed prior only)
+  bool has_prior() const { return config_.learned_prior || !prior_.empty(); }
   Eigen::Map<const Vector> prior_vector() const {
+    if (config_.learned_prior)
+      return Eigen::Map<const Vector>(parameters_.data() + prior_offset_, config_.input_features);
     return Eigen::Map<const Vector>(prior_.data(), static_cast<Eigen::Index>(prior_.size()));
   }
   /// The state value's weights u (only with ChebGcnConfig::state_value).
