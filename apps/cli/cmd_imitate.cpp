@@ -28,6 +28,7 @@ namespace fs = std::filesystem;
 struct ImitateOptions {
   learn::ImitationConfig config;
   std::string demos;
+  std::string validation_demos;
   std::vector<int> widths{32, 32};
   double distance_prior = 0.0;
   std::string decision;  ///< empty: the demonstrations'
@@ -46,9 +47,17 @@ std::string number(double x) {
 
 void run(ImitateOptions& o) {
   const auto t0 = std::chrono::steady_clock::now();
-  auto demos = std::make_shared<const learn::Demonstrations>(learn::read_demonstrations(o.demos));
-  if (demos->episodes.empty())
+  learn::Demonstrations read = learn::read_demonstrations(o.demos);
+  if (read.episodes.empty())
     throw InputError(o.demos, "holds no finished episode to learn from");
+  std::optional<std::vector<bool>> held_out;
+  if (!o.validation_demos.empty()) {
+    auto [merged, flags] = learn::merge_demonstrations(
+        std::move(read), learn::read_demonstrations(o.validation_demos), o.validation_demos);
+    read = std::move(merged);
+    held_out = std::move(flags);
+  }
+  auto demos = std::make_shared<const learn::Demonstrations>(std::move(read));
   const double read_s =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   learn::ImitationConfig& c = o.config;
@@ -71,7 +80,7 @@ void run(ImitateOptions& o) {
   const fs::path csv = dir / "imitate.csv";
   constexpr const char* kHeader =
       "epoch,train_loss,validation_loss,validation_agreement,train_rows,validation_rows";
-  learn::ImitationTrainer trainer(c, demos, std::move(initial));
+  learn::ImitationTrainer trainer(c, demos, std::move(initial), held_out);
   if (o.resume && fs::exists(checkpoint)) {
     trainer.load_checkpoint(checkpoint);
     log_info("resuming after epoch " + std::to_string(trainer.epoch()));
@@ -79,6 +88,7 @@ void run(ImitateOptions& o) {
   exp::truncate_training_log(csv, kHeader, trainer.epoch() + 1);
   nlohmann::json manifest = {{"command", command_line()},
                              {"demos", o.demos},
+                             {"validation_demos", o.validation_demos},
                              {"teacher", demos->header.teacher},
                              {"episodes", demos->episodes.size()},
                              {"train_rows", trainer.train_samples().size()},
@@ -132,6 +142,10 @@ void add_imitate_command(CLI::App& parent) {
       "model file feeds the magdqn planner and `magex train --model` (docs/learning.md)");
   app->add_option("--demos", o->demos, "the demonstration folder (or its demos.bin)")
       ->required()
+      ->type_name("DIR");
+  app->add_option("--validation-demos", o->validation_demos,
+                  "hold out these demonstrations (e.g. on validation-split maps) for the "
+                  "held-out loss and agreement, instead of --validation-fraction of --demos")
       ->type_name("DIR");
   app->add_option("--widths", o->widths, "Chebyshev layer widths")->capture_default_str();
   app->add_option("--chebyshev-order", c.network.chebyshev_order, "K")->capture_default_str();

@@ -156,9 +156,31 @@ double imitation_row_loss(const ImitationConfig& config, std::span<const double>
   return loss;
 }
 
+std::pair<Demonstrations, std::vector<bool>> merge_demonstrations(Demonstrations a,
+                                                                  Demonstrations b,
+                                                                  const std::string& b_source) {
+  if (a.header.feature_set != b.header.feature_set || a.header.features != b.header.features ||
+      a.header.decision != b.header.decision)
+    throw InputError(b_source, "recorded with feature set '" + b.header.feature_set +
+                                   "' and decision rule '" + b.header.decision +
+                                   "', the training demonstrations with '" + a.header.feature_set +
+                                   "' and '" + a.header.decision + "'");
+  std::vector<bool> from_b(a.episodes.size(), false);
+  const auto offset = static_cast<std::uint32_t>(a.header.maps.size());
+  for (DemoMap& m : b.header.maps)
+    a.header.maps.push_back(std::move(m));
+  for (DemoEpisode& e : b.episodes) {
+    e.map += offset;
+    a.episodes.push_back(std::move(e));
+    from_b.push_back(true);
+  }
+  return {std::move(a), std::move(from_b)};
+}
+
 ImitationTrainer::ImitationTrainer(const ImitationConfig& config,
                                    std::shared_ptr<const Demonstrations> demos,
-                                   std::optional<ChebGcn> initial)
+                                   std::optional<ChebGcn> initial,
+                                   std::optional<std::vector<bool>> held_out)
     : config_(config),
       demos_(std::move(demos)),
       network_(initial ? std::move(*initial)
@@ -177,10 +199,13 @@ ImitationTrainer::ImitationTrainer(const ImitationConfig& config,
     network_.zero_head();
   gradient_.assign(network_.parameter_count(), 0.0f);
   distinct_ = h.decision != "sequential";
+  if (held_out)
+    MAGEX_CHECK_EQ(held_out->size(), demos_->episodes.size());
   for (std::size_t e = 0; e < demos_->episodes.size(); ++e) {
     const DemoEpisode& episode = demos_->episodes[e];
     Rng held(mix_seed(config_.seed, {hash_string("validation"), episode.episode}));
-    const bool validation = held.uniform01() < config_.validation_fraction;
+    const bool validation =
+        held_out ? (*held_out)[e] : held.uniform01() < config_.validation_fraction;
     for (std::size_t t = 0; t < episode.turns.size(); ++t) {
       const DemoTurn& turn = episode.turns[t];
       std::vector<std::uint8_t> seen(static_cast<std::size_t>(turn.nodes), 0);

@@ -67,6 +67,13 @@ double imitation_row_loss(const ImitationConfig& config, std::span<const double>
                           std::span<const int> value_nodes, std::span<const float> values,
                           std::span<double> grad);
 
+/// `a`'s episodes then `b`'s in one set (b's map indices moved past a's maps), and per episode
+/// whether it came from `b`. The two must share feature set, F and decision rule (InputError
+/// naming `b_source` otherwise).
+std::pair<Demonstrations, std::vector<bool>> merge_demonstrations(Demonstrations a,
+                                                                  Demonstrations b,
+                                                                  const std::string& b_source);
+
 /// One epoch's figures.
 struct ImitationEpoch {
   int epoch = 0;                 ///< 1-based
@@ -95,8 +102,11 @@ class ImitationTrainer {
   /// from the seed (or takes `initial`, which must have the config's shape). With an input prior
   /// (fixed or learned) and no initial network, the head starts at zero, so the untrained
   /// student is the prior (as `magex train` starts).
+  /// `held_out`, when given (one flag per episode), says which episodes are held out instead of
+  /// validation_fraction's draw (episodes from validation-split maps, merge_demonstrations).
   ImitationTrainer(const ImitationConfig& config, std::shared_ptr<const Demonstrations> demos,
-                   std::optional<ChebGcn> initial = std::nullopt);
+                   std::optional<ChebGcn> initial = std::nullopt,
+                   std::optional<std::vector<bool>> held_out = std::nullopt);
   /// Runs the next epoch and returns its figures.
   ImitationEpoch run_epoch();
   /// Epochs run so far.
