@@ -80,13 +80,11 @@ void run(const DemonstrateOptions& o) {
   config.environment.sim = o.sim;
   config.environment.sim.max_decisions = 0;  // re-assignments are decisions: no cap
   config.validate();
-  if (o.maps.empty() && o.generated == 0)
-    throw ConfigError("map", "none", "give --map FILE... and/or --generated N");
   // The held-out protocol (docs/protocol.md): demonstrations never come from test maps.
   if (!o.maps.empty()) {
     const exp::MapSplit split = exp::MapSplit::read(o.splits);
     const std::vector<exp::Split> allowed = {exp::Split::kTrain, exp::Split::kValidation};
-    const auto violations = exp::check_maps(split, o.maps, allowed);
+    const auto violations = exp::check_maps(split, o.maps, allowed, /*allow_unlisted=*/true);
     if (!violations.empty())
       throw ConfigError(exp::split_refusal_message(split, violations, allowed, "demonstrate"));
   }
@@ -104,7 +102,8 @@ void run(const DemonstrateOptions& o) {
   }
 
   std::vector<exp::MapSource> sources;
-  if (!o.maps.empty())
+  // --map files, or without them and without --generated the generated default (--map-size).
+  if (!o.maps.empty() || o.generated == 0)
     sources = map_sources(o.shared, o.maps);
   for (const exp::MapSource& s : generated_buildings(o.seed, o.generated))
     sources.push_back(s);
@@ -211,7 +210,7 @@ void add_demonstrate_command(CLI::App& parent) {
       ->capture_default_str();
   app->add_option("--student", o->student, "DAgger: the student's model file")->type_name("FILE");
   app->add_option("--splits", o->splits,
-                  "the held-out split file; maps of its test split are refused")
+                  "the held-out split file (docs/protocol.md); maps of its test split are refused")
       ->capture_default_str();
   app->add_flag("--resume", o->resume, "continue DIR/demos.bin (keeps its finished episodes)");
   app->add_option("--out", o->out, "output folder (default runs/demonstrate-<utc>)")
