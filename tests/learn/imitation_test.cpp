@@ -345,7 +345,7 @@ ImitationConfig tiny_config() {
   return c;
 }
 
-// The test: the imitation loss falls on a fixed tiny data set.
+// Required of the learning machinery: the imitation loss falls on a fixed tiny data set.
 TEST(ImitationTrainer, TheLossFallsOnAFixedTinyDataSet) {
   for (bool values : {false, true}) {
     ImitationConfig c = tiny_config();
