@@ -554,6 +554,82 @@ TEST(DemoRecorder, RecordsHungarianDeterministicallyAndDaggerLetsTheStudentAct) 
   EXPECT_GT(labelled, 0);
 }
 
+// A teacher that values candidates plugs in by name: here Hungarian's choices with, per row, each
+// valid node valued at minus its path distance (column 4). The recorder stores the values with
+// the turn, the file keeps them, and the trainer's value losses read them.
+class ValuingTeacher final : public Teacher {
+ public:
+  explicit ValuingTeacher(const plan::PlannerConfig& config) : inner_("hungarian", config) {}
+  std::string name() const override { return "valuing"; }
+  void reset(const plan::Problem& problem) override { inner_.reset(problem); }
+  sim::Controller* watcher() override { return inner_.watcher(); }
+  void label(const env::Environment& environment, TeacherLabels& labels) override {
+    inner_.label(environment, labels);
+    const env::Turn& turn = environment.turn();
+    const int n = environment.num_nodes();
+    const int f = environment.feature_count();
+    labels.values.assign(turn.agents.size(), {});
+    for (std::size_t r = 0; r < turn.agents.size(); ++r) {
+      const auto obs = environment.observation(static_cast<int>(r));
+      for (int v = 0; v < n; ++v)
+        if (turn.valid[static_cast<std::size_t>(v)] != 0)
+          labels.values[r].push_back({v, -obs[static_cast<std::size_t>(v * f + 4)]});
+    }
+  }
+
+ private:
+  PlannerTeacher inner_;
+};
+
+TEST(DemoRecorder, ATeacherThatGivesValuesRegistersByNameAndItsValuesAreKept) {
+  register_teacher("valuing", [](const std::string&, const plan::PlannerConfig& config) {
+    return std::unique_ptr<Teacher>(new ValuingTeacher(config));
+  });
+  CorridorRun run;
+  std::unique_ptr<Teacher> teacher = make_teacher("valuing", run.config.environment.planner);
+  EXPECT_EQ(teacher->name(), "valuing");
+  DemoRecorder recorder(run.config, {run.corridor.env_map()}, {run.op}, *teacher);
+  auto demos = std::make_shared<Demonstrations>();
+  demos->header = run.header("valuing");
+  for (std::uint64_t e = 0; e < 6; ++e)
+    demos->episodes.push_back(recorder.record(e));
+  const DemoTurn& first = demos->episodes[0].turns[0];
+  ASSERT_TRUE(first.has_values());
+  ASSERT_EQ(first.value_counts.size(), first.agents.size());
+  int valid = 0;
+  for (auto v : first.valid)
+    valid += v;
+  EXPECT_EQ(first.value_counts[0], valid);
+  EXPECT_FLOAT_EQ(first.values[0],
+                  -first.observations[static_cast<std::size_t>(first.value_nodes[0]) * 6 + 4]);
+  const std::filesystem::path dir = magex::testing::make_temp_dir("valuing");
+  {
+    DemoWriter w(dir, demos->header, false);
+    for (const DemoEpisode& e : demos->episodes)
+      w.append(e);
+  }
+  const Demonstrations back = read_demonstrations(dir);
+  EXPECT_EQ(back.episodes[0].turns[0].values, first.values);
+  EXPECT_EQ(back.episodes[0].turns[0].value_nodes, first.value_nodes);
+  // Values alone train a network (no choice loss): the regression falls.
+  ImitationConfig c;
+  c.network.feature_set = "paper+territory";
+  c.network.input_features = 6;
+  c.network.chebyshev_order = 1;
+  c.network.layer_widths = {4};
+  c.network.decision = "team";
+  c.choice_weight = 0.0;
+  c.value_weight = 1.0;
+  c.value_loss = ValueLoss::kSquared;
+  c.epochs = 30;
+  c.validation_fraction = 0.0;
+  ImitationTrainer trainer(c, std::make_shared<const Demonstrations>(back));
+  const double before = trainer.mean_loss(trainer.train_samples());
+  for (int e = 0; e < c.epochs; ++e)
+    trainer.run_epoch();
+  EXPECT_LT(trainer.mean_loss(trainer.train_samples()), 0.5 * before);
+}
+
 // A network that imitated Hungarian's demonstrations on the corridor reproduces its choices:
 // agreement 1 on every recorded turn, and as the magdqn policy it plays Hungarian's episode from
 // every start for 1-3 agents. The network starts with a zero learned prior, so what it does is
