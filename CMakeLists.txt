@@ -18,7 +18,7 @@ option(MAGEX_SANITIZE "Build with address and undefined-behaviour sanitizers" OF
 # docs/learning.md). Off by default: results then depend on the CPU's instruction set.
 option(MAGEX_NATIVE "Optimise for this machine's CPU (-march=native)" OFF)
 # Precompiled headers change no generated code, only the time to compile (docs/testing.md).
-option(MAGEX_PCH "Precompile GoogleTest and GoogleMock once for all the test binaries" ON)
+option(MAGEX_PCH "Precompile GoogleTest and GoogleMock for the tests and CLI11 for the magex program" ON)
 
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(PNG REQUIRED)
@@ -116,9 +116,17 @@ message(STATUS "magex: MPI ${MAGEX_WITH_MPI}")
 file(GLOB cli_sources CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/apps/cli/*.cpp)
 add_executable(magex ${cli_sources})
 target_link_libraries(magex PRIVATE magex::exp magex::dist CLI11::CLI11 magex_options)
+# configs/splits.json (train refuses test-split maps) is looked up in the source tree too.
+target_compile_definitions(magex PRIVATE MAGEX_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+# CLI11's header dominates the CLI's compile time: parse it once for every apps/cli file.
+if(MAGEX_PCH)
+  target_precompile_headers(magex PRIVATE <CLI/CLI.hpp> <nlohmann/json.hpp> <filesystem>
+                            <functional> <map> <memory> <string> <vector>)
+endif()
 
 install(TARGETS magex RUNTIME DESTINATION bin)
 install(FILES models/magdqn.json DESTINATION share/magex/models)
+install(FILES configs/splits.json DESTINATION share/magex/configs)
 
 if(MAGEX_BUILD_TESTS)
   enable_testing()

@@ -3,6 +3,8 @@
 #include <cstdio>
 
 #include "commands.hpp"
+#include "magex/core/log.hpp"
+#include "params_cli.hpp"
 #include "magex/core/error.hpp"
 #include "magex/dist/communicator.hpp"
 #include "magex/dist/eval.hpp"
@@ -23,14 +25,20 @@ struct EvalOptions {
   bool no_wall_time = false;
 };
 
-void run(EvalOptions& o) {
-  const auto [lo, hi] = parse_agent_range(o.agents);
-  o.config.agents_min = lo;
-  o.config.agents_max = hi;
+void run(EvalOptions& o, const CLI::App& app) {
+  const TeamSizes teams = parse_team_sizes(o.agents);
+  o.config.agents_min = teams.min;
+  o.config.agents_max = teams.max;
+  o.config.agents_list = teams.list;
   o.config.planners = split_list(o.planners);
   o.config.maps = map_sources(o.shared, o.maps);
   o.config.wall_time = !o.no_wall_time;
   o.config.validate();
+  // STYLE.md: report ignored options. A planner option none of the chosen planners reads.
+  for (const std::string& option : unread_options(app, plan::planner_params(), o.config.planners)) {
+    log_warning("option '" + option + "' is read by none of the planners " + o.planners +
+                "; it is ignored");
+  }
   // A planner that cannot be made (no --model, a missing or unreadable model file) is an error of
   // the command, not a failed row for every trial.
   for (const auto& name : o.config.planners) {
@@ -63,7 +71,7 @@ void add_eval_command(CLI::App& parent) {
   add_sim_options(*app, o->config.sim);
   add_segmentation_options(*app, o->config.segmentation);
   add_planner_options(*app, o->config.planner);
-  app->add_option("--agents", o->agents, "team sizes, N or MIN-MAX")->capture_default_str();
+  app->add_option("--agents", o->agents, "team sizes: N, MIN-MAX or a list of them, e.g. 1-3,5,8")->capture_default_str();
   app->add_option("--trials", o->config.trials, "random starts per map and team size")
       ->capture_default_str();
   app->add_option("--planners", o->planners, "comma-separated planner names: " + known_planners())
@@ -77,7 +85,7 @@ void add_eval_command(CLI::App& parent) {
   app->add_option("--out", o->out,
                   "output folder; rerunning with the same folder resumes (default runs/eval-<utc>)")
       ->type_name("DIR");
-  app->callback([o] { run(*o); });
+  app->callback([o, app] { run(*o, *app); });
 }
 
 const CommandRegistrar registrar("eval", add_eval_command);

@@ -7,6 +7,8 @@
 #include <vector>
 
 #include "commands.hpp"
+#include "magex/core/log.hpp"
+#include "params_cli.hpp"
 #include "magex/core/error.hpp"
 #include "magex/exp/episode_io.hpp"
 #include "magex/exp/manifest.hpp"
@@ -23,6 +25,9 @@ namespace {
 struct RunOptions {
   exp::MapSource source;
   sim::SimConfig sim;
+  exp::SegmentationSettings segmentation;
+  plan::PlannerConfig planner_config;
+  std::string agents_text = "4";
   int agents = 4;
   std::uint64_t seed = 0;
   std::vector<int> start;
@@ -49,7 +54,24 @@ nlohmann::json to_json(const RunOptions& o, const exp::LoadedMap& loaded, Cell s
   };
 }
 
-void run(const RunOptions& o) {
+// One team size from --agents: a list or a range is refused, saying so.
+int one_team_size(const std::string& text) {
+  const TeamSizes teams = parse_team_sizes(text);
+  if (!teams.list.empty() || teams.min != teams.max) {
+    throw ConfigError("agents", text,
+                      "run takes one team size, e.g. --agents 4 (eval takes lists and ranges)");
+  }
+  if (teams.min < 1 || teams.min > 64) {
+    throw ConfigError("agents", std::to_string(teams.min), "must be in [1, 64]");
+  }
+  return teams.min;
+}
+
+void run(RunOptions& o, const CLI::App& app) {
+  o.agents = one_team_size(o.agents_text);
+  for (const std::string& option : unread_options(app, plan::planner_params(), {o.planner})) {
+    log_warning("option '" + option + "' is not read by planner " + o.planner + "; it is ignored");
+  }
   const auto started = std::chrono::steady_clock::now();
   exp::Manifest manifest;
   manifest.command = "run";
@@ -57,20 +79,41 @@ void run(const RunOptions& o) {
   manifest.started_utc = exp::utc_now_iso8601();
 
   o.sim.validate();
+  o.planner_config.validate();
   std::optional<Cell> given_start;
   if (!o.start.empty()) given_start = Cell{o.start[0], o.start[1]};
-  const exp::LoadedMap loaded = exp::load_map(o.source, given_start);
+  // nearest runs the simulator's own rule on the loaded map (no segmentation); every other
+  // planner comes from the registry, on the segmented map, as one eval trial.
+  const bool nearest = o.planner == "nearest";
+  if (!nearest) (void)exp::planner_registry().create(o.planner, o.planner_config);
+  exp::LoadedMap loaded;
+  exp::PreparedMap prepared;
+  if (nearest) {
+    loaded = exp::load_map(o.source, given_start);
+  } else {
+    prepared = exp::prepare(o.source, o.segmentation, o.sim.sensor_range_cells, given_start);
+    loaded.name = prepared.name;
+    loaded.map = prepared.map;
+  }
   const Cell start = given_start ? *given_start : exp::trial_start(loaded.map, loaded.name, o.seed, 0);
   const auto out_dir = prepare_out_dir(o.out, "run");
 
-  sim::NearestUndetectedController controller;
   const auto t0 = std::chrono::steady_clock::now();
-  const sim::EpisodeResult result = sim::run_episode(loaded.map, start, o.agents, controller, o.sim);
+  sim::EpisodeResult result;
+  if (nearest) {
+    sim::NearestUndetectedController controller;
+    result = sim::run_episode(loaded.map, start, o.agents, controller, o.sim);
+  } else {
+    result = exp::run_trial(prepared, o.planner, o.planner_config, o.sim, start, o.agents,
+                            exp::trial_seed(prepared.name, o.seed, 0))
+                 .episode;
+  }
   const double episode_s =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
 
   exp::TrialRow row = exp::make_trial_row(loaded.name, o.planner, o.agents, 0, o.seed, start, result,
-                                          plan::PlannerConfig{}.explored_rule);
+                                          nearest ? plan::PlannerConfig{}.explored_rule
+                                                  : o.planner_config.explored_rule);
   row.wall_s = episode_s;
   exp::TrialsCsvWriter(out_dir / "trials.csv").append(row);
   exp::write_trace_csv(out_dir / "trace.csv", result.trace);
@@ -97,6 +140,10 @@ void run(const RunOptions& o) {
               out_dir.string().c_str());
 
   manifest.config = to_json(o, loaded, start);
+  if (!nearest) {
+    exp::add_settings(manifest.config, plan::planner_params().values(o.planner_config));
+    manifest.config["segmentation"] = o.segmentation.to_json();
+  }
   manifest.finished_utc = exp::utc_now_iso8601();
   manifest.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
   manifest.stages["episode"] = episode_s;
@@ -109,20 +156,19 @@ void add_run_command(CLI::App& parent) {
       "run", "run one exploration episode and write trials.csv, trace.csv, map.pgm and a picture");
   add_map_options(*app, options->source);
   add_sim_options(*app, options->sim);
-  app->add_option("--agents", options->agents, "team size")
-      ->check(CLI::Range(1, 64))
-      ->capture_default_str();
+  add_segmentation_options(*app, options->segmentation);
+  add_planner_options(*app, options->planner_config);
+  app->add_option("--agents", options->agents_text, "team size, 1 to 64")->capture_default_str();
   app->add_option("--seed", options->seed, "root seed (start cell and planner randomness)")
       ->capture_default_str();
   app->add_option("--start", options->start, "start cell X Y on the working map (default: drawn by the seed)")
       ->expected(2)
       ->type_name("X Y");
-  app->add_option("--planner", options->planner, "planner")
-      ->check(CLI::IsMember({"nearest"}))
+  app->add_option("--planner", options->planner, "planner: " + known_planners())
       ->capture_default_str();
   app->add_option("--out", options->out, "output folder (default runs/run-<utc time>)")
       ->type_name("DIR");
-  app->callback([options] { run(*options); });
+  app->callback([options, app] { run(*options, *app); });
 }
 
 const CommandRegistrar registrar("run", add_run_command);

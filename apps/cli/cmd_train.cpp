@@ -7,9 +7,12 @@
 #include <vector>
 
 #include "commands.hpp"
+#include "params_cli.hpp"
 #include "magex/core/error.hpp"
 #include "magex/dist/communicator.hpp"
 #include "magex/dist/train.hpp"
+#include "magex/core/log.hpp"
+#include "magex/exp/map_split.hpp"
 #include "magex/exp/training_run.hpp"
 #include "magex/learn/register.hpp"
 
@@ -32,16 +35,42 @@ struct TrainOptions {
   std::string eval_agents = "2,5";
   std::int64_t stop_after = 0;
   bool resume = false;
+  std::string splits;             ///< the split file; empty: the one found (default_split_file)
+  bool force_test_map = false;    ///< train on test-split maps all the same
   std::int64_t sync_every = 1;  ///< under mpirun: episodes between parameter broadcasts
   std::string out;
 };
 
+// docs/protocol.md: training never sees a test-split map unless told to.
+void check_training_maps(const TrainOptions& o) {
+  if (o.maps.empty() || o.force_test_map) return;
+  const std::filesystem::path file = o.splits.empty() ? default_split_file() : o.splits;
+  if (file.empty()) {
+    log_warning("no split file found (configs/splits.json); the training maps are not checked "
+                "against the test split");
+    return;
+  }
+  const exp::MapSplit split = exp::MapSplit::read(file);
+  const std::vector<exp::Split> allowed = {exp::Split::kTrain, exp::Split::kValidation};
+  const auto violations = exp::check_maps(split, o.maps, allowed, /*allow_unlisted=*/true);
+  if (!violations.empty()) {
+    throw ConfigError(exp::split_refusal_message(split, violations, allowed, "train --map") +
+                      "; give --force-test-map to train on it all the same");
+  }
+}
+
 void run(TrainOptions& o) {
+  check_training_maps(o);
   exp::TrainingRunConfig run;
   learn::TrainConfig& c = o.config;
-  const auto [lo, hi] = parse_agent_range(o.agents);
-  c.agents_min = lo;
-  c.agents_max = hi;
+  const TeamSizes teams = parse_team_sizes(o.agents);
+  if (!teams.list.empty()) {
+    throw ConfigError("agents", o.agents,
+                      "training draws each episode's team from one range; expected N or MIN-MAX "
+                      "(lists are for --eval-agents and eval)");
+  }
+  c.agents_min = teams.min;
+  c.agents_max = teams.max;
   c.mode = learn::parse_train_mode(o.mode);
   apply_learning_options(o.learning, c);
   run.eval_agents.clear();
@@ -93,7 +122,8 @@ void add_train_command(CLI::App& parent) {
   add_map_options(*app, o->shared, &o->maps);
   add_sim_options(*app, o->config.sim);
   add_segmentation_options(*app, o->segmentation);
-  add_planner_options(*app, o->config.planner);
+  // Only the planner options training reads (the magdqn rows: the explored rule, the model).
+  add_planner_options(*app, o->config.planner, ParamFilter{.reader = "magdqn"});
   app->add_option("--generated", o->generated, "also train on N generated floor plans")
       ->capture_default_str();
   app->add_option("--episodes", o->config.episodes, "training episodes")->capture_default_str();
@@ -124,6 +154,12 @@ void add_train_command(CLI::App& parent) {
          "stop (with a checkpoint) after N episodes of this invocation; 0 = run to the end")
       ->capture_default_str();
   app->add_flag("--resume", o->resume, "continue from DIR/checkpoint.bin");
+  app->add_option("--splits", o->splits,
+                  "the map split file whose test maps training refuses (default: "
+                  "configs/splits.json of the installation or the source tree; docs/protocol.md)")
+      ->type_name("FILE");
+  app->add_flag("--force-test-map", o->force_test_map,
+                "train on --map files of the test split all the same (they are refused otherwise)");
   app->add_option("--sync-every", o->sync_every,
                   "under mpirun: episodes the learner takes between sending its parameters to "
                   "the actors (docs/distributed.md)")

@@ -1,11 +1,15 @@
 // SPDX-License-Identifier: MIT
 #include "commands.hpp"
 
+#include "params_cli.hpp"
+
 #include <algorithm>
+#include <memory>
 #include <regex>
 
 #include "magex/core/error.hpp"
 #include "magex/core/files.hpp"
+#include "magex/core/folder_lock.hpp"
 #include "magex/exp/manifest.hpp"
 #include "magex/exp/trial.hpp"
 
@@ -63,28 +67,30 @@ void add_map_options(CLI::App& app, exp::MapSource& source,
 }
 
 void add_sim_options(CLI::App& app, sim::SimConfig& config) {
-  app.add_option("--sensor-range", config.sensor_range_cells, "lidar radius, cells")
-      ->check(CLI::Range(0, 1000))
-      ->capture_default_str();
-  app.add_option("--coverage", config.coverage_target,
-                 "the episode ends when this share of reachable free cells is detected")
-      ->check(CLI::Range(1e-9, 1.0))
-      ->capture_default_str();
+  add_params(app, sim::sim_params(), config);
 }
 
 std::filesystem::path prepare_out_dir(const std::string& out, const std::string& command,
                                       bool allow_existing) {
   namespace fs = std::filesystem;
+  // Held until the process exits (static destruction, also after an error line).
+  static std::vector<std::unique_ptr<FolderLock>> held;
   const fs::path dir = out.empty() ? fs::path("runs") / (command + "-" + exp::utc_now_stamp())
                                    : fs::path(out);
   std::error_code ec;
-  if (fs::exists(dir, ec) && fs::is_directory(dir, ec) && !allow_existing &&
-      !fs::is_empty(dir, ec)) {
-    throw InputError(dir.string(),
-                     "output folder already holds files; give a new --out so that earlier "
-                     "results are not overwritten");
-  }
+  const bool existed = fs::exists(dir, ec) && fs::is_directory(dir, ec);
   ensure_directory(dir);
+  // The lock first, so that a folder another process is writing is refused with its pid.
+  auto lock = std::make_unique<FolderLock>(dir);
+  if (existed && !allow_existing) {
+    for (const auto& entry : fs::directory_iterator(dir, ec)) {
+      if (entry.path().filename() == FolderLock::kFileName) continue;
+      throw InputError(dir.string(),
+                       "output folder already holds files; give a new --out so that earlier "
+                       "results are not overwritten");
+    }
+  }
+  held.push_back(std::move(lock));
   return dir;
 }
 
@@ -127,31 +133,8 @@ void add_segmentation_options(CLI::App& app, exp::SegmentationSettings& settings
       ->capture_default_str();
 }
 
-void add_planner_options(CLI::App& app, plan::PlannerConfig& config) {
-  app.add_option_function<std::string>(
-         "--explored-rule",
-         [&config](const std::string& text) { config.explored_rule = plan::parse_explored_rule(text); },
-         "when a node counts as explored: centre (an agent entered its centre) or segment (its "
-         "centre was entered or --explored-fraction of its cells were detected); default segment")
-      ->type_name("RULE");
-  app.add_option("--explored-fraction", config.explored_fraction,
-                 "detected share of a segment that makes its node explored, (0, 1]")
-      ->capture_default_str();
-  app.add_option("--frontier-beta", config.frontier_beta,
-                 "frontier: weight of the normalised path cost against the utility, >= 0")
-      ->capture_default_str();
-  app.add_option("--frontier-radius", config.frontier_discount_radius_cells,
-                 "frontier: utility discount radius around chosen targets, cells")
-      ->capture_default_str();
-  app.add_flag_function(
-      "--hungarian-idle-only",
-      [&config](std::int64_t) { config.hungarian_reassign_all = false; },
-      "hungarian: assign only idle agents at each event (default: re-solve for the whole team)");
-  app.add_option("--mtsp-iterations", config.mtsp_iterations,
-                 "mtsp: local-search move attempts per replanning")
-      ->capture_default_str();
-  app.add_option("--model", config.model_path, "learned planners: the model file")
-      ->type_name("FILE");
+void add_planner_options(CLI::App& app, plan::PlannerConfig& config, const ParamFilter& filter) {
+  add_params(app, plan::planner_params(), config, filter);
 }
 
 std::pair<int, int> parse_agent_range(const std::string& text) {
@@ -161,6 +144,50 @@ std::pair<int, int> parse_agent_range(const std::string& text) {
   if (std::regex_match(text, m, single)) return {std::stoi(m[1]), std::stoi(m[1])};
   if (std::regex_match(text, m, range)) return {std::stoi(m[1]), std::stoi(m[2])};
   throw ConfigError("agents", "'" + text + "'", "expected N or MIN-MAX, e.g. 1-10");
+}
+
+TeamSizes parse_team_sizes(const std::string& text) {
+  if (text.find(',') == std::string::npos) {
+    const auto [lo, hi] = parse_agent_range(text);
+    return {lo, hi, {}};
+  }
+  std::vector<int> sizes;
+  for (const std::string& item : split_list(text)) {
+    const auto [lo, hi] = parse_agent_range(item);
+    if (lo < 1 || hi < lo) {
+      throw ConfigError("agents", text,
+                        "each item must be N or MIN-MAX with 1 <= MIN <= MAX, found '" + item + "'");
+    }
+    for (int k = lo; k <= hi; ++k) {
+      if (std::find(sizes.begin(), sizes.end(), k) != sizes.end()) {
+        throw ConfigError("agents", text, "lists team size " + std::to_string(k) + " twice");
+      }
+      sizes.push_back(k);
+    }
+  }
+  if (sizes.empty()) throw ConfigError("agents", "'" + text + "'", "expected team sizes, e.g. 1-3,5,8");
+  std::sort(sizes.begin(), sizes.end());
+  TeamSizes out{sizes.front(), sizes.back(), {}};
+  if (sizes.back() - sizes.front() + 1 != static_cast<int>(sizes.size())) out.list = sizes;
+  return out;
+}
+
+std::filesystem::path default_split_file() {
+  namespace fs = std::filesystem;
+  std::vector<fs::path> candidates;
+  std::error_code ec;
+  const fs::path self = fs::read_symlink("/proc/self/exe", ec);
+  if (!ec && !self.empty()) {
+    candidates.push_back(self.parent_path().parent_path() / "share" / "magex" / "configs" /
+                         "splits.json");
+  }
+#ifdef MAGEX_SOURCE_DIR
+  candidates.push_back(fs::path(MAGEX_SOURCE_DIR) / "configs" / "splits.json");
+#endif
+  for (const auto& p : candidates) {
+    if (fs::is_regular_file(p, ec)) return p;
+  }
+  return {};
 }
 
 std::string known_planners() {
@@ -181,6 +208,14 @@ std::vector<std::string> split_list(const std::string& text) {
     }
   }
   return out;
+}
+
+}  // namespace magex::cli
+
+namespace magex::cli {
+
+void add_planner_options(CLI::App& app, plan::PlannerConfig& config) {
+  add_planner_options(app, config, ParamFilter{});
 }
 
 }  // namespace magex::cli

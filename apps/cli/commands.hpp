@@ -47,8 +47,13 @@ std::vector<exp::MapSource> map_sources(const exp::MapSource& shared,
 /// Adds the segmentation and graph options (--segmenter, --seg-*, --graph-threshold).
 void add_segmentation_options(CLI::App& app, exp::SegmentationSettings& settings);
 
-/// Adds the planner options (--explored-rule, --explored-fraction, --frontier-*, --mtsp-*,
-/// --model).
+struct ParamFilter;
+
+/// Adds the rows of plan::planner_params() that `filter` accepts (default: all of them):
+/// --explored-rule, --explored-fraction, --frontier-*, --hungarian-idle-only, --mtsp-*, --model.
+void add_planner_options(CLI::App& app, plan::PlannerConfig& config,
+                         const ParamFilter& filter);
+/// Every planner option.
 void add_planner_options(CLI::App& app, plan::PlannerConfig& config);
 
 /// The learning options whose names the CLI parses before they reach a learn::TrainConfig.
@@ -76,13 +81,25 @@ void apply_learning_options(const LearningOptions& names, learn::TrainConfig& co
 /// Parses a team-size range "N" or "MIN-MAX"; throws ConfigError otherwise.
 std::pair<int, int> parse_agent_range(const std::string& text);
 
+/// Team sizes as typed: "N", "MIN-MAX" or a comma-separated list of them ("1-3,5,8").
+struct TeamSizes {
+  int min = 1;
+  int max = 1;
+  std::vector<int> list;  ///< the sizes, ascending, when they are not the whole range min..max
+};
+
+/// Parses team sizes. A single item is returned as parse_agent_range gives it (unchecked, for
+/// the config's own message); a list must hold sizes >= 1 once each (ConfigError otherwise).
+TeamSizes parse_team_sizes(const std::string& text);
+
 /// The registered planner names, comma-separated, for help texts.
 std::string known_planners();
 
 /// Splits a comma-separated list, dropping empty items.
 std::vector<std::string> split_list(const std::string& text);
 
-/// Adds --sensor-range and --coverage to a subcommand, filling `config`.
+/// Adds the command-line rows of sim::sim_params() (--sensor-range, --coverage), filling
+/// `config`.
 void add_sim_options(CLI::App& app, sim::SimConfig& config);
 
 /// The options `trace` and `view` share: the map, simulation, segmentation and planner options,
@@ -119,9 +136,14 @@ struct TraceRun {
 TraceRun run_traces(const TraceOptions& options, const std::string& command,
                     const std::function<void(const std::vector<std::string>&)>& check_more = {});
 
+/// The map split file (docs/protocol.md): share/magex/configs/splits.json beside the binary's
+/// installation, else configs/splits.json of the source tree; empty when neither exists.
+std::filesystem::path default_split_file();
+
 /// The output folder: `out` when given, else runs/<command>-<utc time>. Refuses (InputError) an
 /// existing folder that already holds files, so earlier results are never overwritten, unless
-/// `allow_existing` (commands that resume).
+/// `allow_existing` (commands that resume). Takes the folder's FolderLock for the rest of the
+/// process: a folder another magex process is writing is refused with that process's id.
 std::filesystem::path prepare_out_dir(const std::string& out, const std::string& command,
                                       bool allow_existing = false);
 

@@ -9,6 +9,7 @@
 #include <utility>
 
 #include "commands.hpp"
+#include "params_cli.hpp"
 #include "magex/core/error.hpp"
 #include "magex/core/log.hpp"
 #include "magex/core/version.hpp"
@@ -41,7 +42,6 @@ constexpr std::pair<const char*, const char*> kOptionOfField[] = {
     {"upper_vigilance", "--seg-upper-vigilance"},
     {"vigilance_scale_cells", "--seg-scale"},
     {"distance_threshold", "--graph-threshold"},
-    {"frontier_discount_radius_cells", "--frontier-radius"},
     {"width_cells", "--map-size"},
     {"height_cells", "--map-size"},
     {"num_agents", "--agents"},
@@ -56,6 +56,11 @@ std::string config_message(const CLI::App& app, const magex::ConfigError& e) {
   for (char& c : option) c = c == '_' ? '-' : c;
   for (const auto& [field, name] : kOptionOfField) {
     if (e.key() == field) option = name;
+  }
+  for (const CLI::App* sub : app.get_subcommands()) {
+    // Options from an option table (params_cli.hpp) know their field.
+    const std::string tabled = magex::cli::option_of_field(*sub, e.key());
+    if (!tabled.empty()) return "option '" + tabled + "' = " + e.value() + ": " + e.expectation();
   }
   for (const CLI::App* sub : app.get_subcommands()) {
     // A field checked one item at a time may come from a list option (mode from --modes).

@@ -31,13 +31,15 @@ Key key_of(const TrialRow& row) { return {row.map, row.planner, row.agents, row.
 
 std::string describe_difference(const nlohmann::json& old_config, const nlohmann::json& config) {
   for (auto it = config.begin(); it != config.end(); ++it) {
-    if (!old_config.contains(it.key())) return "'" + it.key() + "' is new";
+    // Named by the option that sets the key (--frontier-beta for frontier_beta).
+    const std::string option = option_of_key(it.key());
+    if (!old_config.contains(it.key())) return option + " is new";
     if (old_config[it.key()] != it.value()) {
-      return "'" + it.key() + "' was " + old_config[it.key()].dump() + ", now " + it.value().dump();
+      return option + " was " + old_config[it.key()].dump() + ", now " + it.value().dump();
     }
   }
   for (auto it = old_config.begin(); it != old_config.end(); ++it) {
-    if (!config.contains(it.key())) return "'" + it.key() + "' is gone";
+    if (!config.contains(it.key())) return option_of_key(it.key()) + " is gone";
   }
   return "they differ";
 }
@@ -57,6 +59,7 @@ std::string format_duration(double s) {
 }  // namespace
 
 std::vector<int> team_sizes(const EvalConfig& config) {
+  if (!config.agents_list.empty()) return config.agents_list;
   std::vector<int> out;
   for (int a = config.agents_min; a <= config.agents_max; ++a) out.push_back(a);
   return out;
@@ -72,6 +75,14 @@ void EvalConfig::validate() const {
   if (agents_max < agents_min) {
     throw ConfigError("agents", std::to_string(agents_min) + "-" + std::to_string(agents_max),
                       "an inverted range; expected MIN-MAX with MIN <= MAX");
+  }
+  for (std::size_t i = 0; i < agents_list.size(); ++i) {
+    if (agents_list[i] < agents_min || agents_list[i] > agents_max ||
+        (i > 0 && agents_list[i] <= agents_list[i - 1])) {
+      throw ConfigError("agents", std::to_string(agents_list[i]),
+                        "the team sizes must ascend within " + std::to_string(agents_min) + "-" +
+                            std::to_string(agents_max));
+    }
   }
   if (trials < 1) throw ConfigError("trials", std::to_string(trials), "must be >= 1");
   if (planners.empty()) throw ConfigError("planners", "(none)", "give at least one planner");
@@ -99,25 +110,20 @@ nlohmann::json EvalConfig::identity() const {
         {"floorplan_size", {m.floorplan.width_cells, m.floorplan.height_cells}},
     });
   }
-  return {
+  nlohmann::json identity = {
       {"maps", maps_json},
       {"agents", {agents_min, agents_max}},
       {"trials", trials},
       {"planners", planners},
       {"seed", seed},
-      {"sensor_range_cells", sim.sensor_range_cells},
-      {"coverage_target", sim.coverage_target},
-      {"max_steps", sim.max_steps},
-      {"max_decisions", sim.max_decisions},
-      {"explored_rule", plan::to_string(planner.explored_rule)},
-      {"explored_fraction", planner.explored_fraction},
-      {"frontier_beta", planner.frontier_beta},
-      {"frontier_discount_radius_cells", planner.frontier_discount_radius_cells},
-      {"mtsp_iterations", planner.mtsp_iterations},
-      {"hungarian_reassign_all", planner.hungarian_reassign_all},
-      {"model", planner.model_path},
       {"segmentation", segmentation.to_json()},
   };
+  // A list of team sizes (not a whole range) is recorded as such: [4, 6] is the range 4-6.
+  if (!agents_list.empty()) identity["agents"] = {{"sizes", agents_list}};
+  // The option tables' identity rows (sensor_range_cells ... model).
+  add_settings(identity, sim::sim_params().identity(sim));
+  add_settings(identity, plan::planner_params().identity(planner));
+  return identity;
 }
 
 EvalSweep::EvalSweep(const EvalConfig& config) : config_(config) {

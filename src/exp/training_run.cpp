@@ -71,6 +71,38 @@ std::vector<MapSource> generated_training_maps(std::uint64_t seed, int count) {
   return out;
 }
 
+namespace {
+
+// Adds the identity rows of `table` read by `reader` (all when empty) whose value in `config`
+// differs from the default, unless `out` holds the key already. The model file is where a
+// training starts, not what it is: it is not compared.
+template <class C>
+void add_changed_settings(nlohmann::json& out, const params::Table<C>& table, const C& config,
+                          const std::string& reader, bool all = false) {
+  static const C defaults{};
+  for (const auto& p : table.params()) {
+    const std::string& key = p.spec.record_key();
+    if (!p.spec.identity || p.kind == params::Kind::kText || out.contains(key)) continue;
+    if (!reader.empty() && !p.spec.read_by(reader)) continue;
+    const params::Value v = p.get(config);
+    if (all || v != p.get(defaults)) out[key] = to_json(v);
+  }
+}
+
+// The defaults of the rows add_changed_settings records only when changed, so that a resume
+// check compares a missing one as its default.
+nlohmann::json training_identity_defaults() {
+  const nlohmann::json recorded = training_identity(learn::TrainConfig{});
+  nlohmann::json out = nlohmann::json::object();
+  const learn::TrainConfig trained{};
+  add_changed_settings(out, sim::sim_params(), trained.sim, "", /*all=*/true);
+  add_changed_settings(out, plan::planner_params(), trained.planner, "magdqn", /*all=*/true);
+  for (const auto& [key, value] : recorded.items()) out.erase(key);
+  return out;
+}
+
+}  // namespace
+
 nlohmann::json training_identity(const learn::TrainConfig& c) {
   nlohmann::json identity = {
       {"episodes", c.episodes},
@@ -112,6 +144,11 @@ nlohmann::json training_identity(const learn::TrainConfig& c) {
     identity["state_value"] = true;
   if (c.min_agents_per_node > 0.0)
     identity["min_agents_per_node"] = c.min_agents_per_node;
+  // The simulator's and the planner's table rows that training reads and the list above does
+  // not name (--coverage, --explored-fraction, what is added to the tables later), only when
+  // not the default, so that runs recorded before them still resume.
+  add_changed_settings(identity, sim::sim_params(), c.sim, "");
+  add_changed_settings(identity, plan::planner_params(), c.planner, "magdqn");
   return identity;
 }
 
@@ -243,7 +280,8 @@ TrainingRunResult run_training(const TrainingRunConfig& config, const fs::path& 
     // option (a network of another shape would otherwise fail on the checkpoint's sizes). The
     // checkpoint then checks the seed, features, mode and maps (by name). How the run is spread
     // over processes ("dispatch", with what a distributed run adds at its end) may change.
-    check_resumed_config(dir / "manifest.json", options, {"dispatch", "maps"});
+    check_resumed_config(dir / "manifest.json", options, {"dispatch", "maps"},
+                         training_identity_defaults());
     trainer.load_checkpoint(checkpoint);
     log_info("resuming at episode " + std::to_string(trainer.episode()));
   }

@@ -1,26 +1,42 @@
 // SPDX-License-Identifier: MIT
 #include "magex/sim/sim_config.hpp"
 
-#include <cmath>
-#include <string>
-
-#include "magex/core/error.hpp"
-
 namespace magex::sim {
 
-void SimConfig::validate() const {
-  if (sensor_range_cells < 0) {
-    throw ConfigError("sensor_range_cells", std::to_string(sensor_range_cells), "must be >= 0");
-  }
-  if (!(coverage_target > 0.0 && coverage_target <= 1.0)) {
-    throw ConfigError("coverage_target", format_number(coverage_target), "must be in (0, 1]");
-  }
-  if (max_steps < 0) {
-    throw ConfigError("max_steps", std::to_string(max_steps), "must be >= 0 (0: no explicit cap)");
-  }
-  if (max_decisions < 0) {
-    throw ConfigError("max_decisions", std::to_string(max_decisions), "must be >= 0 (0: no cap)");
-  }
+const params::Table<SimConfig>& sim_params() {
+  using params::Range;
+  static const params::Table<SimConfig> table = [] {
+    params::Table<SimConfig> t;
+    t.number({.option = "sensor-range",
+              .field = "sensor_range_cells",
+              .help = "lidar radius",
+              .unit = "cells",
+              .range = Range::closed(0, 1000),
+              .example = "7"},
+             [](auto& c) -> auto& { return c.sensor_range_cells; });
+    t.number({.option = "coverage",
+              .field = "coverage_target",
+              .help = "the episode ends when this share of reachable free cells is detected",
+              .range = Range::open_closed(0, 1),
+              .example = "0.95"},
+             [](auto& c) -> auto& { return c.coverage_target; });
+    t.number({.option = "max-steps",
+              .field = "max_steps",
+              .help = "the most cells all agents together may enter; 0 = 100 x reachable cells",
+              .range = Range::at_least(0),
+              .cli = false},
+             [](auto& c) -> auto& { return c.max_steps; });
+    t.number({.option = "max-decisions",
+              .field = "max_decisions",
+              .help = "the most planner decisions; 0 = no cap",
+              .range = Range::at_least(0),
+              .cli = false},
+             [](auto& c) -> auto& { return c.max_decisions; });
+    return t;
+  }();
+  return table;
 }
+
+void SimConfig::validate() const { sim_params().validate(*this); }
 
 }  // namespace magex::sim

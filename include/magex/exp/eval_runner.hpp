@@ -25,6 +25,9 @@ struct EvalConfig {
   std::vector<MapSource> maps;
   int agents_min = 1;
   int agents_max = 10;
+  /// The team sizes when not every size of agents_min..agents_max (e.g. 4, 6, 8, 10); ascending,
+  /// within the range. Empty: the whole range.
+  std::vector<int> agents_list;
   int trials = 20;
   std::vector<std::string> planners = {"frontier", "graph-frontier", "hungarian", "mtsp"};
   std::uint64_t seed = 0;
@@ -115,7 +118,7 @@ EvalOutcome run_eval(const EvalConfig& config, const std::filesystem::path& out_
                      const std::string& command_line = "",
                      TrialDispatcher* dispatcher = nullptr);
 
-/// The agent counts of a config, agents_min..agents_max.
+/// The agent counts of a config: agents_list, or agents_min..agents_max when it is empty.
 std::vector<int> team_sizes(const EvalConfig& config);
 
 }  // namespace magex::exp

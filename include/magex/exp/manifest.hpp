@@ -10,6 +10,8 @@
 
 #include <nlohmann/json.hpp>
 
+#include "magex/core/params.hpp"
+
 namespace magex::exp {
 
 /// The provenance of a run, written as manifest.json: what was run, with which settings and
@@ -36,11 +38,28 @@ std::string utc_now_stamp();
 /// Writes DIR/manifest.json atomically.
 void write_manifest(const std::filesystem::path& dir, const Manifest& manifest);
 
+/// An option table's value as JSON: a number, a bool or a string.
+nlohmann::json to_json(const params::Value& value);
+
+/// Adds (key, value) settings from an option table (params::Table::values or identity) to the
+/// object `out`. With `if_absent`, keys `out` already holds are left as they are.
+void add_settings(nlohmann::json& out, const std::vector<std::pair<std::string, params::Value>>& settings,
+                  bool if_absent = false);
+
+/// The command-line option that a manifest key records: the option of the simulator's and the
+/// planners' tables whose record key it is, a few training keys named otherwise (lr_end ->
+/// --lr-end, layer_widths -> --widths), else "--" + the key with '-' for '_'.
+std::string option_of_key(const std::string& key);
+
 /// A resumed run must continue with the options it started with: throws InputError naming
 /// `manifest_path`, the first option whose value differs between the manifest's "config" and
-/// `now`, and both values. An option set on one side only counts as a difference; the keys in
-/// `ignored` do not count. Nothing to compare when the manifest does not exist.
+/// `now` (by option_of_key), and both values: "the run was started with --coverage 1, the
+/// options give 0.95; resume with the options it started with". An option set on one side only counts as a difference; the keys in
+/// `ignored` do not count. A key of `defaults` missing on one side stands for that default
+/// value (settings recorded only when not the default). Nothing to compare when the manifest
+/// does not exist.
 void check_resumed_config(const std::filesystem::path& manifest_path, const nlohmann::json& now,
-                          std::initializer_list<std::string_view> ignored);
+                          std::initializer_list<std::string_view> ignored,
+                          const nlohmann::json& defaults = nlohmann::json::object());
 
 }  // namespace magex::exp

@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "magex/core/cell.hpp"
+#include "magex/core/params.hpp"
 #include "magex/map/grid_map.hpp"
 #include "magex/seg/region_graph.hpp"
 #include "magex/sim/episode.hpp"
@@ -42,9 +43,14 @@ struct PlannerConfig {
   /// makes it equal to graph-frontier.
   bool hungarian_reassign_all = true;
   std::string model_path;  ///< learned planners: the model file
-  /// Throws ConfigError naming the field when out of range.
+  /// Throws ConfigError naming the field when out of range (planner_params()).
   void validate() const;
 };
+
+/// The planners' option table. Each row names the planners that read it (Spec::readers; empty:
+/// every planner), so that a command offers only the options its planners read and eval reports
+/// an option that none of the chosen planners reads (docs/cli.md).
+const params::Table<PlannerConfig>& planner_params();
 
 /// What a planner is given at the start of an episode.
 struct Problem {

@@ -3,6 +3,8 @@
 
 #include <cstdint>
 
+#include "magex/core/params.hpp"
+
 namespace magex::sim {
 
 /// Simulation settings shared by every planner (FORMATS.md's contract).
@@ -14,8 +16,12 @@ struct SimConfig {
   /// Decision cap: the most planner decisions (target choices); 0 means no cap.
   std::int64_t max_decisions = 0;
   bool record_trace = true;     ///< keep every entered cell (needed for trace.csv and pictures)
-  /// Throws ConfigError naming the field when out of range.
+  /// Throws ConfigError naming the field when out of range (sim_params()).
   void validate() const;
 };
+
+/// The simulator's option table: --sensor-range, --coverage, and the caps that only the library
+/// sets (docs/cli.md).
+const params::Table<SimConfig>& sim_params();
 
 }  // namespace magex::sim

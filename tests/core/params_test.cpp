@@ -1,0 +1,135 @@
+// SPDX-License-Identifier: MIT
+// Option tables (magex/core/params.hpp): ranges, parsing, validation, the identity.
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
+#include <limits>
+#include <string>
+
+#include "magex/core/error.hpp"
+#include "magex/core/params.hpp"
+
+namespace magex {
+namespace {
+
+using ::testing::ElementsAre;
+using ::testing::Pair;
+
+struct Demo {
+  int cells = 10;
+  double share = 1.0;
+  double weight = 0.5;
+  bool all = true;
+  std::string mode = "a";
+  std::string path;
+  int added_later = 0;
+};
+
+const params::Table<Demo>& demo_params() {
+  using params::Range;
+  static const params::Table<Demo> table = [] {
+    params::Table<Demo> t;
+    t.number({.option = "cells", .field = "cells", .unit = "cells", .range = Range::closed(0, 100)},
+             [](auto& c) -> auto& { return c.cells; });
+    t.number({.option = "share", .field = "share", .range = Range::open_closed(0, 1)},
+             [](auto& c) -> auto& { return c.share; });
+    t.number({.option = "weight", .field = "weight", .range = Range::at_least(0)},
+             [](auto& c) -> auto& { return c.weight; });
+    t.flag({.option = "some-only", .field = "all"}, [](auto& c) -> auto& { return c.all; }, false);
+    t.word({.option = "mode", .field = "mode", .words = {"a", "b"}},
+           [](const Demo& c) { return c.mode; }, [](Demo& c, const std::string& w) { c.mode = w; });
+    t.text({.option = "path", .field = "path", .identity = false},
+           [](auto& c) -> auto& { return c.path; });
+    t.number({.option = "added-later", .field = "added_later", .recorded_when_default = false},
+             [](auto& c) -> auto& { return c.added_later; });
+    return t;
+  }();
+  return table;
+}
+
+std::string message_of(const std::function<void()>& f) {
+  try {
+    f();
+  } catch (const ConfigError& e) {
+    return e.what();
+  }
+  return "(no error)";
+}
+
+TEST(Params, RangesDescribeThemselves) {
+  EXPECT_EQ(params::Range::open_closed(0, 1).expectation(), "must be in (0, 1]");
+  EXPECT_EQ(params::Range::at_least(0).expectation(), "must be >= 0");
+  EXPECT_EQ(params::Range::above(0.5).describe(), "> 0.5");
+  EXPECT_EQ(params::Range::any().describe(), "");
+  EXPECT_FALSE(params::Range::closed(0, 1).contains(std::numeric_limits<double>::quiet_NaN()));
+  EXPECT_TRUE(params::Range::closed(0, 1).contains(1.0));
+  EXPECT_FALSE(params::Range::open(0, 1).contains(1.0));
+}
+
+TEST(Params, SetParsesAndChecksEachValueNamingTheField) {
+  Demo d;
+  demo_params().set(d, "cells", "42");
+  demo_params().set(d, "share", "0.25");
+  demo_params().set(d, "mode", "b");
+  EXPECT_EQ(d.cells, 42);
+  EXPECT_DOUBLE_EQ(d.share, 0.25);
+  EXPECT_EQ(d.mode, "b");
+  EXPECT_EQ(message_of([&] { demo_params().set(d, "cells", "101"); }),
+            "option 'cells' = 101: must be in [0, 100]");
+  EXPECT_EQ(message_of([&] { demo_params().set(d, "cells", "4.5"); }),
+            "option 'cells' = 4.5: expected an integer in [0, 100]");
+  EXPECT_EQ(message_of([&] { demo_params().set(d, "share", "0"); }),
+            "option 'share' = 0: must be in (0, 1]");
+  EXPECT_EQ(message_of([&] { demo_params().set(d, "share", "lots"); }),
+            "option 'share' = lots: expected a number in (0, 1]");
+  EXPECT_EQ(message_of([&] { demo_params().set(d, "weight", "inf"); }),
+            "option 'weight' = inf: must be finite and >= 0");
+  EXPECT_EQ(message_of([&] { demo_params().set(d, "mode", "c"); }),
+            "option 'mode' = c: must be one of a, b");
+  EXPECT_EQ(d.cells, 42);  // a refused value changes nothing
+  EXPECT_THROW(demo_params().set(d, "nope", "1"), std::out_of_range);
+}
+
+TEST(Params, ValidateReportsTheFirstFieldOutOfRange) {
+  Demo d;
+  EXPECT_NO_THROW(demo_params().validate(d));
+  d.weight = -1;
+  EXPECT_EQ(message_of([&] { demo_params().validate(d); }),
+            "option 'weight' = -1: must be finite and >= 0");
+  d.weight = 0;
+  d.mode = "z";
+  EXPECT_EQ(message_of([&] { demo_params().validate(d); }), "option 'mode' = z: must be one of a, b");
+}
+
+TEST(Params, IdentityLeavesOutNonIdentityRowsAndLateRowsAtTheirDefault) {
+  Demo d;
+  d.path = "/tmp/x";
+  const auto at_default = demo_params().identity(d);
+  ASSERT_EQ(at_default.size(), 5u);
+  EXPECT_EQ(at_default.back().first, "mode");
+  d.added_later = 3;
+  const auto changed = demo_params().identity(d);
+  ASSERT_EQ(changed.size(), 6u);
+  EXPECT_EQ(changed.back().first, "added_later");
+  EXPECT_EQ(std::get<std::int64_t>(changed.back().second), 3);
+  // The manifest's values hold every row.
+  EXPECT_EQ(demo_params().values(d).size(), 7u);
+}
+
+TEST(Params, FlagsSetTheirValueAndReadersFilter) {
+  const auto* flag = demo_params().find("some-only");
+  ASSERT_NE(flag, nullptr);
+  EXPECT_EQ(flag->kind, params::Kind::kFlag);
+  Demo d;
+  flag->put(d, params::Value{flag->flag_sets});
+  EXPECT_FALSE(d.all);
+  params::Spec spec{.option = "x", .field = "x", .readers = {"frontier"}};
+  EXPECT_TRUE(spec.read_by("frontier"));
+  EXPECT_FALSE(spec.read_by("hungarian"));
+  EXPECT_TRUE(params::Spec{}.read_by("anything"));
+  EXPECT_EQ(params::to_text(params::Value{0.15}), "0.15");
+  EXPECT_EQ(params::to_text(params::Value{std::int64_t{-3}}), "-3");
+}
+
+}  // namespace
+}  // namespace magex
