@@ -44,7 +44,8 @@ struct TrainOptions {
 // docs/protocol.md: training never sees a test-split map unless told to.
 void check_training_maps(const TrainOptions& o) {
   if (o.maps.empty() || o.force_test_map) return;
-  const std::filesystem::path file = o.splits.empty() ? default_split_file() : o.splits;
+  const std::filesystem::path file =
+      o.splits.empty() ? default_split_file() : std::filesystem::path(o.splits);
   if (file.empty()) {
     log_warning("no split file found (configs/splits.json); the training maps are not checked "
                 "against the test split");
@@ -123,18 +124,15 @@ void add_train_command(CLI::App& parent) {
   add_sim_options(*app, o->config.sim);
   add_segmentation_options(*app, o->segmentation);
   // Only the planner options training reads (the magdqn rows: the explored rule, the model).
-  add_planner_options(*app, o->config.planner, ParamFilter{.reader = "magdqn"});
+  add_planner_options(*app, o->config.planner, ParamFilter{.reader = "magdqn", .only = {}, .except = {}});
   app->add_option("--generated", o->generated, "also train on N generated floor plans")
       ->capture_default_str();
-  app->add_option("--episodes", o->config.episodes, "training episodes")->capture_default_str();
   app->add_option("--agents", o->agents, "team sizes drawn per episode, N or MIN-MAX")
       ->capture_default_str();
   app->add_option("--mode", o->mode, "centralised (one shared network) or decentralised")
       ->capture_default_str();
-  app->add_option("--min-agents-per-node", o->config.min_agents_per_node,
-                  "draw only teams with at least this many agents per region-graph node on each "
-                  "map (within --agents; the crowded half of a switched model); 0 = off")
-      ->capture_default_str();
+  add_params(*app, exp::training_params(), o->config,
+             ParamFilter{.reader = "", .only = {"episodes", "min-agents-per-node"}, .except = {}});
   add_learning_options(*app, o->config, o->learning);
   app->add_option("--checkpoint-every", o->checkpoint_every, "episodes between checkpoints")
       ->capture_default_str();

@@ -105,6 +105,10 @@ int main(int argc, char** argv) {
     if (verbose) magex::set_log_level(magex::LogLevel::kDebug);
   });
   for (const auto& command : magex::cli::commands()) command.add(app);
+  for (CLI::App* sub : app.get_subcommands([](CLI::App*) { return true; })) {
+    sub->footer("Each option's unit, range and default come from its component's option table; "
+                "a resumed run refuses any changed option (docs/cli.md).");
+  }
 
   try {
     app.parse(argc, argv);

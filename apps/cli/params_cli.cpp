@@ -36,13 +36,14 @@ std::string param_help(const params::Spec& spec, params::Kind kind) {
     for (const auto& w : spec.words) tail += (tail.empty() ? "one of " : ", ") + w;
   }
   if (!spec.unit.empty()) tail = spec.unit + (tail.empty() ? "" : ", " + tail);
-  if (!tail.empty()) help += " (" + tail + ")";
+  if (!tail.empty()) help += "; " + tail;
   return help;
 }
 
 bool ParamFilter::accepts(const params::Spec& spec) const {
   if (!reader.empty() && !spec.read_by(reader)) return false;
   if (!only.empty() && std::find(only.begin(), only.end(), spec.option) == only.end()) return false;
+  if (std::find(except.begin(), except.end(), spec.option) != except.end()) return false;
   return true;
 }
 

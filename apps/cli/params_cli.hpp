@@ -32,6 +32,8 @@ struct ParamFilter {
   std::string reader;
   /// Offer only these options (without "--"); empty: no restriction.
   std::vector<std::string> only;
+  /// Never these options (a command that declares them itself).
+  std::vector<std::string> except;
   bool accepts(const params::Spec& spec) const;
 };
 

@@ -33,6 +33,9 @@ ExploredRule parse_explored_rule(const std::string& text) {
   throw ConfigError("explored_rule", "'" + text + "'", "expected 'centre' or 'segment'");
 }
 
+// The rows leave the fields they do not name at their defaults; GCC before 13 warns of each.
+#pragma GCC diagnostic push
+#pragma GCC diagnostic ignored "-Wmissing-field-initializers"
 const params::Table<PlannerConfig>& planner_params() {
   using params::Range;
   static const params::Table<PlannerConfig> table = [] {
@@ -90,6 +93,7 @@ const params::Table<PlannerConfig>& planner_params() {
   }();
   return table;
 }
+#pragma GCC diagnostic pop
 
 void PlannerConfig::validate() const { planner_params().validate(*this); }
 

@@ -3,6 +3,9 @@
 
 namespace magex::sim {
 
+// The rows leave the fields they do not name at their defaults; GCC before 13 warns of each.
+#pragma GCC diagnostic push
+#pragma GCC diagnostic ignored "-Wmissing-field-initializers"
 const params::Table<SimConfig>& sim_params() {
   using params::Range;
   static const params::Table<SimConfig> table = [] {
@@ -36,6 +39,7 @@ const params::Table<SimConfig>& sim_params() {
   }();
   return table;
 }
+#pragma GCC diagnostic pop
 
 void SimConfig::validate() const { sim_params().validate(*this); }
 

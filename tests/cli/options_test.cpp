@@ -14,6 +14,7 @@
 #include "magex/core/files.hpp"
 #include "magex/core/folder_lock.hpp"
 #include "magex/exp/map_split.hpp"
+#include "magex/exp/training_run.hpp"
 #include "magex/exp/trial.hpp"
 #include "magex/map/floorplan.hpp"
 #include "magex/map/map_io.hpp"
@@ -51,10 +52,26 @@ TEST(Options, EveryIdentityRowHasAnExampleValue) {
         p.kind != params::Kind::kText)
       EXPECT_FALSE(p.spec.example.empty()) << p.spec.option;
   }
+  for (const auto& p : exp::training_params().params()) {
+    if (p.spec.cli && p.spec.identity && p.kind != params::Kind::kFlag)
+      EXPECT_FALSE(p.spec.example.empty()) << p.spec.option;
+  }
 }
 
 const std::string kTrain =
     "train --map-size 50x40 --map-seed 3 --agents 1-2 --episodes 3 --batch 8 --seed 5 -q";
+
+// kTrain with `change` ("--batch 16") in place of the option's value there, if it has one.
+std::string train_with(const std::string& change) {
+  const std::string option = change.substr(0, change.find(' '));
+  std::string args = kTrain;
+  const auto at = args.find(" " + option + " ");
+  if (at != std::string::npos) {
+    const auto value_end = args.find(' ', at + option.size() + 2);
+    args.erase(at, value_end - at);
+  }
+  return args + " " + change;
+}
 
 template <class C>
 void expect_train_resume_refuses(const params::Table<C>& table, const fs::path& dir) {
@@ -62,7 +79,7 @@ void expect_train_resume_refuses(const params::Table<C>& table, const fs::path& 
     if (!p.spec.cli || !p.spec.identity || p.kind == params::Kind::kText ||
         !p.spec.read_by("magdqn"))
       continue;
-    const auto o = testing::run_cli(kTrain + " " + change_of(p) + " --resume --out " + dir.string());
+    const auto o = testing::run_cli(train_with(change_of(p)) + " --resume --out " + dir.string());
     EXPECT_EQ(o.code, 3) << p.spec.option << "\n" << o.output;
     EXPECT_THAT(o.output, HasSubstr("manifest.json: the run was started with --" + p.spec.option +
                                     " "))
@@ -77,10 +94,11 @@ TEST(Options, TrainResumeRefusesEveryChangedTableOption) {
   const std::string log = read_file(dir / "train.csv");
   expect_train_resume_refuses(sim::sim_params(), dir);
   expect_train_resume_refuses(plan::planner_params(), dir);
+  expect_train_resume_refuses(exp::training_params(), dir);
   EXPECT_EQ(read_file(dir / "train.csv"), log);  // nothing appended by a refused resume
   // The message names the option and both values, the default included.
   const auto o = testing::run_cli(kTrain + " --coverage 0.95 --resume --out " + dir.string());
-  EXPECT_THAT(o.output, HasSubstr("the run was started with --coverage 1, the options give 0.95; "
+  EXPECT_THAT(o.output, HasSubstr("the run was started with --coverage 1.0, the options give 0.95; "
                                   "resume with the options it started with"));
   EXPECT_EQ(testing::run_cli(kTrain + " --resume --out " + dir.string()).code, 0);
 }
@@ -152,7 +170,7 @@ TEST(Options, EvalTakesListsAndRangesOfTeamSizes) {
   const auto twice = testing::run_cli("eval --agents 1-3,2 --out " + dir.string() + "x");
   EXPECT_EQ(twice.code, 2);
   EXPECT_THAT(twice.output, HasSubstr("option '--agents' = 1-3,2: lists team size 2 twice"));
-  const auto train = testing::run_cli(kTrain + " --agents 2,5 --out " + dir.string() + "t");
+  const auto train = testing::run_cli(train_with("--agents 2,5") + " --out " + dir.string() + "t");
   EXPECT_EQ(train.code, 2);
   EXPECT_THAT(train.output, HasSubstr("option '--agents' = 2,5: training draws each episode's "
                                       "team from one range"));
@@ -190,14 +208,14 @@ TEST(Options, AFolderAnotherProcessIsWritingIsRefusedWithItsPid) {
   EXPECT_THAT(second.output, HasSubstr("another magex process (pid " + std::to_string(pid) +
                                        " on host " + host_name() + ") is writing this folder"));
   EXPECT_EQ(lines(second.output), 1);
-  // Killed, it holds the folder no more: the lock it left is taken over with a warning (and this
-  // run, of another configuration, is refused for that reason, not for the lock).
+  // Killed, it holds the folder no more: the lock it left is taken over with a warning (the
+  // sweep's own resume after SIGKILL is Eval.KilledRunResumesToTheSameResults).
   ASSERT_TRUE(testing::kill_cli(pid));
   ASSERT_TRUE(fs::exists(dir / FolderLock::kFileName));
   const auto after = testing::run_cli("eval --map-size 90x80 --agents 1 --trials 1 --planners "
                                       "mtsp --out " + dir.string());
   EXPECT_THAT(after.output, HasSubstr("taking over the lock of process " + std::to_string(pid)));
-  EXPECT_THAT(after.output, HasSubstr("holds results of a different configuration"));
+  EXPECT_THAT(after.output, Not(HasSubstr("another magex process")));
   EXPECT_FALSE(fs::exists(dir / FolderLock::kFileName));  // released at exit
 }
 
@@ -209,8 +227,8 @@ TEST(Options, TrainRefusesATestSplitMapUnlessForced) {
   // Small maps under the names of a test and a train map (the split goes by file name).
   const auto dir = testing::make_temp_dir("options");
   map::FloorplanConfig plan;
-  plan.width_cells = 40;
-  plan.height_cells = 30;
+  plan.width_cells = 60;
+  plan.height_cells = 50;
   const map::GridMap grid = map::generate_floorplan(plan, 3);
   const fs::path test_map = dir / split.files(exp::Split::kTest).front();
   const fs::path train_map = dir / split.files(exp::Split::kTrain).front();

@@ -221,13 +221,13 @@ TEST(Train, ResumeWithOtherOptionsIsRefused) {
   const std::string log = read_file(dir / "train.csv");
   const auto o = testing::run_cli(kSmall + " --lr 0.001 --resume --out " + dir.string());
   EXPECT_EQ(o.code, 3) << o.output;
-  EXPECT_THAT(o.output, HasSubstr("manifest.json: the run was started with lr = 0.01, the "
+  EXPECT_THAT(o.output, HasSubstr("manifest.json: the run was started with --lr 0.01, the "
                                   "options give 0.001"));
   EXPECT_EQ(std::count(o.output.begin(), o.output.end(), '\n'), 1) << o.output;
   EXPECT_EQ(read_file(dir / "train.csv"), log);  // nothing appended
   const auto added = testing::run_cli(kSmall + " --lr-end 0.001 --resume --out " + dir.string());
   EXPECT_EQ(added.code, 3) << added.output;
-  EXPECT_THAT(added.output, HasSubstr("lr_end = (unset), the options give 0.001"));
+  EXPECT_THAT(added.output, HasSubstr("--lr-end (unset), the options give 0.001"));
   EXPECT_EQ(read_file(dir / "train.csv"), log);
   EXPECT_EQ(testing::run_cli(kSmall + " --resume --out " + dir.string()).code, 0);
 
@@ -237,7 +237,7 @@ TEST(Train, ResumeWithOtherOptionsIsRefused) {
       testing::run_cli(kSmall + " --lr-end 0.005 --stop-after 2 --out " + other.string()).code, 0);
   const auto dropped = testing::run_cli(kSmall + " --resume --out " + other.string());
   EXPECT_EQ(dropped.code, 3) << dropped.output;
-  EXPECT_THAT(dropped.output, HasSubstr("lr_end = 0.005, the options give (unset)"));
+  EXPECT_THAT(dropped.output, HasSubstr("--lr-end 0.005, the options give (unset)"));
 }
 
 TEST(Train, WithoutResumeAnExistingRunIsNotOverwritten) {
@@ -300,7 +300,7 @@ TEST(LearningCurves, RecordsItsTrainingOptionsAndRefusesOthersOnARerun) {
 
   const auto other = testing::run_cli(args + " --agents 1 --lr 0.001 --out " + dir.string());
   EXPECT_EQ(other.code, 3) << other.output;
-  EXPECT_THAT(other.output, HasSubstr("manifest.json: the run was started with lr = 0.01, the "
+  EXPECT_THAT(other.output, HasSubstr("manifest.json: the run was started with --lr 0.01, the "
                                       "options give 0.001"));
   EXPECT_EQ(std::count(other.output.begin(), other.output.end(), '\n'), 1) << other.output;
 

@@ -9,6 +9,10 @@
 #include "magex/core/error.hpp"
 #include "magex/core/params.hpp"
 
+// The rows leave the fields they do not name at their defaults; GCC before 13 warns of each.
+#pragma GCC diagnostic push
+#pragma GCC diagnostic ignored "-Wmissing-field-initializers"
+
 namespace magex {
 namespace {
 
@@ -133,3 +137,5 @@ TEST(Params, FlagsSetTheirValueAndReadersFilter) {
 
 }  // namespace
 }  // namespace magex
+
+#pragma GCC diagnostic pop

@@ -49,6 +49,13 @@ struct TrainingRunResult {
   double wall_s = 0.0;
 };
 
+/// The option table of a training's plain settings (docs/cli.md): --episodes, the network's
+/// order and state value, the reward weights, the DQN's (--gamma, --lr, --batch, --target-sync,
+/// --replay, --double-dqn, --no-mask), exploration, the caps, --n-step, --min-agents-per-node and
+/// --seed. The options that name a feature set, reward, discount mode, loss, layer widths or
+/// decision rule are parsed by the CLI (apps/cli/learning_options.cpp).
+const params::Table<learn::TrainConfig>& training_params();
+
 /// A training config as JSON (the manifest's record and reproduce's identity): every setting that
 /// changes what is learned, under the names of `magex train`'s options.
 nlohmann::json training_identity(const learn::TrainConfig& config);
