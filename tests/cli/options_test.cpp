@@ -44,17 +44,20 @@ std::string change_of(const params::Param<C>& p) {
 // an option as soon as it is added to a table.
 TEST(Options, EveryIdentityRowHasAnExampleValue) {
   for (const auto& p : sim::sim_params().params()) {
-    if (p.spec.cli && p.spec.identity && p.kind != params::Kind::kFlag)
+    if (p.spec.cli && p.spec.identity && p.kind != params::Kind::kFlag) {
       EXPECT_FALSE(p.spec.example.empty()) << p.spec.option;
+    }
   }
   for (const auto& p : plan::planner_params().params()) {
     if (p.spec.cli && p.spec.identity && p.kind != params::Kind::kFlag &&
-        p.kind != params::Kind::kText)
+        p.kind != params::Kind::kText) {
       EXPECT_FALSE(p.spec.example.empty()) << p.spec.option;
+    }
   }
   for (const auto& p : exp::training_params().params()) {
-    if (p.spec.cli && p.spec.identity && p.kind != params::Kind::kFlag)
+    if (p.spec.cli && p.spec.identity && p.kind != params::Kind::kFlag) {
       EXPECT_FALSE(p.spec.example.empty()) << p.spec.option;
+    }
   }
 }
 
@@ -237,7 +240,7 @@ TEST(Options, TrainRefusesATestSplitMapUnlessForced) {
   const std::string args = "train --agents 1 --episodes 1 --batch 8 --widths 4 -q --map ";
   const auto refused = testing::run_cli(args + test_map.string() + " --out " + (dir / "a").string());
   EXPECT_EQ(refused.code, 2) << refused.output;
-  EXPECT_THAT(refused.output, StartsWith("error: train --map may use only train, validation maps of "));
+  EXPECT_THAT(refused.output, StartsWith("error: train --map may use only train or validation maps of "));
   EXPECT_THAT(refused.output, HasSubstr(test_map.string() + " (test)"));
   EXPECT_THAT(refused.output, HasSubstr("give --force-test-map"));
   EXPECT_EQ(lines(refused.output), 1);

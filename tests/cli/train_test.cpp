@@ -117,7 +117,7 @@ TEST(Train, StateValueIsRecordedAndKeptAcrossModelAndResume) {
                                         "without one (--state-value)"));
   const auto dropped = testing::run_cli(kSmall + " --resume --out " + valued.string());
   EXPECT_EQ(dropped.code, 3) << dropped.output;
-  EXPECT_THAT(dropped.output, HasSubstr("state_value = true, the options give (unset)"));
+  EXPECT_THAT(dropped.output, HasSubstr("--state-value true, the options give (unset)"));
   EXPECT_EQ(testing::run_cli(kSmall + " --state-value --resume --out " + valued.string()).code, 0);
 }
 
