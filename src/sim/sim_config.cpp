@@ -14,7 +14,7 @@ const params::Table<SimConfig>& sim_params() {
               .field = "sensor_range_cells",
               .help = "lidar radius",
               .unit = "cells",
-              .range = Range::closed(0, 1000),
+              .range = Range::at_least(0),
               .example = "7"},
              [](auto& c) -> auto& { return c.sensor_range_cells; });
     t.number({.option = "coverage",
