@@ -3,14 +3,14 @@
 #include <cstdio>
 
 #include "commands.hpp"
-#include "magex/core/log.hpp"
-#include "params_cli.hpp"
 #include "magex/core/error.hpp"
+#include "magex/core/log.hpp"
 #include "magex/dist/communicator.hpp"
 #include "magex/dist/eval.hpp"
 #include "magex/exp/eval_runner.hpp"
-#include "magex/exp/trial.hpp"
 #include "magex/exp/summary.hpp"
+#include "magex/exp/trial.hpp"
+#include "params_cli.hpp"
 
 namespace magex::cli {
 namespace {
@@ -71,7 +71,8 @@ void add_eval_command(CLI::App& parent) {
   add_sim_options(*app, o->config.sim);
   add_segmentation_options(*app, o->config.segmentation);
   add_planner_options(*app, o->config.planner);
-  app->add_option("--agents", o->agents, "team sizes: N, MIN-MAX or a list of them, e.g. 1-3,5,8")->capture_default_str();
+  app->add_option("--agents", o->agents, "team sizes: N, MIN-MAX or a list of them, e.g. 1-3,5,8")
+      ->capture_default_str();
   app->add_option("--trials", o->config.trials, "random starts per map and team size")
       ->capture_default_str();
   app->add_option("--planners", o->planners, "comma-separated planner names: " + known_planners())

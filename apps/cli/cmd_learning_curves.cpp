@@ -7,9 +7,9 @@
 #include <string>
 
 #include "commands.hpp"
-#include "params_cli.hpp"
 #include "magex/exp/learning_curves.hpp"
 #include "magex/learn/trainer.hpp"
+#include "params_cli.hpp"
 
 namespace magex::cli {
 namespace {
@@ -56,7 +56,8 @@ void add_learning_curves_command(CLI::App& parent) {
   add_sim_options(*app, o->config.sim);
   add_segmentation_options(*app, o->segmentation);
   // Only the planner options training reads (the magdqn rows: the explored rule, the model).
-  add_planner_options(*app, o->config.planner, ParamFilter{.reader = "magdqn", .only = {}, .except = {}});
+  add_planner_options(*app, o->config.planner,
+                      ParamFilter{.reader = "magdqn", .only = {}, .except = {}});
   o->config.episodes = 800;
   app->add_option("--episodes", o->config.episodes, "training episodes per team size and mode")
       ->capture_default_str();

@@ -7,9 +7,8 @@
 #include <vector>
 
 #include "commands.hpp"
-#include "magex/core/log.hpp"
-#include "params_cli.hpp"
 #include "magex/core/error.hpp"
+#include "magex/core/log.hpp"
 #include "magex/exp/episode_io.hpp"
 #include "magex/exp/manifest.hpp"
 #include "magex/exp/trial.hpp"
@@ -18,6 +17,7 @@
 #include "magex/sim/episode.hpp"
 #include "magex/sim/nearest_controller.hpp"
 #include "magex/viz/render.hpp"
+#include "params_cli.hpp"
 
 namespace magex::cli {
 namespace {
@@ -85,7 +85,8 @@ void run(RunOptions& o, const CLI::App& app) {
   // nearest runs the simulator's own rule on the loaded map (no segmentation); every other
   // planner comes from the registry, on the segmented map, as one eval trial.
   const bool nearest = o.planner == "nearest";
-  if (!nearest) (void)exp::planner_registry().create(o.planner, o.planner_config);
+  if (!nearest)
+    (void)exp::planner_registry().create(o.planner, o.planner_config);
   exp::LoadedMap loaded;
   exp::PreparedMap prepared;
   if (nearest) {
@@ -111,9 +112,9 @@ void run(RunOptions& o, const CLI::App& app) {
   const double episode_s =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
 
-  exp::TrialRow row = exp::make_trial_row(loaded.name, o.planner, o.agents, 0, o.seed, start, result,
-                                          nearest ? plan::PlannerConfig{}.explored_rule
-                                                  : o.planner_config.explored_rule);
+  exp::TrialRow row = exp::make_trial_row(
+      loaded.name, o.planner, o.agents, 0, o.seed, start, result,
+      nearest ? plan::PlannerConfig{}.explored_rule : o.planner_config.explored_rule);
   row.wall_s = episode_s;
   exp::TrialsCsvWriter(out_dir / "trials.csv").append(row);
   exp::write_trace_csv(out_dir / "trace.csv", result.trace);

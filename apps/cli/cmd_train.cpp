@@ -7,14 +7,14 @@
 #include <vector>
 
 #include "commands.hpp"
-#include "params_cli.hpp"
 #include "magex/core/error.hpp"
+#include "magex/core/log.hpp"
 #include "magex/dist/communicator.hpp"
 #include "magex/dist/train.hpp"
-#include "magex/core/log.hpp"
 #include "magex/exp/map_split.hpp"
 #include "magex/exp/training_run.hpp"
 #include "magex/learn/register.hpp"
+#include "params_cli.hpp"
 
 namespace magex::cli {
 namespace {
@@ -35,20 +35,22 @@ struct TrainOptions {
   std::string eval_agents = "2,5";
   std::int64_t stop_after = 0;
   bool resume = false;
-  std::string splits;             ///< the split file; empty: the one found (default_split_file)
-  bool force_test_map = false;    ///< train on test-split maps all the same
+  std::string splits;           ///< the split file; empty: the one found (default_split_file)
+  bool force_test_map = false;  ///< train on test-split maps all the same
   std::int64_t sync_every = 1;  ///< under mpirun: episodes between parameter broadcasts
   std::string out;
 };
 
 // docs/protocol.md: training never sees a test-split map unless told to.
 void check_training_maps(const TrainOptions& o) {
-  if (o.maps.empty() || o.force_test_map) return;
+  if (o.maps.empty() || o.force_test_map)
+    return;
   const std::filesystem::path file =
       o.splits.empty() ? default_split_file() : std::filesystem::path(o.splits);
   if (file.empty()) {
-    log_warning("no split file found (configs/splits.json); the training maps are not checked "
-                "against the test split");
+    log_warning(
+        "no split file found (configs/splits.json); the training maps are not checked "
+        "against the test split");
     return;
   }
   const exp::MapSplit split = exp::MapSplit::read(file);
@@ -124,7 +126,8 @@ void add_train_command(CLI::App& parent) {
   add_sim_options(*app, o->config.sim);
   add_segmentation_options(*app, o->segmentation);
   // Only the planner options training reads (the magdqn rows: the explored rule, the model).
-  add_planner_options(*app, o->config.planner, ParamFilter{.reader = "magdqn", .only = {}, .except = {}});
+  add_planner_options(*app, o->config.planner,
+                      ParamFilter{.reader = "magdqn", .only = {}, .except = {}});
   app->add_option("--generated", o->generated, "also train on N generated floor plans")
       ->capture_default_str();
   app->add_option("--agents", o->agents, "team sizes drawn per episode, N or MIN-MAX")

@@ -1,8 +1,6 @@
 // SPDX-License-Identifier: MIT
 #include "commands.hpp"
 
-#include "params_cli.hpp"
-
 #include <algorithm>
 #include <memory>
 #include <regex>
@@ -12,6 +10,7 @@
 #include "magex/core/folder_lock.hpp"
 #include "magex/exp/manifest.hpp"
 #include "magex/exp/trial.hpp"
+#include "params_cli.hpp"
 
 namespace magex::cli {
 
@@ -84,7 +83,8 @@ std::filesystem::path prepare_out_dir(const std::string& out, const std::string&
   auto lock = std::make_unique<FolderLock>(dir);
   if (existed && !allow_existing) {
     for (const auto& entry : fs::directory_iterator(dir, ec)) {
-      if (entry.path().filename() == FolderLock::kFileName) continue;
+      if (entry.path().filename() == FolderLock::kFileName)
+        continue;
       throw InputError(dir.string(),
                        "output folder already holds files; give a new --out so that earlier "
                        "results are not overwritten");
@@ -155,8 +155,9 @@ TeamSizes parse_team_sizes(const std::string& text) {
   for (const std::string& item : split_list(text)) {
     const auto [lo, hi] = parse_agent_range(item);
     if (lo < 1 || hi < lo) {
-      throw ConfigError("agents", text,
-                        "each item must be N or MIN-MAX with 1 <= MIN <= MAX, found '" + item + "'");
+      throw ConfigError(
+          "agents", text,
+          "each item must be N or MIN-MAX with 1 <= MIN <= MAX, found '" + item + "'");
     }
     for (int k = lo; k <= hi; ++k) {
       if (std::find(sizes.begin(), sizes.end(), k) != sizes.end()) {
@@ -165,10 +166,12 @@ TeamSizes parse_team_sizes(const std::string& text) {
       sizes.push_back(k);
     }
   }
-  if (sizes.empty()) throw ConfigError("agents", "'" + text + "'", "expected team sizes, e.g. 1-3,5,8");
+  if (sizes.empty())
+    throw ConfigError("agents", "'" + text + "'", "expected team sizes, e.g. 1-3,5,8");
   std::sort(sizes.begin(), sizes.end());
   TeamSizes out{sizes.front(), sizes.back(), {}};
-  if (sizes.back() - sizes.front() + 1 != static_cast<int>(sizes.size())) out.list = sizes;
+  if (sizes.back() - sizes.front() + 1 != static_cast<int>(sizes.size()))
+    out.list = sizes;
   return out;
 }
 
@@ -185,7 +188,8 @@ std::filesystem::path default_split_file() {
   candidates.push_back(fs::path(MAGEX_SOURCE_DIR) / "configs" / "splits.json");
 #endif
   for (const auto& p : candidates) {
-    if (fs::is_regular_file(p, ec)) return p;
+    if (fs::is_regular_file(p, ec))
+      return p;
   }
   return {};
 }

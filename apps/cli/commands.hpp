@@ -51,8 +51,7 @@ struct ParamFilter;
 
 /// Adds the rows of plan::planner_params() that `filter` accepts (default: all of them):
 /// --explored-rule, --explored-fraction, --frontier-*, --hungarian-idle-only, --mtsp-*, --model.
-void add_planner_options(CLI::App& app, plan::PlannerConfig& config,
-                         const ParamFilter& filter);
+void add_planner_options(CLI::App& app, plan::PlannerConfig& config, const ParamFilter& filter);
 /// Every planner option.
 void add_planner_options(CLI::App& app, plan::PlannerConfig& config);
 

@@ -5,10 +5,10 @@
 
 #include "commands.hpp"
 #include "magex/exp/training_run.hpp"
-#include "params_cli.hpp"
 #include "magex/learn/cheb_gcn.hpp"
 #include "magex/learn/node_features.hpp"
 #include "magex/learn/td_loss.hpp"
+#include "params_cli.hpp"
 
 namespace magex::cli {
 

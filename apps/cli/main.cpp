@@ -9,11 +9,11 @@
 #include <utility>
 
 #include "commands.hpp"
-#include "params_cli.hpp"
 #include "magex/core/error.hpp"
 #include "magex/core/log.hpp"
 #include "magex/core/version.hpp"
 #include "magex/dist/communicator.hpp"
+#include "params_cli.hpp"
 
 namespace {
 std::string g_command_line;
@@ -60,7 +60,8 @@ std::string config_message(const CLI::App& app, const magex::ConfigError& e) {
   for (const CLI::App* sub : app.get_subcommands()) {
     // Options from an option table (params_cli.hpp) know their field.
     const std::string tabled = magex::cli::option_of_field(*sub, e.key());
-    if (!tabled.empty()) return "option '" + tabled + "' = " + e.value() + ": " + e.expectation();
+    if (!tabled.empty())
+      return "option '" + tabled + "' = " + e.value() + ": " + e.expectation();
   }
   for (const CLI::App* sub : app.get_subcommands()) {
     // A field checked one item at a time may come from a list option (mode from --modes).
@@ -106,8 +107,9 @@ int main(int argc, char** argv) {
   });
   for (const auto& command : magex::cli::commands()) command.add(app);
   for (CLI::App* sub : app.get_subcommands([](CLI::App*) { return true; })) {
-    sub->footer("Each option's unit, range and default come from its component's option table; "
-                "a resumed run refuses any changed option (docs/cli.md).");
+    sub->footer(
+        "Each option's unit, range and default come from its component's option table; "
+        "a resumed run refuses any changed option (docs/cli.md).");
   }
 
   try {

@@ -43,7 +43,8 @@ template <class C>
 void add_params(CLI::App& app, const params::Table<C>& table, C& config,
                 const ParamFilter& filter = {}) {
   for (const params::Param<C>& p : table.params()) {
-    if (!p.spec.cli || !filter.accepts(p.spec)) continue;
+    if (!p.spec.cli || !filter.accepts(p.spec))
+      continue;
     const std::string name = "--" + p.spec.option;
     note_option_of_field(app, p.spec.field, name);
     const std::string help = param_help(p.spec, p.kind);
@@ -59,7 +60,8 @@ void add_params(CLI::App& app, const params::Table<C>& table, C& config,
         },
         help);
     const std::string shown = params::to_text(p.get(config));
-    if (!shown.empty()) option->default_str(shown);
+    if (!shown.empty())
+      option->default_str(shown);
     switch (p.kind) {
       case params::Kind::kInteger:
         option->type_name("INT");
@@ -84,12 +86,16 @@ std::vector<std::string> unread_options(const CLI::App& app, const params::Table
                                         const std::vector<std::string>& readers) {
   std::vector<std::string> out;
   for (const params::Param<C>& p : table.params()) {
-    if (!p.spec.cli) continue;
+    if (!p.spec.cli)
+      continue;
     const CLI::Option* option = app.get_option_no_throw("--" + p.spec.option);
-    if (option == nullptr || option->count() == 0) continue;
+    if (option == nullptr || option->count() == 0)
+      continue;
     bool read = false;
-    for (const auto& r : readers) read = read || p.spec.read_by(r);
-    if (!read) out.push_back("--" + p.spec.option);
+    for (const auto& r : readers)
+      read = read || p.spec.read_by(r);
+    if (!read)
+      out.push_back("--" + p.spec.option);
   }
   return out;
 }

@@ -19,13 +19,16 @@ namespace {
 std::string read_all(int fd) {
   std::string text;
   char buffer[256];
-  if (::lseek(fd, 0, SEEK_SET) < 0) return text;
+  if (::lseek(fd, 0, SEEK_SET) < 0)
+    return text;
   for (;;) {
     const ssize_t n = ::read(fd, buffer, sizeof(buffer));
-    if (n <= 0) break;
+    if (n <= 0)
+      break;
     text.append(buffer, static_cast<std::size_t>(n));
   }
-  while (!text.empty() && (text.back() == '\n' || text.back() == ' ')) text.pop_back();
+  while (!text.empty() && (text.back() == '\n' || text.back() == ' '))
+    text.pop_back();
   return text;
 }
 
@@ -33,7 +36,8 @@ std::string read_all(int fd) {
 
 std::string host_name() {
   char buffer[256] = {};
-  if (::gethostname(buffer, sizeof(buffer) - 1) != 0 || buffer[0] == '\0') return "unknown";
+  if (::gethostname(buffer, sizeof(buffer) - 1) != 0 || buffer[0] == '\0')
+    return "unknown";
   return buffer;
 }
 
@@ -51,18 +55,20 @@ FolderLock::FolderLock(const std::filesystem::path& dir) : path_(dir / kFileName
       std::string owner = read_all(fd);
       ::close(fd);
       if (err != EWOULDBLOCK) {
-        throw InputError(dir.string(), std::string("cannot lock ") + kFileName + " (" +
-                                           std::strerror(err) + ")");
+        throw InputError(dir.string(),
+                         std::string("cannot lock ") + kFileName + " (" + std::strerror(err) + ")");
       }
       const auto space = owner.find(' ');
       const std::string pid = owner.substr(0, space);
       const std::string host = space == std::string::npos ? "?" : owner.substr(space + 1);
       throw InputError(dir.string(),
                        "another magex process (pid " + (pid.empty() ? "?" : pid) + " on host " +
-                           host + ") is writing this folder; wait for it to end or give another "
-                                  "--out");
+                           host +
+                           ") is writing this folder; wait for it to end or give another "
+                           "--out");
     }
-    struct stat held{}, named{};
+    struct stat held {
+    }, named{};
     if (::fstat(fd, &held) != 0 || ::stat(path_.c_str(), &named) != 0 ||
         held.st_ino != named.st_ino || held.st_dev != named.st_dev) {
       ::close(fd);  // we locked a file its owner has just removed: take the new one
@@ -76,18 +82,20 @@ FolderLock::FolderLock(const std::filesystem::path& dir) : path_(dir / kFileName
     if (::ftruncate(fd, 0) != 0 || ::lseek(fd, 0, SEEK_SET) < 0 ||
         ::write(fd, (me + "\n").data(), me.size() + 1) != static_cast<ssize_t>(me.size() + 1)) {
       ::close(fd);
-      throw InputError(path_.string(), std::string("cannot write the lock file (") +
-                                           std::strerror(errno) + ")");
+      throw InputError(path_.string(),
+                       std::string("cannot write the lock file (") + std::strerror(errno) + ")");
     }
     fd_ = fd;
     return;
   }
-  throw InputError(path_.string(), "the lock file keeps being replaced; another magex process "
-                                   "is taking and releasing it");
+  throw InputError(path_.string(),
+                   "the lock file keeps being replaced; another magex process "
+                   "is taking and releasing it");
 }
 
 FolderLock::~FolderLock() {
-  if (fd_ < 0) return;
+  if (fd_ < 0)
+    return;
   ::unlink(path_.c_str());  // before unlocking, so that a waiter re-opens the new file
   ::close(fd_);
 }

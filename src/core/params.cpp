@@ -11,34 +11,44 @@
 namespace magex::params {
 namespace {
 
-std::string bound(double x) { return format_number(x); }
+std::string bound(double x) {
+  return format_number(x);
+}
 
 // " in [0, 1]" or " >= 0" after "expected a number"; empty when unbounded.
 std::string range_tail(const Range& range) {
   const std::string d = range.describe();
-  if (d.empty()) return d;
+  if (d.empty())
+    return d;
   return (d[0] == '(' || d[0] == '[') ? " in " + d : " " + d;
 }
 
 std::string joined(const std::vector<std::string>& words) {
   std::string out;
-  for (const auto& w : words) out += (out.empty() ? "" : ", ") + w;
+  for (const auto& w : words)
+    out += (out.empty() ? "" : ", ") + w;
   return out;
 }
 
 }  // namespace
 
 std::string to_text(const Value& value) {
-  if (const auto* i = std::get_if<std::int64_t>(&value)) return std::to_string(*i);
-  if (const auto* d = std::get_if<double>(&value)) return format_number(*d);
-  if (const auto* b = std::get_if<bool>(&value)) return *b ? "true" : "false";
+  if (const auto* i = std::get_if<std::int64_t>(&value))
+    return std::to_string(*i);
+  if (const auto* d = std::get_if<double>(&value))
+    return format_number(*d);
+  if (const auto* b = std::get_if<bool>(&value))
+    return *b ? "true" : "false";
   return std::get<std::string>(value);
 }
 
 bool Range::contains(double x) const {
-  if (std::isnan(x)) return false;
-  if (lo_open ? !(x > lo) : !(x >= lo)) return false;
-  if (hi_open ? !(x < hi) : !(x <= hi)) return false;
+  if (std::isnan(x))
+    return false;
+  if (lo_open ? !(x > lo) : !(x >= lo))
+    return false;
+  if (hi_open ? !(x < hi) : !(x <= hi))
+    return false;
   return true;
 }
 
@@ -48,15 +58,19 @@ std::string Range::describe() const {
   if (has_lo && has_hi) {
     return std::string(lo_open ? "(" : "[") + bound(lo) + ", " + bound(hi) + (hi_open ? ")" : "]");
   }
-  if (has_lo) return (lo_open ? "> " : ">= ") + bound(lo);
-  if (has_hi) return (hi_open ? "< " : "<= ") + bound(hi);
+  if (has_lo)
+    return (lo_open ? "> " : ">= ") + bound(lo);
+  if (has_hi)
+    return (hi_open ? "< " : "<= ") + bound(hi);
   return "";
 }
 
 std::string Range::expectation() const {
   const std::string d = describe();
-  if (d.empty()) return "must be a finite number";
-  if (d[0] == '(' || d[0] == '[') return "must be in " + d;
+  if (d.empty())
+    return "must be a finite number";
+  if (d[0] == '(' || d[0] == '[')
+    return "must be in " + d;
   return "must be " + d;
 }
 
@@ -68,7 +82,8 @@ std::optional<std::string> check_value(const Spec& spec, Kind kind, const Value&
   switch (kind) {
     case Kind::kInteger: {
       const auto x = static_cast<double>(std::get<std::int64_t>(value));
-      if (!spec.range.contains(x)) return spec.range.expectation();
+      if (!spec.range.contains(x))
+        return spec.range.expectation();
       return std::nullopt;
     }
     case Kind::kReal: {
@@ -97,7 +112,8 @@ std::optional<std::string> check_value(const Spec& spec, Kind kind, const Value&
 }
 
 void require_valid(const Spec& spec, Kind kind, const Value& value) {
-  if (auto why = check_value(spec, kind, value)) throw ConfigError(spec.field, to_text(value), *why);
+  if (auto why = check_value(spec, kind, value))
+    throw ConfigError(spec.field, to_text(value), *why);
 }
 
 Value parse_value(const Spec& spec, Kind kind, const std::string& text) {
@@ -139,7 +155,8 @@ Value parse_value(const Spec& spec, Kind kind, const std::string& text) {
       value = text;
       break;
   }
-  if (auto why = check_value(spec, kind, value)) throw ConfigError(spec.field, text, *why);
+  if (auto why = check_value(spec, kind, value))
+    throw ConfigError(spec.field, text, *why);
   return value;
 }
 

@@ -33,13 +33,15 @@ std::string describe_difference(const nlohmann::json& old_config, const nlohmann
   for (auto it = config.begin(); it != config.end(); ++it) {
     // Named by the option that sets the key (--frontier-beta for frontier_beta).
     const std::string option = option_of_key(it.key());
-    if (!old_config.contains(it.key())) return option + " is new";
+    if (!old_config.contains(it.key()))
+      return option + " is new";
     if (old_config[it.key()] != it.value()) {
       return option + " was " + old_config[it.key()].dump() + ", now " + it.value().dump();
     }
   }
   for (auto it = old_config.begin(); it != old_config.end(); ++it) {
-    if (!config.contains(it.key())) return option_of_key(it.key()) + " is gone";
+    if (!config.contains(it.key()))
+      return option_of_key(it.key()) + " is gone";
   }
   return "they differ";
 }
@@ -59,7 +61,8 @@ std::string format_duration(double s) {
 }  // namespace
 
 std::vector<int> team_sizes(const EvalConfig& config) {
-  if (!config.agents_list.empty()) return config.agents_list;
+  if (!config.agents_list.empty())
+    return config.agents_list;
   std::vector<int> out;
   for (int a = config.agents_min; a <= config.agents_max; ++a) out.push_back(a);
   return out;
@@ -111,15 +114,13 @@ nlohmann::json EvalConfig::identity() const {
     });
   }
   nlohmann::json identity = {
-      {"maps", maps_json},
-      {"agents", {agents_min, agents_max}},
-      {"trials", trials},
-      {"planners", planners},
-      {"seed", seed},
-      {"segmentation", segmentation.to_json()},
+      {"maps", maps_json}, {"agents", {agents_min, agents_max}},
+      {"trials", trials},  {"planners", planners},
+      {"seed", seed},      {"segmentation", segmentation.to_json()},
   };
   // A list of team sizes (not a whole range) is recorded as such: [4, 6] is the range 4-6.
-  if (!agents_list.empty()) identity["agents"] = {{"sizes", agents_list}};
+  if (!agents_list.empty())
+    identity["agents"] = {{"sizes", agents_list}};
   // The option tables' identity rows (sensor_range_cells ... model).
   add_settings(identity, sim::sim_params().identity(sim));
   add_settings(identity, plan::planner_params().identity(planner));

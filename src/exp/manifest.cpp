@@ -1,9 +1,9 @@
 // SPDX-License-Identifier: MIT
 #include "magex/exp/manifest.hpp"
 
-#include <Eigen/Core>
 #include <png.h>
 
+#include <Eigen/Core>
 #include <algorithm>
 #include <ctime>
 #include <vector>
@@ -69,9 +69,12 @@ void write_manifest(const std::filesystem::path& dir, const Manifest& manifest) 
 }
 
 nlohmann::json to_json(const params::Value& value) {
-  if (const auto* i = std::get_if<std::int64_t>(&value)) return *i;
-  if (const auto* d = std::get_if<double>(&value)) return *d;
-  if (const auto* b = std::get_if<bool>(&value)) return *b;
+  if (const auto* i = std::get_if<std::int64_t>(&value))
+    return *i;
+  if (const auto* d = std::get_if<double>(&value))
+    return *d;
+  if (const auto* b = std::get_if<bool>(&value))
+    return *b;
   return std::get<std::string>(value);
 }
 
@@ -79,33 +82,42 @@ void add_settings(nlohmann::json& out,
                   const std::vector<std::pair<std::string, params::Value>>& settings,
                   bool if_absent) {
   for (const auto& [key, value] : settings) {
-    if (if_absent && out.contains(key)) continue;
+    if (if_absent && out.contains(key))
+      continue;
     out[key] = to_json(value);
   }
 }
 
 std::string option_of_key(const std::string& key) {
   for (const auto& p : sim::sim_params().params()) {
-    if (p.spec.record_key() == key && p.spec.cli) return "--" + p.spec.option;
+    if (p.spec.record_key() == key && p.spec.cli)
+      return "--" + p.spec.option;
   }
   for (const auto& p : plan::planner_params().params()) {
-    if (p.spec.record_key() == key && p.spec.cli) return "--" + p.spec.option;
+    if (p.spec.record_key() == key && p.spec.cli)
+      return "--" + p.spec.option;
   }
   // Training identity keys (exp::training_identity) that are not their option's name.
   static const std::pair<const char*, const char*> kTrainingKeys[] = {
-      {"input_prior", "--distance-prior"}, {"layer_widths", "--widths"},
-      {"discount_mode", "--discount"},     {"target_sync_updates", "--target-sync"},
-      {"mask", "--no-mask"},               {"distance_prior", "--distance-prior"},
+      {"input_prior", "--distance-prior"},
+      {"layer_widths", "--widths"},
+      {"discount_mode", "--discount"},
+      {"target_sync_updates", "--target-sync"},
+      {"mask", "--no-mask"},
+      {"distance_prior", "--distance-prior"},
   };
   for (const auto& [k, option] : kTrainingKeys) {
-    if (key == k) return option;
+    if (key == k)
+      return option;
   }
   std::string option = "--" + key;
-  for (char& c : option) c = c == '_' ? '-' : c;
+  for (char& c : option)
+    c = c == '_' ? '-' : c;
   return option;
 }
 
-void check_resumed_config(const std::filesystem::path& manifest_path, const nlohmann::json& now_given,
+void check_resumed_config(const std::filesystem::path& manifest_path,
+                          const nlohmann::json& now_given,
                           std::initializer_list<std::string_view> ignored,
                           const nlohmann::json& defaults) {
   if (!std::filesystem::exists(manifest_path))
@@ -121,8 +133,10 @@ void check_resumed_config(const std::filesystem::path& manifest_path, const nloh
     throw InputError(manifest_path.string(), "\"config\" is not an object, expected the options");
   nlohmann::json now = now_given;
   for (const auto& [key, value] : defaults.items()) {
-    if (!before.contains(key)) before[key] = value;
-    if (!now.contains(key)) now[key] = value;
+    if (!before.contains(key))
+      before[key] = value;
+    if (!now.contains(key))
+      now[key] = value;
   }
   const auto shown = [](const nlohmann::json& j, const std::string& key) {
     return j.contains(key) ? j.at(key).dump() : std::string("(unset)");
@@ -138,10 +152,10 @@ void check_resumed_config(const std::filesystem::path& manifest_path, const nloh
     if (std::find(ignored.begin(), ignored.end(), key) != ignored.end())
       continue;
     if (!before.contains(key) || !now.contains(key) || before.at(key) != now.at(key)) {
-      throw InputError(manifest_path.string(),
-                       "the run was started with " + option_of_key(key) + " " +
-                           shown(before, key) + ", the options give " + shown(now, key) +
-                           "; resume with the options it started with");
+      throw InputError(manifest_path.string(), "the run was started with " + option_of_key(key) +
+                                                   " " + shown(before, key) +
+                                                   ", the options give " + shown(now, key) +
+                                                   "; resume with the options it started with");
     }
   }
 }

@@ -82,10 +82,13 @@ void add_changed_settings(nlohmann::json& out, const params::Table<C>& table, co
   static const C defaults{};
   for (const auto& p : table.params()) {
     const std::string& key = p.spec.record_key();
-    if (!p.spec.identity || p.kind == params::Kind::kText || out.contains(key)) continue;
-    if (!reader.empty() && !p.spec.read_by(reader)) continue;
+    if (!p.spec.identity || p.kind == params::Kind::kText || out.contains(key))
+      continue;
+    if (!reader.empty() && !p.spec.read_by(reader))
+      continue;
     const params::Value v = p.get(config);
-    if (all || v != p.get(defaults)) out[key] = to_json(v);
+    if (all || v != p.get(defaults))
+      out[key] = to_json(v);
   }
 }
 
@@ -97,7 +100,8 @@ nlohmann::json training_identity_defaults() {
   const learn::TrainConfig trained{};
   add_changed_settings(out, sim::sim_params(), trained.sim, "", /*all=*/true);
   add_changed_settings(out, plan::planner_params(), trained.planner, "magdqn", /*all=*/true);
-  for (const auto& [key, value] : recorded.items()) out.erase(key);
+  for (const auto& [key, value] : recorded.items())
+    out.erase(key);
   return out;
 }
 
@@ -107,80 +111,148 @@ nlohmann::json training_identity_defaults() {
 #pragma GCC diagnostic push
 #pragma GCC diagnostic ignored "-Wmissing-field-initializers"
 const params::Table<learn::TrainConfig>& training_params() {
-  using params::Range;
   using learn::TrainConfig;
+  using params::Range;
   static const params::Table<TrainConfig> table = [] {
     params::Table<TrainConfig> t;
-    t.number({.option = "episodes", .field = "episodes", .help = "training episodes",
-              .range = Range::at_least(1), .example = "4"},
-             [](auto& c) -> auto& { return c.episodes; });
-    t.number({.option = "chebyshev-order", .field = "chebyshev_order",
-              .help = "K, the Chebyshev filters' order", .range = Range::at_least(1),
-              .example = "2"},
-             [](auto& c) -> auto& { return c.network.chebyshev_order; });
-    t.flag({.option = "state-value", .field = "state_value",
-            .help = "learn a state value V(s) from the mean node features beside the per-node "
-                    "advantages (dueling); decisions use the advantages, recorded in the model "
-                    "file",
-            .recorded_when_default = false},
-           [](auto& c) -> auto& { return c.network.state_value; });
-    t.number({.option = "coverage-weight", .field = "coverage_weight", .help = "beta of the reward",
-              .range = Range::at_least(0), .example = "2"},
-             [](auto& c) -> auto& { return c.coverage_weight; });
-    t.number({.option = "terminal-bonus", .field = "terminal_bonus",
-              .help = "reward added when every node is explored", .example = "0.5"},
-             [](auto& c) -> auto& { return c.terminal_bonus; });
-    t.number({.option = "gamma", .field = "discount", .help = "discount factor",
-              .range = Range::closed(0, 1), .example = "0.9", .key = "gamma"},
-             [](auto& c) -> auto& { return c.dqn.discount; });
-    t.number({.option = "lr", .field = "learning_rate", .help = "Adam learning rate",
-              .range = Range::above(0), .example = "0.001", .key = "lr"},
-             [](auto& c) -> auto& { return c.dqn.adam.learning_rate; });
-    t.number({.option = "batch", .field = "batch_size", .help = "batch size",
-              .unit = "transitions", .range = Range::at_least(1), .example = "16", .key = "batch"},
-             [](auto& c) -> auto& { return c.dqn.batch_size; });
-    t.number({.option = "target-sync", .field = "target_sync_updates",
-              .help = "updates between target-network copies", .range = Range::at_least(1),
-              .example = "50"},
-             [](auto& c) -> auto& { return c.dqn.target_sync_updates; });
-    t.number({.option = "replay", .field = "replay_capacity", .help = "replay memory",
-              .unit = "transitions", .range = Range::at_least(1), .example = "5000",
-              .key = "replay"},
-             [](auto& c) -> auto& { return c.dqn.replay_capacity; });
-    t.flag({.option = "double-dqn", .field = "double_dqn", .help = "Double DQN targets"},
-           [](auto& c) -> auto& { return c.dqn.double_dqn; });
-    t.flag({.option = "no-mask", .field = "mask_invalid_actions",
-            .help = "take max over every node of s' in the TD target, not only the valid ones",
-            .key = "mask"},
-           [](auto& c) -> auto& { return c.dqn.mask_invalid_actions; }, /*sets=*/false);
-    t.number({.option = "epsilon-start", .field = "epsilon_start",
-              .help = "exploration at episode 0", .range = Range::closed(0, 1), .example = "0.5"},
-             [](auto& c) -> auto& { return c.epsilon_start; });
-    t.number({.option = "epsilon-end", .field = "epsilon_end",
-              .help = "exploration at the last episode", .range = Range::closed(0, 1),
-              .example = "0.1"},
-             [](auto& c) -> auto& { return c.epsilon_end; });
-    t.number({.option = "max-decisions", .field = "max_decisions",
-              .help = "decision cap per episode (the paper's 100); 0 = none",
-              .range = Range::at_least(0), .example = "50"},
-             [](auto& c) -> auto& { return c.max_decisions; });
-    t.number({.option = "updates-per-transition", .field = "updates_per_transition",
-              .help = "gradient steps per stored transition", .range = Range::at_least(0),
-              .example = "2"},
-             [](auto& c) -> auto& { return c.updates_per_transition; });
-    t.number({.option = "n-step", .field = "n_step",
-              .help = "transitions per stored return: 1 = one-step TD, n = n-step returns, 0 = "
-                      "the return to the episode's end (Monte Carlo)",
-              .range = Range::at_least(0), .example = "3", .recorded_when_default = false},
-             [](auto& c) -> auto& { return c.n_step; });
-    t.number({.option = "min-agents-per-node", .field = "min_agents_per_node",
-              .help = "draw only teams with at least this many agents per region-graph node on "
-                      "each map (within --agents; the crowded half of a switched model); 0 = off",
-              .range = Range::at_least(0), .example = "0.5", .recorded_when_default = false},
-             [](auto& c) -> auto& { return c.min_agents_per_node; });
-    t.number({.option = "seed", .field = "seed", .help = "root seed", .range = Range::at_least(0),
-              .example = "9"},
-             [](auto& c) -> auto& { return c.seed; });
+    t.number(
+        {.option = "episodes",
+         .field = "episodes",
+         .help = "training episodes",
+         .range = Range::at_least(1),
+         .example = "4"},
+        [](auto& c) -> auto& { return c.episodes; });
+    t.number(
+        {.option = "chebyshev-order",
+         .field = "chebyshev_order",
+         .help = "K, the Chebyshev filters' order",
+         .range = Range::at_least(1),
+         .example = "2"},
+        [](auto& c) -> auto& { return c.network.chebyshev_order; });
+    t.flag(
+        {.option = "state-value",
+         .field = "state_value",
+         .help = "learn a state value V(s) from the mean node features beside the per-node "
+                 "advantages (dueling); decisions use the advantages, recorded in the model "
+                 "file",
+         .recorded_when_default = false},
+        [](auto& c) -> auto& { return c.network.state_value; });
+    t.number(
+        {.option = "coverage-weight",
+         .field = "coverage_weight",
+         .help = "beta of the reward",
+         .range = Range::at_least(0),
+         .example = "2"},
+        [](auto& c) -> auto& { return c.coverage_weight; });
+    t.number(
+        {.option = "terminal-bonus",
+         .field = "terminal_bonus",
+         .help = "reward added when every node is explored",
+         .example = "0.5"},
+        [](auto& c) -> auto& { return c.terminal_bonus; });
+    t.number(
+        {.option = "gamma",
+         .field = "discount",
+         .help = "discount factor",
+         .range = Range::closed(0, 1),
+         .example = "0.9",
+         .key = "gamma"},
+        [](auto& c) -> auto& { return c.dqn.discount; });
+    t.number(
+        {.option = "lr",
+         .field = "learning_rate",
+         .help = "Adam learning rate",
+         .range = Range::above(0),
+         .example = "0.001",
+         .key = "lr"},
+        [](auto& c) -> auto& { return c.dqn.adam.learning_rate; });
+    t.number(
+        {.option = "batch",
+         .field = "batch_size",
+         .help = "batch size",
+         .unit = "transitions",
+         .range = Range::at_least(1),
+         .example = "16",
+         .key = "batch"},
+        [](auto& c) -> auto& { return c.dqn.batch_size; });
+    t.number(
+        {.option = "target-sync",
+         .field = "target_sync_updates",
+         .help = "updates between target-network copies",
+         .range = Range::at_least(1),
+         .example = "50"},
+        [](auto& c) -> auto& { return c.dqn.target_sync_updates; });
+    t.number(
+        {.option = "replay",
+         .field = "replay_capacity",
+         .help = "replay memory",
+         .unit = "transitions",
+         .range = Range::at_least(1),
+         .example = "5000",
+         .key = "replay"},
+        [](auto& c) -> auto& { return c.dqn.replay_capacity; });
+    t.flag(
+        {.option = "double-dqn", .field = "double_dqn", .help = "Double DQN targets"},
+        [](auto& c) -> auto& { return c.dqn.double_dqn; });
+    t.flag(
+        {.option = "no-mask",
+         .field = "mask_invalid_actions",
+         .help = "take max over every node of s' in the TD target, not only the valid ones",
+         .key = "mask"},
+        [](auto& c) -> auto& { return c.dqn.mask_invalid_actions; }, /*sets=*/false);
+    t.number(
+        {.option = "epsilon-start",
+         .field = "epsilon_start",
+         .help = "exploration at episode 0",
+         .range = Range::closed(0, 1),
+         .example = "0.5"},
+        [](auto& c) -> auto& { return c.epsilon_start; });
+    t.number(
+        {.option = "epsilon-end",
+         .field = "epsilon_end",
+         .help = "exploration at the last episode",
+         .range = Range::closed(0, 1),
+         .example = "0.1"},
+        [](auto& c) -> auto& { return c.epsilon_end; });
+    t.number(
+        {.option = "max-decisions",
+         .field = "max_decisions",
+         .help = "decision cap per episode (the paper's 100); 0 = none",
+         .range = Range::at_least(0),
+         .example = "50"},
+        [](auto& c) -> auto& { return c.max_decisions; });
+    t.number(
+        {.option = "updates-per-transition",
+         .field = "updates_per_transition",
+         .help = "gradient steps per stored transition",
+         .range = Range::at_least(0),
+         .example = "2"},
+        [](auto& c) -> auto& { return c.updates_per_transition; });
+    t.number(
+        {.option = "n-step",
+         .field = "n_step",
+         .help = "transitions per stored return: 1 = one-step TD, n = n-step returns, 0 = "
+                 "the return to the episode's end (Monte Carlo)",
+         .range = Range::at_least(0),
+         .example = "3",
+         .recorded_when_default = false},
+        [](auto& c) -> auto& { return c.n_step; });
+    t.number(
+        {.option = "min-agents-per-node",
+         .field = "min_agents_per_node",
+         .help = "draw only teams with at least this many agents per region-graph node on "
+                 "each map (within --agents; the crowded half of a switched model); 0 = off",
+         .range = Range::at_least(0),
+         .example = "0.5",
+         .recorded_when_default = false},
+        [](auto& c) -> auto& { return c.min_agents_per_node; });
+    t.number(
+        {.option = "seed",
+         .field = "seed",
+         .help = "root seed",
+         .range = Range::at_least(0),
+         .example = "9"},
+        [](auto& c) -> auto& { return c.seed; });
     return t;
   }();
   return table;

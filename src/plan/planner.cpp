@@ -40,62 +40,71 @@ const params::Table<PlannerConfig>& planner_params() {
   using params::Range;
   static const params::Table<PlannerConfig> table = [] {
     params::Table<PlannerConfig> t;
-    t.word({.option = "explored-rule",
-            .field = "explored_rule",
-            .help = "when a node counts as explored: centre (an agent entered its centre) or "
-                    "segment (its centre was entered or --explored-fraction of its cells were "
-                    "detected)",
-            .words = {"centre", "segment"},
-            .example = "centre"},
-           [](const PlannerConfig& c) { return to_string(c.explored_rule); },
-           [](PlannerConfig& c, const std::string& w) { c.explored_rule = parse_explored_rule(w); });
-    t.number({.option = "explored-fraction",
-              .field = "explored_fraction",
-              .help = "detected share of a segment that makes its node explored",
-              .range = Range::open_closed(0, 1),
-              .example = "0.9"},
-             [](auto& c) -> auto& { return c.explored_fraction; });
-    t.number({.option = "frontier-beta",
-              .field = "frontier_beta",
-              .help = "frontier: weight of the normalised path cost against the utility",
-              .range = Range::at_least(0),
-              .example = "2",
-              .readers = {"frontier", "frontier-paper"}},
-             [](auto& c) -> auto& { return c.frontier_beta; });
-    t.number({.option = "frontier-radius",
-              .field = "frontier_discount_radius_cells",
-              .help = "frontier: utility discount radius around chosen targets",
-              .unit = "cells",
-              .range = Range::above(0),
-              .example = "5",
-              .readers = {"frontier", "frontier-paper"}},
-             [](auto& c) -> auto& { return c.frontier_discount_radius_cells; });
-    t.flag({.option = "hungarian-idle-only",
-            .field = "hungarian_reassign_all",
-            .help = "hungarian: assign only idle agents at each event (default: re-solve for the "
-                    "whole team)",
-            .readers = {"hungarian"}},
-           [](auto& c) -> auto& { return c.hungarian_reassign_all; }, /*sets=*/false);
-    t.number({.option = "mtsp-iterations",
-              .field = "mtsp_iterations",
-              .help = "mtsp: local-search move attempts per replanning",
-              .range = Range::at_least(0),
-              .example = "50",
-              .readers = {"mtsp"}},
-             [](auto& c) -> auto& { return c.mtsp_iterations; });
-    t.text({.option = "model",
-            .field = "model_path",
-            .help = "learned planners: the model file (default: the product model)",
-            .key = "model",
-            .readers = {"magdqn"}},
-           [](auto& c) -> auto& { return c.model_path; });
+    t.word(
+        {.option = "explored-rule",
+         .field = "explored_rule",
+         .help = "when a node counts as explored: centre (an agent entered its centre) or "
+                 "segment (its centre was entered or --explored-fraction of its cells were "
+                 "detected)",
+         .words = {"centre", "segment"},
+         .example = "centre"},
+        [](const PlannerConfig& c) { return to_string(c.explored_rule); },
+        [](PlannerConfig& c, const std::string& w) { c.explored_rule = parse_explored_rule(w); });
+    t.number(
+        {.option = "explored-fraction",
+         .field = "explored_fraction",
+         .help = "detected share of a segment that makes its node explored",
+         .range = Range::open_closed(0, 1),
+         .example = "0.9"},
+        [](auto& c) -> auto& { return c.explored_fraction; });
+    t.number(
+        {.option = "frontier-beta",
+         .field = "frontier_beta",
+         .help = "frontier: weight of the normalised path cost against the utility",
+         .range = Range::at_least(0),
+         .example = "2",
+         .readers = {"frontier", "frontier-paper"}},
+        [](auto& c) -> auto& { return c.frontier_beta; });
+    t.number(
+        {.option = "frontier-radius",
+         .field = "frontier_discount_radius_cells",
+         .help = "frontier: utility discount radius around chosen targets",
+         .unit = "cells",
+         .range = Range::above(0),
+         .example = "5",
+         .readers = {"frontier", "frontier-paper"}},
+        [](auto& c) -> auto& { return c.frontier_discount_radius_cells; });
+    t.flag(
+        {.option = "hungarian-idle-only",
+         .field = "hungarian_reassign_all",
+         .help = "hungarian: assign only idle agents at each event (default: re-solve for the "
+                 "whole team)",
+         .readers = {"hungarian"}},
+        [](auto& c) -> auto& { return c.hungarian_reassign_all; }, /*sets=*/false);
+    t.number(
+        {.option = "mtsp-iterations",
+         .field = "mtsp_iterations",
+         .help = "mtsp: local-search move attempts per replanning",
+         .range = Range::at_least(0),
+         .example = "50",
+         .readers = {"mtsp"}},
+        [](auto& c) -> auto& { return c.mtsp_iterations; });
+    t.text(
+        {.option = "model",
+         .field = "model_path",
+         .help = "learned planners: the model file (default: the product model)",
+         .key = "model",
+         .readers = {"magdqn"}},
+        [](auto& c) -> auto& { return c.model_path; });
     return t;
   }();
   return table;
 }
 #pragma GCC diagnostic pop
 
-void PlannerConfig::validate() const { planner_params().validate(*this); }
+void PlannerConfig::validate() const {
+  planner_params().validate(*this);
+}
 
 void PlannerController::decide(const sim::World& world, std::span<const int> idle_agents,
                                std::vector<sim::Assignment>& out) {

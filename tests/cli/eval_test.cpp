@@ -104,7 +104,8 @@ TEST(Eval, FolderOfAnotherConfigurationIsRefused) {
   const std::string before = read_file(dir / "trials.csv");
   const auto o = magex_cli(kSmall + " --seed 1 --out " + dir.string());
   EXPECT_EQ(o.code, 3);
-  EXPECT_THAT(o.output, HasSubstr("holds results of a different configuration (--seed was 0, now 1)"));
+  EXPECT_THAT(o.output,
+              HasSubstr("holds results of a different configuration (--seed was 0, now 1)"));
   EXPECT_EQ(read_file(dir / "trials.csv"), before);
 }
 

@@ -30,13 +30,16 @@ using ::testing::HasSubstr;
 using ::testing::Not;
 using ::testing::StartsWith;
 
-int lines(const std::string& text) { return static_cast<int>(std::count(text.begin(), text.end(), '\n')); }
+int lines(const std::string& text) {
+  return static_cast<int>(std::count(text.begin(), text.end(), '\n'));
+}
 
 // The command-line text that changes a row from its default: the flag, or the flag and its
 // example value.
 template <class C>
 std::string change_of(const params::Param<C>& p) {
-  if (p.kind == params::Kind::kFlag) return "--" + p.spec.option;
+  if (p.kind == params::Kind::kFlag)
+    return "--" + p.spec.option;
   return "--" + p.spec.option + " " + p.spec.example;
 }
 
@@ -84,8 +87,8 @@ void expect_train_resume_refuses(const params::Table<C>& table, const fs::path& 
       continue;
     const auto o = testing::run_cli(train_with(change_of(p)) + " --resume --out " + dir.string());
     EXPECT_EQ(o.code, 3) << p.spec.option << "\n" << o.output;
-    EXPECT_THAT(o.output, HasSubstr("manifest.json: the run was started with --" + p.spec.option +
-                                    " "))
+    EXPECT_THAT(o.output,
+                HasSubstr("manifest.json: the run was started with --" + p.spec.option + " "))
         << o.output;
     EXPECT_EQ(lines(o.output), 1) << o.output;
   }
@@ -110,7 +113,8 @@ TEST(Options, TrainOffersOnlyThePlannerOptionsTrainingReads) {
   const auto out = testing::make_temp_dir("options") / "unread";
   int refused = 0;
   for (const auto& p : plan::planner_params().params()) {
-    if (!p.spec.cli || p.spec.read_by("magdqn")) continue;
+    if (!p.spec.cli || p.spec.read_by("magdqn"))
+      continue;
     const auto o = testing::run_cli(kTrain + " " + change_of(p) + " --out " + out.string());
     EXPECT_EQ(o.code, 2) << p.spec.option << "\n" << o.output;
     EXPECT_THAT(o.output, HasSubstr("--" + p.spec.option)) << o.output;
@@ -131,11 +135,12 @@ TEST(Options, EvalIntoAnExistingFolderRefusesEveryChangedTableOption) {
   const std::string trials = read_file(dir / "trials.csv");
   const auto check = [&](const auto& table) {
     for (const auto& p : table.params()) {
-      if (!p.spec.cli || !p.spec.identity || p.kind == params::Kind::kText) continue;
+      if (!p.spec.cli || !p.spec.identity || p.kind == params::Kind::kText)
+        continue;
       const auto o = testing::run_cli(kEval + " " + change_of(p) + " --out " + dir.string());
       EXPECT_EQ(o.code, 3) << p.spec.option << "\n" << o.output;
-      EXPECT_THAT(o.output,
-                  HasSubstr("holds results of a different configuration (--" + p.spec.option + " was "))
+      EXPECT_THAT(o.output, HasSubstr("holds results of a different configuration (--" +
+                                      p.spec.option + " was "))
           << o.output;
       EXPECT_EQ(lines(o.output), 1) << o.output;
     }
@@ -149,7 +154,8 @@ TEST(Options, EvalReportsAPlannerOptionNoChosenPlannerReads) {
   const auto dir = testing::make_temp_dir("options");
   const auto o = testing::run_cli_streams(
       "eval --map-size 40x40 --agents 1 --trials 1 --planners graph-frontier --frontier-beta 2 "
-      "--out " + (dir / "a").string());
+      "--out " +
+      (dir / "a").string());
   EXPECT_EQ(o.code, 0) << o.err;
   EXPECT_THAT(o.err, HasSubstr("option '--frontier-beta' is read by none of the planners "
                                "graph-frontier; it is ignored"));
@@ -162,8 +168,10 @@ TEST(Options, EvalReportsAPlannerOptionNoChosenPlannerReads) {
 
 TEST(Options, EvalTakesListsAndRangesOfTeamSizes) {
   const auto dir = testing::make_temp_dir("options") / "list";
-  const auto o = testing::run_cli("eval --map-size 40x40 --agents 1,3-4 --trials 1 --planners "
-                                  "graph-frontier --no-wall-time -q --out " + dir.string());
+  const auto o = testing::run_cli(
+      "eval --map-size 40x40 --agents 1,3-4 --trials 1 --planners "
+      "graph-frontier --no-wall-time -q --out " +
+      dir.string());
   ASSERT_EQ(o.code, 0) << o.output;
   const std::string csv = read_file(dir / "trials.csv");
   EXPECT_EQ(lines(csv), 4);  // header + team sizes 1, 3 and 4
@@ -199,8 +207,10 @@ TEST(Options, RunTakesEveryRegisteredPlannerAndOneTeamSize) {
 TEST(Options, AFolderAnotherProcessIsWritingIsRefusedWithItsPid) {
   const auto dir = testing::make_temp_dir("options") / "locked";
   // A sweep long enough to be running while the second one starts.
-  const std::string sweep = "eval --map-size 90x80 --agents 1-10 --trials 50 --planners mtsp "
-                            "--threads 1 -q --out " + dir.string();
+  const std::string sweep =
+      "eval --map-size 90x80 --agents 1-10 --trials 50 --planners mtsp "
+      "--threads 1 -q --out " +
+      dir.string();
   const int pid = testing::spawn_cli(sweep);
   const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(60);
   while (!fs::exists(dir / FolderLock::kFileName) && std::chrono::steady_clock::now() < deadline)
@@ -215,8 +225,10 @@ TEST(Options, AFolderAnotherProcessIsWritingIsRefusedWithItsPid) {
   // sweep's own resume after SIGKILL is Eval.KilledRunResumesToTheSameResults).
   ASSERT_TRUE(testing::kill_cli(pid));
   ASSERT_TRUE(fs::exists(dir / FolderLock::kFileName));
-  const auto after = testing::run_cli("eval --map-size 90x80 --agents 1 --trials 1 --planners "
-                                      "mtsp --out " + dir.string());
+  const auto after = testing::run_cli(
+      "eval --map-size 90x80 --agents 1 --trials 1 --planners "
+      "mtsp --out " +
+      dir.string());
   EXPECT_THAT(after.output, HasSubstr("taking over the lock of process " + std::to_string(pid)));
   EXPECT_THAT(after.output, Not(HasSubstr("another magex process")));
   EXPECT_FALSE(fs::exists(dir / FolderLock::kFileName));  // released at exit
@@ -238,9 +250,11 @@ TEST(Options, TrainRefusesATestSplitMapUnlessForced) {
   map::write_map(test_map, grid);  // PNG or PGM by the listed name's extension
   map::write_map(train_map, grid);
   const std::string args = "train --agents 1 --episodes 1 --batch 8 --widths 4 -q --map ";
-  const auto refused = testing::run_cli(args + test_map.string() + " --out " + (dir / "a").string());
+  const auto refused =
+      testing::run_cli(args + test_map.string() + " --out " + (dir / "a").string());
   EXPECT_EQ(refused.code, 2) << refused.output;
-  EXPECT_THAT(refused.output, StartsWith("error: train --map may use only train or validation maps of "));
+  EXPECT_THAT(refused.output,
+              StartsWith("error: train --map may use only train or validation maps of "));
   EXPECT_THAT(refused.output, HasSubstr(test_map.string() + " (test)"));
   EXPECT_THAT(refused.output, HasSubstr("give --force-test-map"));
   EXPECT_EQ(lines(refused.output), 1);
@@ -248,7 +262,8 @@ TEST(Options, TrainRefusesATestSplitMapUnlessForced) {
   const auto forced = testing::run_cli(args + test_map.string() + " --force-test-map --out " +
                                        (dir / "b").string());
   EXPECT_THAT(forced.output, Not(HasSubstr("may use only"))) << forced.output;
-  const auto allowed = testing::run_cli(args + train_map.string() + " --out " + (dir / "c").string());
+  const auto allowed =
+      testing::run_cli(args + train_map.string() + " --out " + (dir / "c").string());
   EXPECT_THAT(allowed.output, Not(HasSubstr("may use only"))) << allowed.output;
 }
 

@@ -1,5 +1,7 @@
 // SPDX-License-Identifier: MIT
 // Option tables (magex/core/params.hpp): ranges, parsing, validation, the identity.
+#include "magex/core/params.hpp"
+
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
@@ -7,7 +9,6 @@
 #include <string>
 
 #include "magex/core/error.hpp"
-#include "magex/core/params.hpp"
 
 // The rows leave the fields they do not name at their defaults; GCC before 13 warns of each.
 #pragma GCC diagnostic push
@@ -33,19 +34,26 @@ const params::Table<Demo>& demo_params() {
   using params::Range;
   static const params::Table<Demo> table = [] {
     params::Table<Demo> t;
-    t.number({.option = "cells", .field = "cells", .unit = "cells", .range = Range::closed(0, 100)},
-             [](auto& c) -> auto& { return c.cells; });
-    t.number({.option = "share", .field = "share", .range = Range::open_closed(0, 1)},
-             [](auto& c) -> auto& { return c.share; });
-    t.number({.option = "weight", .field = "weight", .range = Range::at_least(0)},
-             [](auto& c) -> auto& { return c.weight; });
-    t.flag({.option = "some-only", .field = "all"}, [](auto& c) -> auto& { return c.all; }, false);
-    t.word({.option = "mode", .field = "mode", .words = {"a", "b"}},
-           [](const Demo& c) { return c.mode; }, [](Demo& c, const std::string& w) { c.mode = w; });
-    t.text({.option = "path", .field = "path", .identity = false},
-           [](auto& c) -> auto& { return c.path; });
-    t.number({.option = "added-later", .field = "added_later", .recorded_when_default = false},
-             [](auto& c) -> auto& { return c.added_later; });
+    t.number(
+        {.option = "cells", .field = "cells", .unit = "cells", .range = Range::closed(0, 100)},
+        [](auto& c) -> auto& { return c.cells; });
+    t.number(
+        {.option = "share", .field = "share", .range = Range::open_closed(0, 1)},
+        [](auto& c) -> auto& { return c.share; });
+    t.number(
+        {.option = "weight", .field = "weight", .range = Range::at_least(0)},
+        [](auto& c) -> auto& { return c.weight; });
+    t.flag(
+        {.option = "some-only", .field = "all"}, [](auto& c) -> auto& { return c.all; }, false);
+    t.word(
+        {.option = "mode", .field = "mode", .words = {"a", "b"}},
+        [](const Demo& c) { return c.mode; }, [](Demo& c, const std::string& w) { c.mode = w; });
+    t.text(
+        {.option = "path", .field = "path", .identity = false},
+        [](auto& c) -> auto& { return c.path; });
+    t.number(
+        {.option = "added-later", .field = "added_later", .recorded_when_default = false},
+        [](auto& c) -> auto& { return c.added_later; });
     return t;
   }();
   return table;
@@ -102,7 +110,8 @@ TEST(Params, ValidateReportsTheFirstFieldOutOfRange) {
             "option 'weight' = -1: must be finite and >= 0");
   d.weight = 0;
   d.mode = "z";
-  EXPECT_EQ(message_of([&] { demo_params().validate(d); }), "option 'mode' = z: must be one of a, b");
+  EXPECT_EQ(message_of([&] { demo_params().validate(d); }),
+            "option 'mode' = z: must be one of a, b");
 }
 
 TEST(Params, IdentityLeavesOutNonIdentityRowsAndLateRowsAtTheirDefault) {

@@ -57,17 +57,17 @@ struct Range {
 
 /// What a table says of one option. Aggregate: write rows with designated initializers.
 struct Spec {
-  std::string option;  ///< command-line name without "--", e.g. "coverage"
-  std::string field;   ///< the config field, e.g. "coverage_target": ConfigError's key
-  std::string help;    ///< one line, lower case, no unit or range (those are added)
-  std::string unit;    ///< e.g. "cells"; empty for none
-  Range range;         ///< numbers only
+  std::string option;              ///< command-line name without "--", e.g. "coverage"
+  std::string field;               ///< the config field, e.g. "coverage_target": ConfigError's key
+  std::string help;                ///< one line, lower case, no unit or range (those are added)
+  std::string unit;                ///< e.g. "cells"; empty for none
+  Range range;                     ///< numbers only
   std::vector<std::string> words;  ///< kWord: the allowed words
   /// A valid value other than the default, as typed on the command line: tests change every
   /// option of a table to it (a resume must refuse it). Empty for flags (giving the flag is the
   /// change) and options no test can change alone.
   std::string example;
-  std::string key;      ///< the manifest's and the identity's key; empty: `field`
+  std::string key;       ///< the manifest's and the identity's key; empty: `field`
   bool identity = true;  ///< results depend on it: a resumed run must be given the same value
   /// False for options added after runs were recorded: the identity holds them only when not the
   /// default, so that the earlier runs still resume.
@@ -177,28 +177,32 @@ class Table {
   /// The option named `option` (without "--"), or null.
   const Param<C>* find(std::string_view option) const {
     for (const auto& p : params_) {
-      if (p.spec.option == option) return &p;
+      if (p.spec.option == option)
+        return &p;
     }
     return nullptr;
   }
 
   /// Throws ConfigError naming the field of the first option whose value is out of range.
   void validate(const C& config) const {
-    for (const auto& p : params_) require_valid(p.spec, p.kind, p.get(config));
+    for (const auto& p : params_)
+      require_valid(p.spec, p.kind, p.get(config));
   }
 
   /// Sets `option` from its text as typed; throws ConfigError naming the field when the text is
   /// not a valid value, and std::out_of_range for an unknown option.
   void set(C& config, std::string_view option, const std::string& text) const {
     const Param<C>* p = find(option);
-    if (p == nullptr) throw std::out_of_range("no option '" + std::string(option) + "'");
+    if (p == nullptr)
+      throw std::out_of_range("no option '" + std::string(option) + "'");
     p->put(config, parse_value(p->spec, p->kind, text));
   }
 
   /// Every setting as (record key, value), in table order: what a manifest records.
   std::vector<std::pair<std::string, Value>> values(const C& config) const {
     std::vector<std::pair<std::string, Value>> out;
-    for (const auto& p : params_) out.emplace_back(p.spec.record_key(), p.get(config));
+    for (const auto& p : params_)
+      out.emplace_back(p.spec.record_key(), p.get(config));
     return out;
   }
 
@@ -208,9 +212,11 @@ class Table {
     static const C defaults{};
     std::vector<std::pair<std::string, Value>> out;
     for (const auto& p : params_) {
-      if (!p.spec.identity) continue;
+      if (!p.spec.identity)
+        continue;
       const Value v = p.get(config);
-      if (!p.spec.recorded_when_default && v == p.get(defaults)) continue;
+      if (!p.spec.recorded_when_default && v == p.get(defaults))
+        continue;
       out.emplace_back(p.spec.record_key(), v);
     }
     return out;

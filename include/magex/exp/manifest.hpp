@@ -4,11 +4,10 @@
 #include <chrono>
 #include <filesystem>
 #include <initializer_list>
+#include <nlohmann/json.hpp>
 #include <string>
 #include <string_view>
 #include <vector>
-
-#include <nlohmann/json.hpp>
 
 #include "magex/core/params.hpp"
 
@@ -43,7 +42,8 @@ nlohmann::json to_json(const params::Value& value);
 
 /// Adds (key, value) settings from an option table (params::Table::values or identity) to the
 /// object `out`. With `if_absent`, keys `out` already holds are left as they are.
-void add_settings(nlohmann::json& out, const std::vector<std::pair<std::string, params::Value>>& settings,
+void add_settings(nlohmann::json& out,
+                  const std::vector<std::pair<std::string, params::Value>>& settings,
                   bool if_absent = false);
 
 /// The command-line option that a manifest key records: the option of the simulator's and the
@@ -54,10 +54,10 @@ std::string option_of_key(const std::string& key);
 /// A resumed run must continue with the options it started with: throws InputError naming
 /// `manifest_path`, the first option whose value differs between the manifest's "config" and
 /// `now` (by option_of_key), and both values: "the run was started with --coverage 1, the
-/// options give 0.95; resume with the options it started with". An option set on one side only counts as a difference; the keys in
-/// `ignored` do not count. A key of `defaults` missing on one side stands for that default
-/// value (settings recorded only when not the default). Nothing to compare when the manifest
-/// does not exist.
+/// options give 0.95; resume with the options it started with". An option set on one side only
+/// counts as a difference; the keys in `ignored` do not count. A key of `defaults` missing on one
+/// side stands for that default value (settings recorded only when not the default). Nothing to
+/// compare when the manifest does not exist.
 void check_resumed_config(const std::filesystem::path& manifest_path, const nlohmann::json& now,
                           std::initializer_list<std::string_view> ignored,
                           const nlohmann::json& defaults = nlohmann::json::object());
