@@ -118,10 +118,11 @@ add_executable(magex ${cli_sources})
 target_link_libraries(magex PRIVATE magex::exp magex::dist CLI11::CLI11 magex_options)
 # configs/splits.json (train refuses test-split maps) is looked up in the source tree too.
 target_compile_definitions(magex PRIVATE MAGEX_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
-# CLI11's header dominates the CLI's compile time: parse it once for every apps/cli file.
+# The CLI's files all parse CLI11, nlohmann/json, Eigen and the library headers of commands.hpp:
+# parse them once for every apps/cli file (docs/cli.md gives the measured CPU times).
 if(MAGEX_PCH)
-  target_precompile_headers(magex PRIVATE <CLI/CLI.hpp> <nlohmann/json.hpp> <filesystem>
-                            <functional> <map> <memory> <string> <vector>)
+  target_precompile_headers(magex PRIVATE <CLI/CLI.hpp> <nlohmann/json.hpp> <Eigen/Core>
+                            ${PROJECT_SOURCE_DIR}/apps/cli/commands.hpp)
 endif()
 
 install(TARGETS magex RUNTIME DESTINATION bin)
