@@ -373,6 +373,12 @@ class Planner {
                           "': make it before the environment's reset(), so that it sees the "
                           "whole episode");
     }
+    if (name == "rollout") {
+      // The rollout planner plays candidates to the end with the episode's simulator settings,
+      // which only magex eval hands it at reset so far.
+      throw ConfigError("planner", "'rollout'",
+                        "a planner available from Python (rollout runs through magex eval)");
+    }
     plan::PlannerConfig config = env_->environment.config().planner;
     config.model_path = model;
     planner_ = exp::planner_registry().create(name, config);

@@ -13,6 +13,7 @@
 #include "magex/core/log.hpp"
 #include "magex/core/version.hpp"
 #include "magex/dist/communicator.hpp"
+#include "params_cli.hpp"
 
 namespace {
 std::string g_command_line;
@@ -41,7 +42,6 @@ constexpr std::pair<const char*, const char*> kOptionOfField[] = {
     {"upper_vigilance", "--seg-upper-vigilance"},
     {"vigilance_scale_cells", "--seg-scale"},
     {"distance_threshold", "--graph-threshold"},
-    {"frontier_discount_radius_cells", "--frontier-radius"},
     {"width_cells", "--map-size"},
     {"height_cells", "--map-size"},
     {"num_agents", "--agents"},
@@ -56,6 +56,12 @@ std::string config_message(const CLI::App& app, const magex::ConfigError& e) {
   for (char& c : option) c = c == '_' ? '-' : c;
   for (const auto& [field, name] : kOptionOfField) {
     if (e.key() == field) option = name;
+  }
+  for (const CLI::App* sub : app.get_subcommands()) {
+    // Options from an option table (params_cli.hpp) know their field.
+    const std::string tabled = magex::cli::option_of_field(*sub, e.key());
+    if (!tabled.empty())
+      return "option '" + tabled + "' = " + e.value() + ": " + e.expectation();
   }
   for (const CLI::App* sub : app.get_subcommands()) {
     // A field checked one item at a time may come from a list option (mode from --modes).
@@ -100,6 +106,11 @@ int main(int argc, char** argv) {
     if (verbose) magex::set_log_level(magex::LogLevel::kDebug);
   });
   for (const auto& command : magex::cli::commands()) command.add(app);
+  for (CLI::App* sub : app.get_subcommands([](CLI::App*) { return true; })) {
+    sub->footer(
+        "Each option's unit, range and default come from its component's option table; "
+        "a resumed run refuses any changed option (docs/cli.md).");
+  }
 
   try {
     app.parse(argc, argv);

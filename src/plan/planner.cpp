@@ -58,28 +58,132 @@ GraphRedecide parse_graph_redecide(const std::string& text) {
   throw ConfigError("graph_redecide", "'" + text + "'", "expected 'seen' or 'explored'");
 }
 
+// The rows leave the fields they do not name at their defaults; GCC before 13 warns of each.
+#pragma GCC diagnostic push
+#pragma GCC diagnostic ignored "-Wmissing-field-initializers"
+const params::Table<PlannerConfig>& planner_params() {
+  using params::Range;
+  static const params::Table<PlannerConfig> table = [] {
+    params::Table<PlannerConfig> t;
+    t.word(
+        {.option = "explored-rule",
+         .field = "explored_rule",
+         .help = "when a node counts as explored: centre (an agent entered its centre) or "
+                 "segment (its centre was entered or --explored-fraction of its cells were "
+                 "detected)",
+         .words = {"centre", "segment"},
+         .example = "centre"},
+        [](const PlannerConfig& c) { return to_string(c.explored_rule); },
+        [](PlannerConfig& c, const std::string& w) { c.explored_rule = parse_explored_rule(w); });
+    t.number(
+        {.option = "explored-fraction",
+         .field = "explored_fraction",
+         .help = "detected share of a segment that makes its node explored",
+         .range = Range::open_closed(0, 1),
+         .example = "0.9"},
+        [](auto& c) -> auto& { return c.explored_fraction; });
+    t.number(
+        {.option = "frontier-beta",
+         .field = "frontier_beta",
+         .help = "frontier: weight of the normalised path cost against the utility",
+         .range = Range::at_least(0),
+         .example = "2",
+         .readers = {"frontier", "frontier-paper"}},
+        [](auto& c) -> auto& { return c.frontier_beta; });
+    t.number(
+        {.option = "frontier-radius",
+         .field = "frontier_discount_radius_cells",
+         .help = "frontier: utility discount radius around chosen targets",
+         .unit = "cells",
+         .range = Range::above(0),
+         .example = "5",
+         .readers = {"frontier", "frontier-paper"}},
+        [](auto& c) -> auto& { return c.frontier_discount_radius_cells; });
+    t.flag(
+        {.option = "hungarian-idle-only",
+         .field = "hungarian_reassign_all",
+         .help = "hungarian: assign only idle agents at each event (default: re-solve for the "
+                 "whole team)",
+         .readers = {"hungarian"}},
+        [](auto& c) -> auto& { return c.hungarian_reassign_all; }, /*sets=*/false);
+    t.number(
+        {.option = "mtsp-iterations",
+         .field = "mtsp_iterations",
+         .help = "mtsp: local-search move attempts per replanning",
+         .range = Range::at_least(0),
+         .example = "50",
+         .readers = {"mtsp"}},
+        [](auto& c) -> auto& { return c.mtsp_iterations; });
+    t.text(
+        {.option = "model",
+         .field = "model_path",
+         .help = "learned planners: the model file (default: the product model)",
+         .key = "model",
+         .readers = {"magdqn"}},
+        [](auto& c) -> auto& { return c.model_path; });
+    t.word(
+        {.option = "graph-target",
+         .field = "graph_target",
+         .help = "graph planners: what an assigned node means, centre (walk to its centre, the "
+                 "paper's) or frontier (its nearest undetected cell, retargeted when seen)",
+         .words = {"centre", "frontier"},
+         .example = "frontier",
+         .recorded_when_default = false,
+         .readers = {"graph-frontier", "hungarian", "mtsp", "rollout"}},
+        [](const PlannerConfig& c) { return to_string(c.graph_target); },
+        [](PlannerConfig& c, const std::string& w) { c.graph_target = parse_graph_target(w); });
+    t.word(
+        {.option = "graph-redecide",
+         .field = "graph_redecide",
+         .help = "graph planners under --graph-target frontier: seen (decide again whenever a "
+                 "target cell is seen) or explored (keep the region until it counts explored)",
+         .words = {"seen", "explored"},
+         .example = "explored",
+         .recorded_when_default = false,
+         .readers = {"graph-frontier", "hungarian", "mtsp", "rollout"}},
+        [](const PlannerConfig& c) { return to_string(c.graph_redecide); },
+        [](PlannerConfig& c, const std::string& w) { c.graph_redecide = parse_graph_redecide(w); });
+    t.text(
+        {.option = "rollout-base",
+         .field = "rollout_base",
+         .help = "rollout: the base planner, a registered graph planner",
+         .example = "graph-frontier",
+         .recorded_when_default = false,
+         .readers = {"rollout"}},
+        [](auto& c) -> auto& { return c.rollout_base; });
+    t.number(
+        {.option = "rollout-candidates",
+         .field = "rollout_candidates",
+         .help = "rollout: next-best nodes tried per deciding agent",
+         .range = Range::at_least(0),
+         .example = "3",
+         .recorded_when_default = false,
+         .readers = {"rollout"}},
+        [](auto& c) -> auto& { return c.rollout_candidates; });
+    t.flag(
+        {.option = "rollout-stop",
+         .field = "rollout_stop",
+         .help = "rollout: also try 'this agent stops here' for each deciding agent",
+         .recorded_when_default = false,
+         .readers = {"rollout"}},
+        [](auto& c) -> auto& { return c.rollout_stop; });
+    t.number(
+        {.option = "rollout-makespan-weight",
+         .field = "rollout_makespan_weight",
+         .help = "rollout: cost = mean distance per agent + weight x makespan",
+         .range = Range::at_least(0),
+         .example = "0.5",
+         .recorded_when_default = false,
+         .readers = {"rollout"}},
+        [](auto& c) -> auto& { return c.rollout_makespan_weight; });
+    return t;
+  }();
+  return table;
+}
+#pragma GCC diagnostic pop
+
 void PlannerConfig::validate() const {
-  // Written as negated ranges so that NaN fails too.
-  if (!(explored_fraction > 0.0 && explored_fraction <= 1.0)) {
-    throw ConfigError("explored_fraction", format_number(explored_fraction), "must be in (0, 1]");
-  }
-  if (!(frontier_beta >= 0.0 && std::isfinite(frontier_beta))) {
-    throw ConfigError("frontier_beta", format_number(frontier_beta), "must be finite and >= 0");
-  }
-  if (!(frontier_discount_radius_cells > 0.0 && std::isfinite(frontier_discount_radius_cells))) {
-    throw ConfigError("frontier_discount_radius_cells",
-                      format_number(frontier_discount_radius_cells), "must be finite and > 0");
-  }
-  if (mtsp_iterations < 0) {
-    throw ConfigError("mtsp_iterations", std::to_string(mtsp_iterations), "must be >= 0");
-  }
-  if (rollout_candidates < 0) {
-    throw ConfigError("rollout_candidates", std::to_string(rollout_candidates), "must be >= 0");
-  }
-  if (!(rollout_makespan_weight >= 0.0 && std::isfinite(rollout_makespan_weight))) {
-    throw ConfigError("rollout_makespan_weight", format_number(rollout_makespan_weight),
-                      "must be finite and >= 0");
-  }
+  planner_params().validate(*this);
   if (rollout_base.empty() || rollout_base == "rollout") {
     throw ConfigError("rollout_base", "'" + rollout_base + "'",
                       "must name a registered planner other than rollout");

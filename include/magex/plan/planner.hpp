@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "magex/core/cell.hpp"
+#include "magex/core/params.hpp"
 #include "magex/map/grid_map.hpp"
 #include "magex/seg/region_graph.hpp"
 #include "magex/sim/episode.hpp"
@@ -72,9 +73,14 @@ struct PlannerConfig {
   int rollout_candidates = 2;              ///< rollout: next-best nodes tried per agent, >= 0
   bool rollout_stop = false;               ///< rollout: also try "this agent stops here"
   double rollout_makespan_weight = 0.0;    ///< rollout: cost = mean distance + w makespan, >= 0
-  /// Throws ConfigError naming the field when out of range.
+  /// Throws ConfigError naming the field when out of range (planner_params()).
   void validate() const;
 };
+
+/// The planners' option table. Each row names the planners that read it (Spec::readers; empty:
+/// every planner), so that a command offers only the options its planners read and eval reports
+/// an option that none of the chosen planners reads (docs/cli.md).
+const params::Table<PlannerConfig>& planner_params();
 
 /// What a planner is given at the start of an episode.
 struct Problem {
