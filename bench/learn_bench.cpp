@@ -1,5 +1,5 @@
 // SPDX-License-Identifier: MIT
-// One DQN update and one decision of the reference MAG-DQN model (issue 5): 60 nodes, 4 features,
+// One DQN update and one decision of the reference MAG-DQN model: 60 nodes, 4 features,
 // two Chebyshev layers with K = 3 and 32 hidden units, a linear head, batch 32, Adam, on a random
 // sparse graph of degree about 4-6, on one thread.
 #include <benchmark/benchmark.h>
