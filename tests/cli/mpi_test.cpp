@@ -100,7 +100,7 @@ TEST(MpiEval, ErrorOnRankZeroEndsEveryRank) {
   EXPECT_NE(o.code, 0);
   EXPECT_NE(o.code, 124) << "timed out: a rank was left waiting\n" << o.output;
   EXPECT_THAT(o.output,
-              HasSubstr("holds results of a different configuration ('seed' was 0, now 1)"));
+              HasSubstr("holds results of a different configuration (--seed was 0, now 1)"));
   EXPECT_EQ(read_file(dir / "trials.csv"), before);
 }
 
