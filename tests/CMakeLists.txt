@@ -57,6 +57,8 @@ foreach(module IN LISTS MAGEX_TEST_MODULES)
   endif()
 endforeach()
 
+# It runs the magex program, so it is left out with the cli tests (the sanitizer build).
+if(NOT "cli" IN_LIST MAGEX_SKIP_TEST_MODULES)
 # The full Table I reproduction (tests/identity): every committed sweep rerun, labelled slow.
 add_executable(magex_identity_tests ${CMAKE_CURRENT_SOURCE_DIR}/identity/table1_full_test.cpp
                ${CMAKE_CURRENT_SOURCE_DIR}/support/test_support.cpp)
@@ -70,6 +72,7 @@ target_compile_definitions(magex_identity_tests PRIVATE
 add_dependencies(magex_identity_tests magex)
 gtest_discover_tests(magex_identity_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 1800)
 set_property(GLOBAL APPEND PROPERTY MAGEX_TEST_TARGETS magex_identity_tests)
+endif()
 
 # Test labels (STYLE.md section 7, docs/testing.md). Every test has one kind, `unit` or
 # `property`, and the name of its module (core, map, ..., cli); the patterns below (CMake
