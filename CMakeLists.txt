@@ -19,6 +19,14 @@ option(MAGEX_SANITIZE "Build with address and undefined-behaviour sanitizers" OF
 option(MAGEX_NATIVE "Optimise for this machine's CPU (-march=native)" OFF)
 # Precompiled headers change no generated code, only the time to compile (docs/testing.md).
 option(MAGEX_PCH "Precompile GoogleTest and GoogleMock for the tests and CLI11 for the magex program" ON)
+# Unity builds (CMake's UNITY_BUILD, batches of 8 files per translation unit) change no results,
+# only the time of a build from scratch: about a third less CPU for the libraries and tests
+# (docs/testing.md). Off by default for incremental work; `make test` and `make asan` turn it on.
+option(MAGEX_UNITY "Compile the libraries and tests as unity builds" OFF)
+if(MAGEX_UNITY)
+  set(CMAKE_UNITY_BUILD ON)
+  set(CMAKE_UNITY_BUILD_BATCH_SIZE 8)
+endif()
 
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(PNG REQUIRED)
@@ -149,6 +157,9 @@ message(STATUS "magex: MPI ${MAGEX_WITH_MPI}")
 
 file(GLOB cli_sources CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/apps/cli/*.cpp)
 add_executable(magex ${cli_sources})
+# Each command file keeps its options struct, run() and registrar in an anonymous namespace
+# under the same names, so the program is never a unity build; its precompiled header serves it.
+set_target_properties(magex PROPERTIES UNITY_BUILD OFF)
 target_link_libraries(magex PRIVATE magex::exp magex::dist CLI11::CLI11 magex_options)
 # configs/splits.json (train refuses test-split maps) is looked up in the source tree too.
 target_compile_definitions(magex PRIVATE MAGEX_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

@@ -14,7 +14,7 @@ setup:
 	@bash scripts/setup.sh
 
 $(BUILD_DIR)/CMakeCache.txt:
-	cmake -S . -B $(BUILD_DIR) -DCMAKE_BUILD_TYPE=Release -DMAGEX_BUILD_TESTS=ON $(CMAKE_FLAGS)
+	cmake -S . -B $(BUILD_DIR) -DCMAKE_BUILD_TYPE=Release -DMAGEX_BUILD_TESTS=ON -DMAGEX_UNITY=ON $(CMAKE_FLAGS)
 
 build: setup $(BUILD_DIR)/CMakeCache.txt
 	cmake --build $(BUILD_DIR) -j$(JOBS)
@@ -47,15 +47,18 @@ bench: setup
 # builds and runs the module tests only (ASAN_SKIP_MODULES=cli: not the program nor its tests,
 # which `make test` runs; `make asan ASAN_SKIP_MODULES=` builds and runs them too), and skips the
 # tests labelled slow (`make test-slow` runs them) and mpi (Open MPI's own allocations, in libmpi
-# and the plugins it loads, show as leaks).
+# and the plugins it loads, show as leaks). Built with clang as a unity build: a third of the CPU
+# time of GCC's Debug build of the same files (docs/testing.md); setup installs clang for it.
 ASAN_SKIP_MODULES ?= cli
+ASAN_SETUP_EXTRA = clang libclang-rt-14-dev
 ASAN_ENV = ASAN_OPTIONS=detect_leaks=1:strict_string_checks=1 \
   UBSAN_OPTIONS=halt_on_error=1:print_stacktrace=1 \
   LSAN_OPTIONS=suppressions=$(CURDIR)/tests/lsan.supp
 
-asan: setup
-	cmake -S . -B build/asan -DCMAKE_BUILD_TYPE=Debug -DMAGEX_SANITIZE=ON -DMAGEX_BUILD_TESTS=ON \
-	  -DMAGEX_SKIP_TEST_MODULES="$(ASAN_SKIP_MODULES)"
+asan:
+	@MAGEX_SETUP_EXTRA="$(ASAN_SETUP_EXTRA) $(MAGEX_SETUP_EXTRA)" bash scripts/setup.sh
+	cmake -S . -B build/asan -DCMAKE_CXX_COMPILER=clang++ -DCMAKE_BUILD_TYPE=Debug -DMAGEX_SANITIZE=ON \
+	  -DMAGEX_BUILD_TESTS=ON -DMAGEX_UNITY=ON -DMAGEX_SKIP_TEST_MODULES="$(ASAN_SKIP_MODULES)"
 	cmake --build build/asan -j$(JOBS) --target magex_tests
 	cd build/asan && $(ASAN_ENV) ctest --output-on-failure -j$(JOBS) -LE '^(slow|mpi)$$' --timeout 1200
 
@@ -77,12 +80,12 @@ clean:
 
 # libFuzzer smoke run (docs/testing.md): builds the fuzz targets with clang in build-fuzz and runs
 # each for FUZZ_SECONDS; logs in build-fuzz/fuzz-<target>.log. Installs clang's runtime through
-# MAGEX_SETUP_EXTRA, so the other targets never need clang.
+# MAGEX_SETUP_EXTRA, as `make asan` does; `make test` never needs clang.
 FUZZ_SECONDS ?= 60
 FUZZ_TARGETS = png pgm ros_yaml graph_json model trials_csv train_csv
 .PHONY: fuzz
 fuzz:
-	@MAGEX_SETUP_EXTRA="clang libclang-rt-14-dev $(MAGEX_SETUP_EXTRA)" bash scripts/setup.sh
+	@MAGEX_SETUP_EXTRA="$(ASAN_SETUP_EXTRA) $(MAGEX_SETUP_EXTRA)" bash scripts/setup.sh
 	cmake -S . -B build-fuzz -DCMAKE_C_COMPILER=clang -DCMAKE_CXX_COMPILER=clang++ \
 	  -DCMAKE_BUILD_TYPE=RelWithDebInfo -DMAGEX_BUILD_FUZZ=ON -DMAGEX_BUILD_TESTS=OFF
 	cmake --build build-fuzz -j$(JOBS) --target $(addprefix magex_fuzz_,$(FUZZ_TARGETS))

@@ -28,10 +28,6 @@ int g_rank = 0;
 int g_size = 1;
 int g_local_size = 1;
 
-// How long a polling loop sleeps between tests: short against a trial or an episode (tens of
-// milliseconds and more), long enough that a waiting rank costs no CPU to speak of.
-constexpr auto kPollInterval = std::chrono::microseconds(200);
-
 [[maybe_unused]] int env_int(const char* name) {
   const char* v = std::getenv(name);
   return v == nullptr ? -1 : std::atoi(v);

@@ -15,9 +15,6 @@
 namespace magex::dist {
 namespace {
 
-constexpr auto kPollInterval = std::chrono::microseconds(200);
-constexpr std::uint64_t kAnyCount = std::uint64_t{1} << 40;  // bounded by the message's size
-
 void put_optional(BinaryWriter& p, const std::optional<double>& v) {
   p.put<std::uint8_t>(v ? 1 : 0);
   p.put<double>(v.value_or(0.0));

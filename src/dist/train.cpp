@@ -21,9 +21,6 @@
 namespace magex::dist {
 namespace {
 
-constexpr auto kPollInterval = std::chrono::microseconds(200);
-constexpr std::uint64_t kAnyCount = std::uint64_t{1} << 40;  // bounded by the message's size
-
 std::string pack_parameters(const std::vector<float>& parameters) {
   BinaryWriter p;
   p.put_vector(parameters);

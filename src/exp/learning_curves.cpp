@@ -25,7 +25,7 @@ namespace {
 
 namespace fs = std::filesystem;
 
-using Key = std::pair<std::string, int>;
+using CurveKey = std::pair<std::string, int>;
 
 std::string curve_row(const CurvePoint& p, const LearningCurvesConfig& config) {
   return p.mode + "," + std::to_string(p.agents) + "," + std::to_string(config.train.episodes) +
@@ -33,8 +33,8 @@ std::string curve_row(const CurvePoint& p, const LearningCurvesConfig& config) {
          format_number(p.std_distance) + "," + format_number(p.coverage);
 }
 
-std::map<Key, CurvePoint> read_finished(const fs::path& csv, const LearningCurvesConfig& config) {
-  std::map<Key, CurvePoint> done;
+std::map<CurveKey, CurvePoint> read_finished(const fs::path& csv, const LearningCurvesConfig& config) {
+  std::map<CurveKey, CurvePoint> done;
   std::istringstream in(read_file(csv));
   std::string line;
   std::getline(in, line);
@@ -126,7 +126,7 @@ std::vector<CurvePoint> run_learning_curves(const LearningCurvesConfig& config,
   manifest.started_utc = utc_now_iso8601();
 
   const fs::path csv = dir / "figure5.csv";
-  std::map<Key, CurvePoint> done;
+  std::map<CurveKey, CurvePoint> done;
   if (fs::exists(csv)) {
     // The rows kept must come from the same settings; a row is per mode and team size, so those
     // two may change.

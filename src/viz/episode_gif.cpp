@@ -27,8 +27,8 @@ using detail::Legend;
 using detail::LegendItem;
 using detail::LegendSymbol;
 
-constexpr double kMarginPx = 12.0;
-constexpr double kTitleFontPx = 15.0;
+constexpr double kGifMarginPx = 12.0;
+constexpr double kGifTitleFontPx = 15.0;
 constexpr double kClockFontPx = 13.0;
 constexpr double kTitleBandPx = 44.0;
 constexpr double kLegendGapPx = 8.0;
@@ -126,7 +126,7 @@ struct Frame {
 Frame frame_layout(const map::GridMap& map, double scale, const Legend& legend,
                    const std::string& title) {
   double content = std::max(map.width() * scale, legend.min_width_px());
-  content = std::max(content, detail::measure_text_px(title, kTitleFontPx, true));
+  content = std::max(content, detail::measure_text_px(title, kGifTitleFontPx, true));
   content = std::max(
       content, detail::measure_text_px("t = 0000.0 cells   coverage 100.0 %   mean distance 0000.0",
                                        kClockFontPx));
@@ -135,12 +135,12 @@ Frame frame_layout(const map::GridMap& map, double scale, const Legend& legend,
   while (legend.height_px(content) > 2 * Legend::kRowHeightPx && content < widest)
     content += 8.0;
   Frame f;
-  f.width = static_cast<int>(std::ceil(content + 2.0 * kMarginPx));
+  f.width = static_cast<int>(std::ceil(content + 2.0 * kGifMarginPx));
   f.panel.pixels_per_cell = scale;
   f.panel.left_px = std::round((f.width - map.width() * scale) / 2.0);
-  f.panel.top_px = kMarginPx + kTitleBandPx;
+  f.panel.top_px = kGifMarginPx + kTitleBandPx;
   const double legend_top = f.panel.top_px + map.height() * scale + kLegendGapPx;
-  f.height = static_cast<int>(std::ceil(legend_top + legend.height_px(content) + kMarginPx));
+  f.height = static_cast<int>(std::ceil(legend_top + legend.height_px(content) + kGifMarginPx));
   detail::check_image_size(f.width, f.height, "GIF frame");
   return f;
 }
@@ -222,15 +222,15 @@ void draw_frame(Canvas& canvas, const Frame& f, const map::GridMap& map,
   }
 
   canvas.set_colour(kTextColour);
-  canvas.set_font(kTitleFontPx, true);
-  canvas.text(title, f.width / 2.0, kMarginPx + 13.0, 0.5);
+  canvas.set_font(kGifTitleFontPx, true);
+  canvas.text(title, f.width / 2.0, kGifMarginPx + 13.0, 0.5);
   char clock[128];
   std::snprintf(clock, sizeof clock, "t = %.1f cells   coverage %.1f %%   mean distance %.1f", t,
                 100.0 * timeline.coverage(t), total / n);
   canvas.set_font(kClockFontPx);
-  canvas.text(clock, f.width / 2.0, kMarginPx + 33.0, 0.5);
-  legend.draw(canvas, kMarginPx, p.top_px + map.height() * s + kLegendGapPx,
-              f.width - 2.0 * kMarginPx);
+  canvas.text(clock, f.width / 2.0, kGifMarginPx + 33.0, 0.5);
+  legend.draw(canvas, kGifMarginPx, p.top_px + map.height() * s + kLegendGapPx,
+              f.width - 2.0 * kGifMarginPx);
 }
 
 }  // namespace

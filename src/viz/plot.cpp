@@ -21,8 +21,8 @@ using detail::Legend;
 using detail::LegendItem;
 using detail::LegendSymbol;
 
-constexpr double kMarginPx = 20.0;
-constexpr double kTitleFontPx = 20.0;
+constexpr double kPlotMarginPx = 20.0;
+constexpr double kPlotTitleFontPx = 20.0;
 constexpr double kLabelFontPx = 16.0;
 constexpr double kTickFontPx = 14.0;
 constexpr double kTickLengthPx = 5.0;
@@ -88,16 +88,16 @@ void place_frame(const FrameSpec& spec, const Legend& legend, PlotFrame& frame,
   for (const double t : frame.y_ticks) {
     tick_w = std::max(tick_w, detail::measure_text_px(format_tick(t, y_step), kTickFontPx));
   }
-  double top = kMarginPx + (spec.title.empty() ? 0.0 : kTitleFontPx + 12.0);
+  double top = kPlotMarginPx + (spec.title.empty() ? 0.0 : kPlotTitleFontPx + 12.0);
   *legend_top = top;
-  const double inner_width = spec.width - 2.0 * kMarginPx;
+  const double inner_width = spec.width - 2.0 * kPlotMarginPx;
   if (!legend.empty()) top += legend.height_px(inner_width) + 6.0;
   frame.top_px = std::round(top + 8.0);
-  frame.left_px = std::round(kMarginPx + (spec.y_label.empty() ? 0.0 : kLabelFontPx + 10.0) +
+  frame.left_px = std::round(kPlotMarginPx + (spec.y_label.empty() ? 0.0 : kLabelFontPx + 10.0) +
                              tick_w + kTickLengthPx + 6.0);
   // Room on the right for half of a last x tick label centred on the axis end.
-  frame.right_px = std::round(spec.width - kMarginPx - 12.0);
-  frame.bottom_px = std::round(spec.height - kMarginPx -
+  frame.right_px = std::round(spec.width - kPlotMarginPx - 12.0);
+  frame.bottom_px = std::round(spec.height - kPlotMarginPx -
                                (spec.x_label.empty() ? 0.0 : kLabelFontPx + 10.0) - kTickFontPx -
                                kTickLengthPx - 8.0);
   if (frame.right_px - frame.left_px < 40.0 || frame.bottom_px - frame.top_px < 40.0) {
@@ -112,11 +112,11 @@ void draw_chrome(Canvas& canvas, const FrameSpec& spec, const PlotFrame& frame,
                  const Legend& legend, double legend_top, bool vertical_grid) {
   cairo_t* cr = canvas.cr();
   if (!spec.title.empty()) {
-    canvas.set_font(kTitleFontPx, true);
+    canvas.set_font(kPlotTitleFontPx, true);
     canvas.set_colour(kTextColour);
-    canvas.text(spec.title, spec.width / 2.0, kMarginPx + kTitleFontPx * 0.8, 0.5);
+    canvas.text(spec.title, spec.width / 2.0, kPlotMarginPx + kPlotTitleFontPx * 0.8, 0.5);
   }
-  legend.draw(canvas, kMarginPx, legend_top, spec.width - 2.0 * kMarginPx);
+  legend.draw(canvas, kPlotMarginPx, legend_top, spec.width - 2.0 * kPlotMarginPx);
 
   // Gridlines on pixel centres, so one-pixel lines stay crisp.
   cairo_set_line_width(cr, 1.0);
@@ -166,10 +166,10 @@ void draw_chrome(Canvas& canvas, const FrameSpec& spec, const PlotFrame& frame,
   canvas.set_font(kLabelFontPx);
   if (!spec.x_label.empty()) {
     canvas.text(spec.x_label, (frame.left_px + frame.right_px) / 2.0,
-                spec.height - kMarginPx - 4.0, 0.5);
+                spec.height - kPlotMarginPx - 4.0, 0.5);
   }
   if (!spec.y_label.empty()) {
-    canvas.text_vertical(spec.y_label, kMarginPx, (frame.top_px + frame.bottom_px) / 2.0);
+    canvas.text_vertical(spec.y_label, kPlotMarginPx, (frame.top_px + frame.bottom_px) / 2.0);
   }
 }
 

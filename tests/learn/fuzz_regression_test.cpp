@@ -34,7 +34,7 @@ std::vector<fs::path> regressions(const std::string& target) {
   return files;
 }
 
-std::string load_error(const fs::path& path) {
+std::string fuzz_load_error(const fs::path& path) {
   try {
     load_model(path);
   } catch (const InputError& e) {
@@ -48,7 +48,7 @@ TEST(FuzzRegression, ModelInputsAreInputErrors) {
   ASSERT_FALSE(files.empty());
   for (const fs::path& file : files) {
     SCOPED_TRACE(file.string());
-    const std::string message = load_error(file);
+    const std::string message = fuzz_load_error(file);
     EXPECT_THAT(message, HasSubstr(file.string()));
     EXPECT_EQ(message.find('\n'), std::string::npos) << message;
     EXPECT_NE(message.back(), '.') << message;
@@ -59,7 +59,7 @@ TEST(FuzzRegression, ModelNumberTooLargeForADoubleIsMalformed) {
   const auto dir = magex::testing::make_temp_dir("learn-fuzz");
   const fs::path path = dir / "model.json";
   std::ofstream(path) << R"({"format": "magex-chebgcn", "format_version": 1e999})";
-  EXPECT_THAT(load_error(path), HasSubstr("truncated or malformed model file"));
+  EXPECT_THAT(fuzz_load_error(path), HasSubstr("truncated or malformed model file"));
   fs::remove_all(dir);
 }
 
@@ -68,16 +68,16 @@ TEST(FuzzRegression, ModelIntegerFieldsRefuseFloatsAndOutOfRangeValues) {
   const fs::path path = dir / "model.json";
   const std::string head = R"({"format": "magex-chebgcn", "format_version": 1, )";
   std::ofstream(path) << R"({"format": "magex-chebgcn", "format_version": 1e30})";
-  EXPECT_THAT(load_error(path),
+  EXPECT_THAT(fuzz_load_error(path),
               HasSubstr("field 'format_version' has the wrong type: 1e+30, expected an integer"));
   std::ofstream(path) << head << R"("feature_set": "custom", "input_features": 4294967297,
                             "chebyshev_order": 1, "layer_widths": [1]})";
-  EXPECT_THAT(load_error(path), HasSubstr("field 'input_features' is 4294967297, expected an "
+  EXPECT_THAT(fuzz_load_error(path), HasSubstr("field 'input_features' is 4294967297, expected an "
                                           "integer in -2147483648..2147483647"));
   std::ofstream(path) << head
                       << R"("feature_set": "paper", "input_features": 4, "chebyshev_order": 2,
                             "layer_widths": [2, 2.5e10]})";
-  EXPECT_THAT(load_error(path),
+  EXPECT_THAT(fuzz_load_error(path),
               HasSubstr("field 'layer_widths[1]' has the wrong type: 25000000000.0, expected an "
                         "integer"));
   fs::remove_all(dir);

@@ -691,7 +691,11 @@ TEST(ImitationTrainer, ACorridorStudentReproducesHungariansChoices) {
         return std::make_pair(assigned, sum);
       };
       const auto [student_rows, student_cost] = cost(choices);
-      const auto [teacher_rows, teacher_cost] = cost(t.choices);
+      const auto [teacher_rows_bound, teacher_cost_bound] = cost(t.choices);
+      // Copies, not structured bindings, for the lambda below to capture (C++20 allows
+      // capturing bindings, clang 14 does not).
+      const int teacher_rows = teacher_rows_bound;
+      const double teacher_cost = teacher_cost_bound;
       EXPECT_EQ(student_rows, teacher_rows);
       EXPECT_NEAR(student_cost, teacher_cost, 1e-5);
       // Every assignment of as many rows to distinct valid nodes, by brute force: where

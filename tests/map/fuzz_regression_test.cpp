@@ -37,7 +37,7 @@ std::vector<fs::path> regressions(const std::string& target) {
 
 /// Expects `fn` to throw an InputError naming `path`, on one line, without a full stop.
 template <typename Fn>
-void expect_input_error(Fn&& fn, const fs::path& path) {
+void expect_fuzz_input_error(Fn&& fn, const fs::path& path) {
   try {
     fn();
     ADD_FAILURE() << path << ": expected an InputError";
@@ -54,9 +54,9 @@ TEST(FuzzRegression, PngInputsAreInputErrors) {
   ASSERT_FALSE(files.empty());
   for (const fs::path& file : files) {
     SCOPED_TRACE(file.string());
-    expect_input_error([&] { read_png_gray(file); }, file);
-    expect_input_error([&] { read_png_rgb(file); }, file);
-    expect_input_error([&] { read_map(file); }, file);
+    expect_fuzz_input_error([&] { read_png_gray(file); }, file);
+    expect_fuzz_input_error([&] { read_png_rgb(file); }, file);
+    expect_fuzz_input_error([&] { read_map(file); }, file);
   }
 }
 
@@ -65,8 +65,8 @@ TEST(FuzzRegression, PgmInputsAreInputErrors) {
   ASSERT_FALSE(files.empty());
   for (const fs::path& file : files) {
     SCOPED_TRACE(file.string());
-    expect_input_error([&] { read_pgm(file); }, file);
-    expect_input_error([&] { read_map(file); }, file);
+    expect_fuzz_input_error([&] { read_pgm(file); }, file);
+    expect_fuzz_input_error([&] { read_map(file); }, file);
   }
 }
 

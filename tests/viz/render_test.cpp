@@ -21,7 +21,7 @@ namespace {
 using ::testing::HasSubstr;
 using testing::PngImage;
 
-constexpr double kInf = std::numeric_limits<double>::infinity();
+constexpr double kRenderInf = std::numeric_limits<double>::infinity();
 
 // A ring corridor around a block of wall.
 const char* const kRing = R"(
@@ -113,7 +113,7 @@ TEST_F(RenderTest, DetectionTimesTintCellsAndNeverDetectedCellsAreMarked) {
   std::vector<double> first_detected(map_.size(), 5.0);
   first_detected[map_.index({1, 1})] = 0.0;
   first_detected[map_.index({7, 1})] = 10.0;
-  first_detected[map_.index({4, 3})] = kInf;
+  first_detected[map_.index({4, 3})] = kRenderInf;
   const auto path = dir_ / "detected.png";
   const MapImageLayout layout =
       render_exploration(path, map_, first_detected, {}, 1, Cell{1, 3}, scaled(20));
@@ -244,7 +244,7 @@ TEST_F(RenderTest, DataThatDoesNotFitTheMapIsAConfigError) {
 }
 
 // Two rooms joined by a door; the right room's corner cell (8, 3) is free but in no segment.
-const char* const kRooms = R"(
+const char* const kRenderRooms = R"(
   ##########
   #...#....#
   #........#
@@ -269,7 +269,7 @@ seg::RegionGraph two_rooms(const map::GridMap& map) {
 }
 
 TEST_F(RenderTest, SegmentsAreFilledWithDistinctColoursAndCentresAreStars) {
-  const map::GridMap rooms = map::GridMap::from_ascii(kRooms);
+  const map::GridMap rooms = map::GridMap::from_ascii(kRenderRooms);
   const seg::RegionGraph graph = two_rooms(rooms);
   RenderOptions options = scaled(30);
   options.max_node_ids = 0;
@@ -299,7 +299,7 @@ TEST_F(RenderTest, SegmentsAreFilledWithDistinctColoursAndCentresAreStars) {
 }
 
 TEST_F(RenderTest, SegmentEdgesCanBeHidden) {
-  const map::GridMap rooms = map::GridMap::from_ascii(kRooms);
+  const map::GridMap rooms = map::GridMap::from_ascii(kRenderRooms);
   RenderOptions options = scaled(30);
   options.show_edges = false;
   options.max_node_ids = 0;
@@ -312,7 +312,7 @@ TEST_F(RenderTest, SegmentEdgesCanBeHidden) {
 }
 
 TEST_F(RenderTest, NodeIdsAreWrittenBesideTheStarsOfSmallGraphs) {
-  const map::GridMap rooms = map::GridMap::from_ascii(kRooms);
+  const map::GridMap rooms = map::GridMap::from_ascii(kRenderRooms);
   const seg::RegionGraph graph = two_rooms(rooms);
   RenderOptions options = scaled(30);
   options.show_edges = false;
@@ -335,7 +335,7 @@ TEST_F(RenderTest, NodeIdsAreWrittenBesideTheStarsOfSmallGraphs) {
 }
 
 TEST_F(RenderTest, RegionGraphThatDoesNotFitTheMapIsAConfigError) {
-  const map::GridMap rooms = map::GridMap::from_ascii(kRooms);
+  const map::GridMap rooms = map::GridMap::from_ascii(kRenderRooms);
   const auto path = dir_ / "bad-seg.png";
   seg::RegionGraph graph = two_rooms(rooms);
   graph.width = 5;

@@ -1,6 +1,7 @@
 // SPDX-License-Identifier: MIT
 #pragma once
 
+#include <chrono>
 #include <cstdint>
 #include <optional>
 #include <string>
@@ -9,6 +10,14 @@
 #include "magex/core/binary_io.hpp"
 
 namespace magex::dist {
+
+/// How long a polling loop sleeps between tests: short against a trial or an episode (tens of
+/// milliseconds and more), long enough that a waiting rank costs no CPU to speak of.
+inline constexpr auto kPollInterval = std::chrono::microseconds(200);
+
+/// The element count passed to BinaryReader::get_vector when a message carries one vector of
+/// any length: the message's own size bounds it.
+inline constexpr std::uint64_t kAnyCount = std::uint64_t{1} << 40;
 
 /// Whether this magex was built with MPI (CMake option MAGEX_WITH_MPI).
 bool built_with_mpi();
