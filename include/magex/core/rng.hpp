@@ -7,6 +7,8 @@
 #include <string_view>
 #include <vector>
 
+#include "magex/core/check.hpp"
+
 namespace magex {
 
 /// Mixes a root seed with stream ids (trial, agent, ...) into an independent seed. The one fixed
@@ -24,10 +26,35 @@ class Rng {
  public:
   explicit Rng(std::uint64_t seed);
 
-  /// Next raw 64-bit value.
-  std::uint64_t next_u64();
+  /// Next raw 64-bit value. Inline with `uniform_index`: the planners' local searches draw
+  /// once per move.
+  std::uint64_t next_u64() {
+    const std::uint64_t result = rotl(s_[1] * 5, 7) * 9;
+    const std::uint64_t t = s_[1] << 17;
+    s_[2] ^= s_[0];
+    s_[3] ^= s_[1];
+    s_[1] ^= s_[2];
+    s_[0] ^= s_[3];
+    s_[2] ^= t;
+    s_[3] = rotl(s_[3], 45);
+    return result;
+  }
   /// Uniform integer in [0, n), n > 0, without modulo bias (Lemire 2019).
-  std::uint64_t uniform_index(std::uint64_t n);
+  std::uint64_t uniform_index(std::uint64_t n) {
+    MAGEX_CHECK(n > 0);
+    std::uint64_t x = next_u64();
+    __uint128_t m = static_cast<__uint128_t>(x) * n;
+    auto low = static_cast<std::uint64_t>(m);
+    if (low < n) {
+      const std::uint64_t threshold = (0 - n) % n;
+      while (low < threshold) {
+        x = next_u64();
+        m = static_cast<__uint128_t>(x) * n;
+        low = static_cast<std::uint64_t>(m);
+      }
+    }
+    return static_cast<std::uint64_t>(m >> 64);
+  }
   /// Uniform integer in [lo, hi], lo <= hi.
   std::int64_t uniform_int(std::int64_t lo, std::int64_t hi);
   /// Uniform double in [0, 1) with 53 random bits.
@@ -56,6 +83,8 @@ class Rng {
   std::vector<std::size_t> sample_indices(std::size_t n, std::size_t k);
 
  private:
+  static std::uint64_t rotl(std::uint64_t x, int k) { return (x << k) | (x >> (64 - k)); }
+
   std::uint64_t s_[4];
 };
 
