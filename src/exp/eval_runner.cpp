@@ -151,10 +151,10 @@ EvalSweep::EvalSweep(const EvalConfig& config) : config_(config) {
   for (std::size_t m = 0; m < maps_.size(); ++m) {
     for (int t = 0; t < config_.trials; ++t) {
       const Cell start = trial_start(maps_[m].map, maps_[m].name, config_.seed, t);
-      starts_[m].push_back({start,
-                            plan::makespan_lower_bound(*maps_[m].context, start,
-                                                       config_.sim.coverage_target),
-                            {}});
+      starts_[m].push_back(
+          {start,
+           plan::makespan_lower_bound(*maps_[m].context, start, config_.sim.coverage_target),
+           {}});
       if (config_.team_lower_bound) {
         for (int a : team_sizes(config_)) {
           starts_[m].back().team_bounds.push_back(

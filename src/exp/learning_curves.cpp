@@ -33,7 +33,8 @@ std::string curve_row(const CurvePoint& p, const LearningCurvesConfig& config) {
          format_number(p.std_distance) + "," + format_number(p.coverage);
 }
 
-std::map<CurveKey, CurvePoint> read_finished(const fs::path& csv, const LearningCurvesConfig& config) {
+std::map<CurveKey, CurvePoint> read_finished(const fs::path& csv,
+                                             const LearningCurvesConfig& config) {
   std::map<CurveKey, CurvePoint> done;
   std::istringstream in(read_file(csv));
   std::string line;

@@ -97,9 +97,9 @@ void place_frame(const FrameSpec& spec, const Legend& legend, PlotFrame& frame,
                              tick_w + kTickLengthPx + 6.0);
   // Room on the right for half of a last x tick label centred on the axis end.
   frame.right_px = std::round(spec.width - kPlotMarginPx - 12.0);
-  frame.bottom_px = std::round(spec.height - kPlotMarginPx -
-                               (spec.x_label.empty() ? 0.0 : kLabelFontPx + 10.0) - kTickFontPx -
-                               kTickLengthPx - 8.0);
+  frame.bottom_px =
+      std::round(spec.height - kPlotMarginPx - (spec.x_label.empty() ? 0.0 : kLabelFontPx + 10.0) -
+                 kTickFontPx - kTickLengthPx - 8.0);
   if (frame.right_px - frame.left_px < 40.0 || frame.bottom_px - frame.top_px < 40.0) {
     throw ConfigError("plot " + quoted(spec.title) + " of " + std::to_string(spec.width) + " x " +
                       std::to_string(spec.height) +

@@ -73,7 +73,7 @@ TEST(FuzzRegression, ModelIntegerFieldsRefuseFloatsAndOutOfRangeValues) {
   std::ofstream(path) << head << R"("feature_set": "custom", "input_features": 4294967297,
                             "chebyshev_order": 1, "layer_widths": [1]})";
   EXPECT_THAT(fuzz_load_error(path), HasSubstr("field 'input_features' is 4294967297, expected an "
-                                          "integer in -2147483648..2147483647"));
+                                               "integer in -2147483648..2147483647"));
   std::ofstream(path) << head
                       << R"("feature_set": "paper", "input_features": 4, "chebyshev_order": 2,
                             "layer_widths": [2, 2.5e10]})";
