@@ -332,6 +332,14 @@ struct Env {
   std::uint64_t seed = 0;
   Watchers watchers;
   std::vector<Planner*> planners;
+  /// Counts the turns handed out (every reset and step): a planner answers each turn once.
+  std::uint64_t turn_number = 0;
+
+  /// Takes the current turn's choices (env::Environment::step).
+  void step(std::span<const int> choices, bool shared = false) {
+    environment.step(choices, shared);
+    ++turn_number;
+  }
 
   /// Resets on `m` from `start` (or a start drawn as Environment::reset(map, n, seed) draws it).
   void reset(const Map& m, int agents, std::optional<std::uint64_t> reset_seed,
@@ -373,12 +381,6 @@ class Planner {
                           "': make it before the environment's reset(), so that it sees the "
                           "whole episode");
     }
-    if (name == "rollout") {
-      // The rollout planner plays candidates to the end with the episode's simulator settings,
-      // which only magex eval hands it at reset so far.
-      throw ConfigError("planner", "'rollout'",
-                        "a planner available from Python (rollout runs through magex eval)");
-    }
     plan::PlannerConfig config = env_->environment.config().planner;
     config.model_path = model;
     planner_ = exp::planner_registry().create(name, config);
@@ -404,21 +406,30 @@ class Planner {
     problem.start = e.start;
     problem.num_agents = agents;
     problem.seed = seed_;
+    problem.sim = e.environment.config().sim;
     planner_->reset(problem);
     ready_ = true;
+    planned_ = false;
   }
 
   /// The planner's targets for the current turn's idle agents (busy ones may be retargeted).
-  std::vector<sim::Assignment> assignments() {
+  /// Planned once per turn: asking again (act() after assignments()) gives the same answer, as
+  /// a planner's state (rollout's copy of the episode, mtsp's tours) moves with each plan().
+  const std::vector<sim::Assignment>& assignments() {
     check_turn();
-    const env::Turn& turn = env_->environment.turn();
-    return planner_->plan(env_->environment.world(), turn.idle).assignments;
+    if (!planned_ || planned_turn_ != env_->turn_number) {
+      const env::Turn& turn = env_->environment.turn();
+      planned_assignments_ = planner_->plan(env_->environment.world(), turn.idle).assignments;
+      planned_turn_ = env_->turn_number;
+      planned_ = true;
+    }
+    return planned_assignments_;
   }
 
   /// Per row of the current turn, the node of the planner's target (the node whose centre it is,
   /// else the segment it lies in) or -1 when the planner gave the row's agent no target.
   std::vector<int> act() {
-    const std::vector<sim::Assignment> targets = assignments();
+    const std::vector<sim::Assignment>& targets = assignments();
     const env::Turn& turn = env_->environment.turn();
     std::vector<int> choices(turn.agents.size(), -1);
     for (const sim::Assignment& a : targets) {
@@ -445,6 +456,9 @@ class Planner {
   std::unique_ptr<plan::Planner> planner_;
   std::unique_ptr<plan::PlannerController> controller_;
   bool ready_ = false;
+  bool planned_ = false;
+  std::uint64_t planned_turn_ = 0;
+  std::vector<sim::Assignment> planned_assignments_;
 };
 
 void Env::reset(const Map& m, int agents, std::optional<std::uint64_t> reset_seed,
@@ -480,6 +494,7 @@ void Env::reset(const Map& m, int agents, std::optional<std::uint64_t> reset_see
   for (Planner* p : planners)
     p->reset(*this, agents);
   environment.reset(em, agents, start);
+  ++turn_number;
 }
 
 // Observations as a new array of shape (rows, n, F).
@@ -887,20 +902,22 @@ PYBIND11_MODULE(magex, m) {
           "'time', 'coverage', 'closed' and, once done, 'result'.")
       .def(
           "step",
-          [](Env& e, const py::handle& actions) {
+          [](Env& e, const py::handle& actions, bool shared) {
             check_stepable(e);
             const std::vector<int> choices = choices_from(actions);
             {
               py::gil_scoped_release release;
-              e.environment.step(choices);
+              e.step(choices, shared);
             }
             return step_tuple(e, e.outcome());
           },
-          "actions"_a,
+          "actions"_a, "shared"_a = false,
           "Takes a node (or -1) per row of the current turn and runs to the next turn or the "
           "end. Returns (observations, rewards, terminated, truncated, info): rewards float64 "
           "per agent (the transitions that closed, 0 for an agent whose transition did not), "
-          "terminated and truncated bool per agent.")
+          "terminated and truncated bool per agent. shared=True lets rows of a joint or team "
+          "turn choose the same node, as the simulator takes a planner's answer (rollout may "
+          "send two agents to one node).")
       .def_property_readonly("done", [](const Env& e) { return e.environment.done(); })
       .def_property_readonly("num_agents", [](const Env& e) { return e.environment.num_agents(); })
       .def_property_readonly("num_nodes", [](const Env& e) { return e.environment.num_nodes(); })
@@ -1057,7 +1074,7 @@ PYBIND11_MODULE(magex, m) {
               choices[i] = choices_from(actions[i]);
               active.push_back(i);
             }
-            v.for_each(active, [&](std::size_t i) { v.envs[i]->environment.step(choices[i]); });
+            v.for_each(active, [&](std::size_t i) { v.envs[i]->step(choices[i]); });
             py::list out;
             for (std::size_t i = 0; i < v.envs.size(); ++i) {
               if (actions[i].is_none()) {

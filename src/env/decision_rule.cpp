@@ -94,7 +94,8 @@ bool DecisionTurns::next() {
   return true;
 }
 
-void DecisionTurns::take(std::span<const int> choices, std::vector<std::pair<int, int>>& assigned) {
+void DecisionTurns::take(std::span<const int> choices, std::vector<std::pair<int, int>>& assigned,
+                         bool shared) {
   const std::size_t rows = turn_.agents.size();
   if (choices.size() != rows) {
     throw PlanningError("a turn of " + std::to_string(rows) + " agent(s) was given " +
@@ -110,7 +111,7 @@ void DecisionTurns::take(std::span<const int> choices, std::vector<std::pair<int
       throw PlanningError("agent " + std::to_string(agent) + " chose node " + std::to_string(node) +
                           ", which this turn does not offer (explored, taken or not a node)");
     }
-    for (std::size_t k = 0; k < r && turn_.distinct; ++k) {
+    for (std::size_t k = 0; k < r && turn_.distinct && !shared; ++k) {
       if (choices[k] == node) {
         throw PlanningError("agents " + std::to_string(turn_.agents[k]) + " and " +
                             std::to_string(agent) + " both chose node " + std::to_string(node) +

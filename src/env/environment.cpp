@@ -105,10 +105,10 @@ std::span<const float> Environment::observation(int row) const {
   return std::span<const float>(observations_).subspan(static_cast<std::size_t>(row) * size, size);
 }
 
-void Environment::step(std::span<const int> choices) {
+void Environment::step(std::span<const int> choices, bool shared) {
   MAGEX_CHECK(!done_);
   closed_.clear();
-  decisions_.take(choices, assignments_);  // validates the choices first
+  decisions_.take(choices, assignments_, shared);  // validates the choices first
   const sim::World& world = simulation_->world();
   const Turn& t = decisions_.turn();
   for (std::size_t r = 0; r < t.agents.size(); ++r) {

@@ -71,9 +71,10 @@ bool NodeDecisions::begin_event(const sim::World& world, std::span<const int> id
   return true;
 }
 
-void NodeDecisions::take(std::span<const int> choices, std::vector<sim::Assignment>& out) {
+void NodeDecisions::take(std::span<const int> choices, std::vector<sim::Assignment>& out,
+                         bool shared) {
   assigned_.clear();
-  turns_.take(choices, assigned_);
+  turns_.take(choices, assigned_, shared);
   for (const auto& [agent, node] : assigned_) {
     in_cleanup_[static_cast<std::size_t>(agent)] = 0;
     out.push_back({agent, tracker_.centre(node)});

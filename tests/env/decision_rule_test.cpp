@@ -124,6 +124,21 @@ TEST(DecisionTurns, ChoicesTheTurnDoesNotAllowArePlanningErrorsNamingTheAgent) {
   EXPECT_TRUE(assigned.empty());
 }
 
+TEST(DecisionTurns, SharedChoicesMaySendTwoAgentsToOneNodeButStillOnlyToValidOnes) {
+  // A planner's answer as the simulator takes it (rollout sends two agents to one node).
+  Assigned assigned;
+  DecisionTurns t = Event{}.begin(DecisionRule::kJoint);
+  ASSERT_TRUE(t.next());
+  t.take(std::vector<int>{3, 3}, assigned, /*shared=*/true);
+  EXPECT_EQ(assigned, (Assigned{{0, 3}, {2, 3}}));
+  assigned.clear();
+  EXPECT_THAT(
+      [&] {
+        t.take(std::vector<int>{0, 3}, assigned, /*shared=*/true);
+      },
+      ::testing::ThrowsMessage<PlanningError>(HasSubstr("agent 0 chose node 0")));
+}
+
 TEST(DecisionRule, NamesRoundTripAndAnUnknownOneIsAConfigErrorNamingTheKey) {
   for (DecisionRule r : {DecisionRule::kSequential, DecisionRule::kJoint, DecisionRule::kTeam})
     EXPECT_EQ(parse_decision_rule(to_string(r)), r);

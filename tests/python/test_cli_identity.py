@@ -2,7 +2,10 @@
 """Results from Python equal the CLI's: `magex eval --trials 1 --agents 4 --planners hungarian
 --no-wall-time` on the generated floor plan, and the same trial from Python, twice: through
 magex.run_trial (the trial runner the CLI uses) and through the environment, a Python loop that
-asks the Hungarian planner at every turn. The trials.csv row is compared field by field."""
+asks the Hungarian planner at every turn. The trials.csv row is compared field by field. And the
+rollout planner, which follows the episode on its own copy of the simulation: `magex run --planner
+rollout --agents 3` on a small generated plan gives the row of a Python loop that asks it at every
+turn."""
 import csv
 import pathlib
 import tempfile
@@ -68,6 +71,52 @@ class CliIdentity(unittest.TestCase):
         row = magex.run_trial(self.world, "hungarian", agents=4)
         self.assertEqual(result["mean_distance"], row["mean_distance"])
         self.assertEqual(result["makespan"], row["makespan"])
+
+
+class RolloutIdentity(unittest.TestCase):
+    """magex run --planner rollout against the environment loop asking magex.Planner(env,
+    "rollout"): the same row, field by field, for two seeds (three agents: its candidates send
+    two agents to one node at some events, which env.step takes with shared=True)."""
+
+    def cli_row(self, seed):
+        with tempfile.TemporaryDirectory() as out:
+            cli("run", "--planner", "rollout", "--agents", "3", "--map-seed", "3", "--map-size",
+                "60x50", "--seed", str(seed), "--out", out, "-q")
+            with open(pathlib.Path(out) / "trials.csv", newline="") as f:
+                rows = list(csv.DictReader(f))
+        self.assertEqual(len(rows), 1)
+        return rows[0]
+
+    def test_an_environment_loop_asking_rollout_gives_the_run_row(self):
+        world = magex.generate_floorplan(seed=3, width=60, height=50)
+        for seed in (5, 11):
+            with self.subTest(seed=seed):
+                cli_row = self.cli_row(seed)
+                start = magex.trial_start(world, seed=seed, trial=0)
+                self.assertEqual(start, (int(cli_row["start_x"]), int(cli_row["start_y"])))
+                env = magex.Environment(decision="team")
+                rollout = magex.Planner(env, "rollout")
+                env.reset(world, 3, start=start)
+                shared_turns = 0
+                while not env.done:
+                    # Asked twice in a turn, a planner gives its one answer (it plans once).
+                    self.assertEqual(len(rollout.assignments()), len(rollout.assignments()))
+                    action = rollout.act()
+                    chosen = [a for a in action if a >= 0]
+                    shared_turns += len(set(chosen)) < len(chosen)
+                    env.step(action, shared=True)
+                result = env.result
+                got = {"map": world.name, "planner": "rollout", "agents": 3, "trial": 0,
+                       "seed": seed, "mean_distance": result["mean_distance"],
+                       "makespan": result["makespan"], "coverage": result["coverage"],
+                       "decisions": result["decisions"], "status": result["status"]}
+                for field, value in got.items():
+                    with self.subTest(field=field):
+                        self.assertEqual(as_csv(field, value), cli_row[field])
+                row = magex.run_trial(world, "rollout", agents=3, trial=0, seed=seed)
+                self.assertEqual(result["mean_distance"], row["mean_distance"])
+                self.assertEqual(result["makespan"], row["makespan"])
+                self.assertGreater(shared_turns, 0)  # the case that distinct turns refuse
 
 
 if __name__ == "__main__":

@@ -103,10 +103,6 @@ class Environment(unittest.TestCase):
 
     def test_every_planner_acts_on_the_environments_state(self):
         for name in magex.planners():
-            if name == "rollout":  # refused from Python with a ConfigError (docs/python.md)
-                with self.assertRaises(magex.ConfigError):
-                    magex.Planner(magex.Environment(decision="team"), name)
-                continue
             with self.subTest(planner=name):
                 env = magex.Environment(decision="team")
                 planner = magex.Planner(env, name)

@@ -69,8 +69,11 @@ class DecisionTurns {
   /// (agent, node) for each new target: every chosen node under the sequential rule; under the
   /// joint and team rules a node other than the one the agent already heads for. Throws
   /// PlanningError naming the agent for a choice the turn does not allow (a node not valid, or
-  /// one chosen twice in a distinct turn) or a count other than the turn's rows.
-  void take(std::span<const int> choices, std::vector<std::pair<int, int>>& assigned);
+  /// one chosen twice in a distinct turn) or a count other than the turn's rows. `shared`: rows
+  /// of a distinct turn may choose the same node, as the simulator lets a planner send two
+  /// agents to one target (the rollout planner's candidates do).
+  void take(std::span<const int> choices, std::vector<std::pair<int, int>>& assigned,
+            bool shared = false);
 
  private:
   DecisionRule rule_ = DecisionRule::kSequential;

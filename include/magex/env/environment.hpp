@@ -109,8 +109,10 @@ class Environment {
   void reset(const EnvMap& map, int num_agents, std::uint64_t seed);
   /// Takes the current turn's choices, per row of turn() a node it allows or -1, and runs to the
   /// next turn or the end. Throws PlanningError naming the agent for a choice the turn does not
-  /// allow. Precondition: !done().
-  void step(std::span<const int> choices);
+  /// allow. Precondition: !done(). `shared`: rows of a joint or team turn may choose the same
+  /// node, as the simulator takes a planner's answer (the rollout planner may send two agents
+  /// to one node); a learning policy's joint action keeps them distinct.
+  void step(std::span<const int> choices, bool shared = false);
 
   /// Shows every cell an agent enters to `watcher` too (its should_replan is asked, its answer
   /// ignored): a teacher planner acting in the environment keeps its own node state up to date

@@ -52,8 +52,8 @@ class NodeDecisions {
   bool next_turn() { return turns_.next(); }
   const Turn& turn() const { return turns_.turn(); }
   /// The current turn's choices (per row a node or -1, see DecisionTurns::take): appends an
-  /// assignment to the node's centre for each new target.
-  void take(std::span<const int> choices, std::vector<sim::Assignment>& out);
+  /// assignment to the node's centre for each new target. `shared`: as DecisionTurns::take.
+  void take(std::span<const int> choices, std::vector<sim::Assignment>& out, bool shared = false);
 
   const plan::NodeTracker& tracker() const { return tracker_; }
   /// Per agent, the node it heads for as the current event's observations mark it: its target
