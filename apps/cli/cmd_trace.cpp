@@ -13,8 +13,8 @@ void add_trace_command(CLI::App& parent) {
   CLI::App* app = parent.add_subcommand(
       "trace", "draw the agents' motion traces from one start, one panel per planner (Figure 4)");
   add_trace_options(*app, *o, "trace");
-  app->callback([o] {
-    const TraceRun run = run_traces(*o, "trace");
+  app->callback([o, app] {
+    const TraceRun run = run_traces(*o, "trace", *app);
     std::printf("output in %s/{traces.png,trials.csv,trace_<planner>.csv,map.pgm}\n",
                 run.dir.string().c_str());
   });

@@ -27,9 +27,9 @@ std::string joined(const std::vector<std::string>& names) {
   return out;
 }
 
-void run(const ViewOptions& o) {
+void run(const ViewOptions& o, const CLI::App& app) {
   std::string gif_planner;
-  const TraceRun run = run_traces(o.trace, "view", [&](const std::vector<std::string>& names) {
+  const TraceRun run = run_traces(o.trace, "view", app, [&](const std::vector<std::string>& names) {
     if (!o.gif_planner.empty() &&
         std::find(names.begin(), names.end(), o.gif_planner) == names.end()) {
       throw ConfigError("gif-planner", o.gif_planner,
@@ -37,6 +37,13 @@ void run(const ViewOptions& o) {
     }
     if (!o.gif_planner.empty() && !o.gif) {
       throw ConfigError("gif-planner", o.gif_planner, "needs --gif");
+    }
+    // The GIF's options are read only with --gif.
+    for (const char* option : {"--gif-frames", "--gif-scale"}) {
+      const CLI::Option* given = app.get_option_no_throw(option);
+      if (!o.gif && given != nullptr && given->count() > 0) {
+        throw ConfigError(std::string(option).substr(2), given->as<std::string>(), "needs --gif");
+      }
     }
     o.gif_options.validate();
     gif_planner = o.gif_planner.empty() ? names.front() : o.gif_planner;
@@ -93,7 +100,7 @@ void add_view_command(CLI::App& parent) {
                   "GIF pixels per cell (0: the largest integer scale that fits 480 x 480 px)")
       ->check(CLI::Range(0.0, 64.0))
       ->capture_default_str();
-  app->callback([o] { run(*o); });
+  app->callback([o, app] { run(*o, *app); });
 }
 
 const CommandRegistrar registrar("view", add_view_command);

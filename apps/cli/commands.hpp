@@ -131,8 +131,10 @@ struct TraceRun {
 /// Checks the options (then calls `check_more` with the planner names, for the caller's own
 /// options), prepares the map, makes the output folder and runs every planner from one start
 /// through exp::render_trace_figure: writes traces.png, trials.csv, trace_<planner>.csv and
-/// map.pgm there and prints one line per planner.
-TraceRun run_traces(const TraceOptions& options, const std::string& command,
+/// map.pgm there and prints one line per planner. Refuses (ConfigError) an option given on
+/// `app`'s command line that the run would not read: a planner option none of the planners reads,
+/// --map-seed or --map-size with --map.
+TraceRun run_traces(const TraceOptions& options, const std::string& command, const CLI::App& app,
                     const std::function<void(const std::vector<std::string>&)>& check_more = {});
 
 /// The map split file (docs/protocol.md): share/magex/configs/splits.json beside the binary's

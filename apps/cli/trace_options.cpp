@@ -10,6 +10,7 @@
 #include "magex/exp/trials_csv.hpp"
 #include "magex/map/map_io.hpp"
 #include "magex/plan/lower_bound.hpp"
+#include "params_cli.hpp"
 
 namespace magex::cli {
 
@@ -35,7 +36,32 @@ void add_trace_options(CLI::App& app, TraceOptions& o, const std::string& comman
       ->type_name("DIR");
 }
 
-TraceRun run_traces(const TraceOptions& o, const std::string& command,
+// The command line of trace and view holds only options the run reads: every planner option is
+// offered (any planner may be chosen), one that none of the chosen planners reads is refused, and
+// so are the generated plan's options beside a map file.
+void refuse_unread_options(const TraceOptions& o, const CLI::App& app,
+                           const std::vector<std::string>& planners) {
+  const std::vector<std::string> unread = unread_options(app, plan::planner_params(), planners);
+  if (!unread.empty()) {
+    std::string names;
+    for (const auto& n : planners)
+      names += (names.empty() ? "" : ",") + n;
+    throw ConfigError("option '" + unread.front() + "' is read by none of the planners " + names +
+                      "; drop it or add a planner that reads it to --planners");
+  }
+  if (o.source.path) {
+    for (const char* option : {"--map-seed", "--map-size"}) {
+      const CLI::Option* given = app.get_option_no_throw(option);
+      if (given != nullptr && given->count() > 0) {
+        throw ConfigError(
+            "option '" + std::string(option) +
+            "' sets the generated floor plan, which --map replaces; drop one of them");
+      }
+    }
+  }
+}
+
+TraceRun run_traces(const TraceOptions& o, const std::string& command, const CLI::App& app,
                     const std::function<void(const std::vector<std::string>&)>& check_more) {
   o.sim.validate();
   o.planner.validate();
@@ -45,6 +71,7 @@ TraceRun run_traces(const TraceOptions& o, const std::string& command,
     throw ConfigError("planners", "(none)", "give at least one planner");
   for (const auto& n : run.planners)
     (void)exp::planner_registry().create(n, o.planner);
+  refuse_unread_options(o, app, run.planners);
   if (check_more)
     check_more(run.planners);
   std::optional<Cell> given;

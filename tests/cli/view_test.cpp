@@ -3,8 +3,10 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <filesystem>
 #include <string>
+#include <vector>
 
 #include "magex/core/files.hpp"
 #include "magex/exp/trials_csv.hpp"
@@ -65,6 +67,45 @@ TEST(View, AGivenStartIsUsed) {
   EXPECT_EQ(rows[0].start_x, 3);
   EXPECT_EQ(rows[0].start_y, 3);
   EXPECT_THAT(read_file(dir / "trace_nearest.csv"), HasSubstr("\n0,0.000000,3,3\n"));
+}
+
+// trace and view take only options the run reads: a planner option none of the chosen planners
+// reads, the generated plan's options beside --map and (view) the GIF's options without --gif
+// are refused with one line naming the option, before any folder is made.
+TEST(View, TraceAndViewRefuseOptionsTheRunWouldNotRead) {
+  const auto base = testing::make_temp_dir("cli-view");
+  struct Case {
+    std::string args, message;
+  };
+  const std::vector<Case> cases = {
+      {"trace --map-size 40x40 --planners hungarian,mtsp --frontier-beta 2",
+       "option '--frontier-beta' is read by none of the planners hungarian,mtsp; drop it"},
+      {"view --map-size 40x40 --planners frontier --rollout-candidates 3",
+       "option '--rollout-candidates' is read by none of the planners frontier"},
+      {"trace --map " + (base / "none.png").string() + " --map-seed 3 --planners hungarian",
+       "option '--map-seed' sets the generated floor plan, which --map replaces"},
+      {"view --map " + (base / "none.png").string() + " --map-size 50x40 --planners hungarian",
+       "option '--map-size' sets the generated floor plan, which --map replaces"},
+      {"view --map-size 40x40 --planners hungarian --gif-frames 20",
+       "option '--gif-frames' = 20: needs --gif"},
+      {"view --map-size 40x40 --planners hungarian --gif-scale 2",
+       "option '--gif-scale' = 2: needs --gif"},
+  };
+  int k = 0;
+  for (const Case& c : cases) {
+    const auto dir = base / ("refused-" + std::to_string(k++));
+    const auto o = testing::run_cli(c.args + " --out " + dir.string());
+    EXPECT_EQ(o.code, 2) << c.args << "\n" << o.output;
+    EXPECT_THAT(o.output, HasSubstr(c.message)) << c.args;
+    EXPECT_EQ(std::count(o.output.begin(), o.output.end(), '\n'), 1) << o.output;
+    EXPECT_FALSE(std::filesystem::exists(dir)) << c.args;
+  }
+  // An option one of the planners reads is taken (--frontier-beta by frontier).
+  const auto read = testing::run_cli(
+      "trace --map-size 40x40 --planners frontier,hungarian "
+      "--frontier-beta 2 -q --out " +
+      (base / "read").string());
+  EXPECT_EQ(read.code, 0) << read.output;
 }
 
 }  // namespace
