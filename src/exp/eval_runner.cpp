@@ -4,8 +4,8 @@
 #include <algorithm>
 #include <atomic>
 #include <chrono>
-#include <exception>
 #include <cstdio>
+#include <exception>
 #include <map>
 #include <mutex>
 #include <set>
@@ -19,6 +19,7 @@
 #include "magex/exp/manifest.hpp"
 #include "magex/exp/summary.hpp"
 #include "magex/exp/trial.hpp"
+#include "magex/learn/product_model.hpp"
 #include "magex/plan/lower_bound.hpp"
 
 namespace magex::exp {
@@ -124,6 +125,17 @@ nlohmann::json EvalConfig::identity() const {
   // The option tables' identity rows (sensor_range_cells ... model).
   add_settings(identity, sim::sim_params().identity(sim));
   add_settings(identity, plan::planner_params().identity(planner));
+  // Without --model a learned planner loads the product model: recorded as the file it loads.
+  // A sweep without a learned planner keeps "" (so the classical results' files stay the same).
+  if (planner.model_path.empty()) {
+    const params::Param<plan::PlannerConfig>* model = plan::planner_params().find("model");
+    for (const auto& name : planners) {
+      if (model != nullptr && model->spec.read_by(name)) {
+        identity[model->spec.record_key()] = learn::product_model_path().string();
+        break;
+      }
+    }
+  }
   // Written only when asked for, so results made before the team bound existed keep their
   // identity.
   if (team_lower_bound)

@@ -3,6 +3,8 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
+#include <filesystem>
+#include <nlohmann/json.hpp>
 #include <string>
 
 #include "magex/core/files.hpp"
@@ -107,6 +109,32 @@ TEST(Eval, FolderOfAnotherConfigurationIsRefused) {
   EXPECT_THAT(o.output,
               HasSubstr("holds results of a different configuration (--seed was 0, now 1)"));
   EXPECT_EQ(read_file(dir / "trials.csv"), before);
+}
+
+// eval_config.json records the model file a learned planner loads: without --model the product
+// model's path, not ""; a sweep without a learned planner keeps "" (the classical results).
+TEST(Eval, TheConfigRecordsTheModelFileALearnedPlannerLoads) {
+  const auto dir = testing::make_temp_dir("eval");
+  const std::string sweep =
+      "eval --map-size 40x40 --map-seed 2 --agents 2 --trials 1 "
+      "--no-wall-time -q --planners ";
+  ASSERT_EQ(magex_cli(sweep + "hungarian,magdqn --out " + (dir / "learned").string()).code, 0);
+  ASSERT_EQ(magex_cli(sweep + "hungarian --out " + (dir / "classical").string()).code, 0);
+  const auto model_of = [](const std::filesystem::path& folder) {
+    return nlohmann::json::parse(read_file(folder / "eval_config.json")).at("model");
+  };
+  const std::string loaded = model_of(dir / "learned").get<std::string>();
+  ASSERT_FALSE(loaded.empty());
+  EXPECT_THAT(loaded, ::testing::EndsWith("magdqn.json"));
+  EXPECT_EQ(read_file(loaded),
+            read_file(std::filesystem::path(MAGEX_SOURCE_DIR) / "models" / "magdqn.json"));
+  EXPECT_EQ(model_of(dir / "classical"), "");
+  // Given, the file is recorded as given.
+  const std::string given =
+      (std::filesystem::path(MAGEX_SOURCE_DIR) / "models" / "magdqn.json").string();
+  ASSERT_EQ(
+      magex_cli(sweep + "magdqn --model " + given + " --out " + (dir / "given").string()).code, 0);
+  EXPECT_EQ(model_of(dir / "given"), given);
 }
 
 TEST(Eval, KilledRunResumesToTheSameResults) {
