@@ -39,30 +39,8 @@ void add_map_options(CLI::App& app, exp::MapSource& source,
            "map file: PNG, PGM or ROS map_server YAML (default: a generated office floor plan)")
         ->type_name("PATH");
   }
-  app.add_option("--downsample", source.prepare.downsample,
-                 "integer factor, min-pooled: a cell is an obstacle if any of its pixels is")
-      ->check(CLI::Range(1, 1000))
-      ->capture_default_str();
-  app.add_flag("--crop", source.prepare.crop, "crop to the free space's bounding box first");
-  app.add_option("--free-threshold", source.read.free_threshold,
-                 "gray level at or above which a pixel is free (PNG/PGM)")
-      ->check(CLI::Range(1, 255))
-      ->capture_default_str();
-  app.add_option("--map-seed", source.floorplan_seed, "seed of the generated floor plan")
-      ->capture_default_str();
-  app.add_option_function<std::string>(
-         "--map-size",
-         [&source](const std::string& text) {
-           static const std::regex pattern(R"((\d{1,4})x(\d{1,4}))");
-           std::smatch m;
-           if (!std::regex_match(text, m, pattern)) {
-             throw ConfigError("map-size", text, "expected WIDTHxHEIGHT in cells, e.g. 120x100");
-           }
-           source.floorplan.width_cells = std::stoi(m[1]);
-           source.floorplan.height_cells = std::stoi(m[2]);
-         },
-         "size of the generated floor plan, WIDTHxHEIGHT cells (default 120x100)")
-      ->type_name("WxH");
+  // --downsample, --crop, --free-threshold, --map-seed, --map-size (exp::map_params()).
+  add_params(app, exp::map_params(), source);
 }
 
 void add_sim_options(CLI::App& app, sim::SimConfig& config) {
@@ -111,26 +89,8 @@ std::vector<exp::MapSource> map_sources(const exp::MapSource& shared,
 }
 
 void add_segmentation_options(CLI::App& app, exp::SegmentationSettings& settings) {
-  auto& c = settings.segmenter_config;
-  app.add_option("--segmenter", settings.segmenter, "segmenter: art (the paper's) or distance")
-      ->capture_default_str();
-  app.add_option("--seg-density", c.sampling_density,
-                 "sigma: share of free cells sampled as dots, (0, 1]")
-      ->capture_default_str();
-  app.add_option("--seg-lower-vigilance", c.lower_vigilance, "lambda: lower ART vigilance, (0, 1)")
-      ->capture_default_str();
-  app.add_option("--seg-upper-vigilance", c.upper_vigilance, "gamma: upper ART vigilance, (0, 1)")
-      ->capture_default_str();
-  app.add_option("--seg-scale", c.vigilance_scale_cells,
-                 "distance at which an ART match value reaches 0, cells")
-      ->capture_default_str();
-  app.add_option("--seg-seed", c.seed, "seed of the dot sampling")->capture_default_str();
-  app.add_option("--seg-resplit", c.resplit_min_visible_fraction,
-                 "split segments less visible than this from their centre, [0, 1]; 0 = off")
-      ->capture_default_str();
-  app.add_option("--graph-threshold", settings.graph.distance_threshold,
-                 "edge sparsity threshold on the normalised centre distance, >= 0")
-      ->capture_default_str();
+  // --segmenter, --seg-*, --graph-threshold (exp::segmentation_params()).
+  add_params(app, exp::segmentation_params(), settings);
 }
 
 void add_planner_options(CLI::App& app, plan::PlannerConfig& config, const ParamFilter& filter) {

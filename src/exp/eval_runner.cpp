@@ -31,20 +31,16 @@ using Key = std::tuple<std::string, std::string, int, int>;  // map, planner, ag
 Key key_of(const TrialRow& row) { return {row.map, row.planner, row.agents, row.trial}; }
 
 std::string describe_difference(const nlohmann::json& old_config, const nlohmann::json& config) {
-  for (auto it = config.begin(); it != config.end(); ++it) {
-    // Named by the option that sets the key (--frontier-beta for frontier_beta).
-    const std::string option = option_of_key(it.key());
-    if (!old_config.contains(it.key()))
-      return option + " is new";
-    if (old_config[it.key()] != it.value()) {
-      return option + " was " + old_config[it.key()].dump() + ", now " + it.value().dump();
-    }
-  }
-  for (auto it = old_config.begin(); it != old_config.end(); ++it) {
-    if (!config.contains(it.key()))
-      return option_of_key(it.key()) + " is gone";
-  }
-  return "they differ";
+  // Named by the option that sets the key (--frontier-beta for frontier_beta, --seg-density
+  // inside the segmentation, --downsample inside a map).
+  const auto d = first_difference(old_config, config);
+  if (!d)
+    return "they differ";
+  if (!d->before)
+    return d->option + " is new";
+  if (!d->now)
+    return d->option + " is gone";
+  return d->option + " was " + d->before->dump() + ", now " + d->now->dump();
 }
 
 std::string format_duration(double s) {
@@ -105,14 +101,12 @@ void EvalConfig::validate() const {
 nlohmann::json EvalConfig::identity() const {
   nlohmann::json maps_json = nlohmann::json::array();
   for (const auto& m : maps) {
-    maps_json.push_back({
-        {"path", m.path ? m.path->string() : std::string("(generated)")},
-        {"free_threshold", m.read.free_threshold},
-        {"downsample", m.prepare.downsample},
-        {"crop", m.prepare.crop},
-        {"floorplan_seed", m.floorplan_seed},
-        {"floorplan_size", {m.floorplan.width_cells, m.floorplan.height_cells}},
-    });
+    // The map table's rows, with the generated plan's size as [width, height].
+    nlohmann::json map_json = {{"path", m.path ? m.path->string() : std::string("(generated)")}};
+    add_settings(map_json, map_params().identity(m));
+    map_json[map_params().find("map-size")->spec.record_key()] = {m.floorplan.width_cells,
+                                                                  m.floorplan.height_cells};
+    maps_json.push_back(std::move(map_json));
   }
   nlohmann::json identity = {
       {"maps", maps_json}, {"agents", {agents_min, agents_max}},

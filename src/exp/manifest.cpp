@@ -11,6 +11,8 @@
 #include "magex/core/error.hpp"
 #include "magex/core/files.hpp"
 #include "magex/core/version.hpp"
+#include "magex/exp/map_source.hpp"
+#include "magex/exp/segmentation_settings.hpp"
 #include "magex/plan/planner.hpp"
 #include "magex/sim/sim_config.hpp"
 
@@ -88,7 +90,19 @@ void add_settings(nlohmann::json& out,
   }
 }
 
-std::string option_of_key(const std::string& key) {
+std::string option_of_key(const std::string& key, std::string_view section) {
+  if (section == "segmentation") {
+    for (const auto& p : segmentation_params().params()) {
+      if (p.spec.record_key() == key)
+        return "--" + p.spec.option;
+    }
+  }
+  if (section == "maps" && key == "path")
+    return "--map";
+  for (const auto& p : map_params().params()) {
+    if (p.spec.record_key() == key && p.spec.cli)
+      return "--" + p.spec.option;
+  }
   for (const auto& p : sim::sim_params().params()) {
     if (p.spec.record_key() == key && p.spec.cli)
       return "--" + p.spec.option;
@@ -116,6 +130,55 @@ std::string option_of_key(const std::string& key) {
   return option;
 }
 
+std::optional<SettingDifference> first_difference(const nlohmann::json& before,
+                                                  const nlohmann::json& now,
+                                                  std::initializer_list<std::string_view> ignored,
+                                                  std::string_view section) {
+  std::vector<std::string> keys;
+  for (const auto& [key, value] : now.items())
+    keys.push_back(key);
+  for (const auto& [key, value] : before.items()) {
+    if (!now.contains(key))
+      keys.push_back(key);
+  }
+  for (const std::string& key : keys) {
+    if (std::find(ignored.begin(), ignored.end(), key) != ignored.end())
+      continue;
+    const bool was = before.contains(key);
+    const bool is = now.contains(key);
+    if (was && is && before.at(key) == now.at(key))
+      continue;
+    if (was && is) {
+      const nlohmann::json& b = before.at(key);
+      const nlohmann::json& n = now.at(key);
+      // Compared inside: the segmentation's settings, each map's.
+      if (b.is_object() && n.is_object()) {
+        if (auto inner = first_difference(b, n, {}, key))
+          return inner;
+      }
+      if (b.is_array() && n.is_array() && b.size() == n.size()) {
+        bool objects = true;
+        for (std::size_t i = 0; i < b.size(); ++i)
+          objects = objects && b[i].is_object() && n[i].is_object();
+        if (objects) {
+          for (std::size_t i = 0; i < b.size(); ++i) {
+            if (auto inner = first_difference(b[i], n[i], {}, key))
+              return inner;
+          }
+        }
+      }
+    }
+    SettingDifference d;
+    d.option = option_of_key(key, section);
+    if (was)
+      d.before = before.at(key);
+    if (is)
+      d.now = now.at(key);
+    return d;
+  }
+  return std::nullopt;
+}
+
 void check_resumed_config(const std::filesystem::path& manifest_path,
                           const nlohmann::json& now_given,
                           std::initializer_list<std::string_view> ignored,
@@ -138,25 +201,14 @@ void check_resumed_config(const std::filesystem::path& manifest_path,
     if (!now.contains(key))
       now[key] = value;
   }
-  const auto shown = [](const nlohmann::json& j, const std::string& key) {
-    return j.contains(key) ? j.at(key).dump() : std::string("(unset)");
-  };
-  std::vector<std::string> keys;
-  for (const auto& [key, value] : now.items())
-    keys.push_back(key);
-  for (const auto& [key, value] : before.items()) {
-    if (!now.contains(key))
-      keys.push_back(key);
-  }
-  for (const std::string& key : keys) {
-    if (std::find(ignored.begin(), ignored.end(), key) != ignored.end())
-      continue;
-    if (!before.contains(key) || !now.contains(key) || before.at(key) != now.at(key)) {
-      throw InputError(manifest_path.string(), "the run was started with " + option_of_key(key) +
-                                                   " " + shown(before, key) +
-                                                   ", the options give " + shown(now, key) +
-                                                   "; resume with the options it started with");
-    }
+  if (const auto d = first_difference(before, now, ignored)) {
+    const auto shown = [](const std::optional<nlohmann::json>& v) {
+      return v ? v->dump() : std::string("(unset)");
+    };
+    throw InputError(manifest_path.string(), "the run was started with " + d->option + " " +
+                                                 shown(d->before) + ", the options give " +
+                                                 shown(d->now) +
+                                                 "; resume with the options it started with");
   }
 }
 

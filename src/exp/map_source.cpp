@@ -1,11 +1,69 @@
 // SPDX-License-Identifier: MIT
 #include "magex/exp/map_source.hpp"
 
+#include <regex>
+
 #include "magex/core/error.hpp"
 
 namespace magex::exp {
 
+// The rows leave the fields they do not name at their defaults; GCC before 13 warns of each.
+#pragma GCC diagnostic push
+#pragma GCC diagnostic ignored "-Wmissing-field-initializers"
+const params::Table<MapSource>& map_params() {
+  using params::Range;
+  static const params::Table<MapSource> table = [] {
+    params::Table<MapSource> t;
+    t.number(
+        {.option = "downsample",
+         .field = "downsample",
+         .help = "integer factor, min-pooled: a cell is an obstacle if any of its pixels is",
+         .range = Range::closed(1, 1000),
+         .example = "2"},
+        [](auto& c) -> auto& { return c.prepare.downsample; });
+    t.flag(
+        {.option = "crop", .field = "crop", .help = "crop to the free space's bounding box first"},
+        [](auto& c) -> auto& { return c.prepare.crop; });
+    t.number(
+        {.option = "free-threshold",
+         .field = "free_threshold",
+         .help = "gray level at or above which a pixel is free (PNG/PGM)",
+         .range = Range::closed(1, 255),
+         .example = "200"},
+        [](auto& c) -> auto& { return c.read.free_threshold; });
+    t.number(
+        {.option = "map-seed",
+         .field = "floorplan_seed",
+         .help = "seed of the generated floor plan",
+         .range = Range::at_least(0),
+         .example = "7"},
+        [](auto& c) -> auto& { return c.floorplan_seed; });
+    t.text(
+        {.option = "map-size",
+         .field = "map_size",
+         .help = "size of the generated floor plan, WIDTHxHEIGHT cells",
+         .example = "60x50",
+         .key = "floorplan_size"},
+        [](const MapSource& c) {
+          return std::to_string(c.floorplan.width_cells) + "x" +
+                 std::to_string(c.floorplan.height_cells);
+        },
+        [](MapSource& c, const std::string& text) {
+          static const std::regex pattern(R"((\d{1,4})x(\d{1,4}))");
+          std::smatch m;
+          if (!std::regex_match(text, m, pattern))
+            throw ConfigError("map_size", text, "expected WIDTHxHEIGHT in cells, e.g. 120x100");
+          c.floorplan.width_cells = std::stoi(m[1]);
+          c.floorplan.height_cells = std::stoi(m[2]);
+        });
+    return t;
+  }();
+  return table;
+}
+#pragma GCC diagnostic pop
+
 void MapSource::validate() const {
+  map_params().validate(*this);
   read.validate();
   prepare.validate();
   if (!path) floorplan.validate();

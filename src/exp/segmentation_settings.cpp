@@ -1,6 +1,7 @@
 // SPDX-License-Identifier: MIT
 #include "magex/exp/segmentation_settings.hpp"
 
+#include "magex/exp/manifest.hpp"
 #include "magex/map/map_io.hpp"
 #include "magex/seg/graph_io.hpp"
 #include "magex/seg/segmenter.hpp"
@@ -8,31 +9,143 @@
 
 namespace magex::exp {
 
+// The rows leave the fields they do not name at their defaults; GCC before 13 warns of each.
+#pragma GCC diagnostic push
+#pragma GCC diagnostic ignored "-Wmissing-field-initializers"
+const params::Table<SegmentationSettings>& segmentation_params() {
+  using params::Range;
+  static const params::Table<SegmentationSettings> table = [] {
+    params::Table<SegmentationSettings> t;
+    // A name checked by seg::make_segmenter ("unknown segmenter 'x'; known: art, distance").
+    t.text(
+        {.option = "segmenter",
+         .field = "segmenter",
+         .help = "segmenter: art (the paper's) or distance",
+         .example = "distance"},
+        [](auto& c) -> auto& { return c.segmenter; });
+    t.number(
+        {.option = "seg-density",
+         .field = "sampling_density",
+         .help = "sigma: share of free cells sampled as dots",
+         .range = Range::open_closed(0, 1),
+         .example = "0.1"},
+        [](auto& c) -> auto& { return c.segmenter_config.sampling_density; });
+    t.number(
+        {.option = "seg-lower-vigilance",
+         .field = "lower_vigilance",
+         .help = "lambda: lower ART vigilance",
+         .range = Range::open(0, 1),
+         .example = "0.7"},
+        [](auto& c) -> auto& { return c.segmenter_config.lower_vigilance; });
+    t.number(
+        {.option = "seg-upper-vigilance",
+         .field = "upper_vigilance",
+         .help = "gamma: upper ART vigilance",
+         .range = Range::open(0, 1),
+         .example = "0.2"},
+        [](auto& c) -> auto& { return c.segmenter_config.upper_vigilance; });
+    t.number(
+        {.option = "seg-scale",
+         .field = "vigilance_scale_cells",
+         .help = "distance at which an ART match value reaches 0",
+         .unit = "cells",
+         .range = Range::above(0),
+         .example = "12"},
+        [](auto& c) -> auto& { return c.segmenter_config.vigilance_scale_cells; });
+    t.number(
+        {.option = "seg-seed",
+         .field = "segmenter_seed",
+         .help = "seed of the dot sampling",
+         .range = Range::at_least(0),
+         .example = "3",
+         .key = "seed"},
+        [](auto& c) -> auto& { return c.segmenter_config.seed; });
+    t.number(
+        {.option = "seg-resplit",
+         .field = "resplit_min_visible_fraction",
+         .help = "split segments less visible than this from their centre; 0 = off",
+         .range = Range::closed(0, 1),
+         .example = "0.5"},
+        [](auto& c) -> auto& { return c.segmenter_config.resplit_min_visible_fraction; });
+    t.number(
+        {.option = "graph-threshold",
+         .field = "distance_threshold",
+         .help = "edge sparsity threshold on the normalised centre distance",
+         .range = Range::at_least(0),
+         .example = "0.3",
+         .key = "graph_distance_threshold"},
+        [](auto& c) -> auto& { return c.graph.distance_threshold; });
+    // Library-only rows (magex segment sets some of them): recorded, checked by the segmenter.
+    t.flag(
+        {.option = "seg-lower-needs-line-of-sight",
+         .field = "lower_needs_line_of_sight",
+         .help = "the lower ART layer also needs a clear line",
+         .cli = false},
+        [](auto& c) -> auto& { return c.segmenter_config.lower_needs_line_of_sight; });
+    t.flag(
+        {.option = "seg-assign-respects-doors",
+         .field = "assign_respects_doors",
+         .help = "grow segments with door cells closed first",
+         .cli = false},
+        [](auto& c) -> auto& { return c.segmenter_config.assign_respects_doors; });
+    t.number(
+        {.option = "seg-sensor-range",
+         .field = "segmenter_sensor_range_cells",
+         .help = "lidar range of re-splitting",
+         .unit = "cells",
+         .key = "sensor_range_cells",
+         .cli = false},
+        [](auto& c) -> auto& { return c.segmenter_config.sensor_range_cells; });
+    t.flag(
+        {.option = "seg-centre-at-mean",
+         .field = "centre_at_segment_mean",
+         .help = "centre = the segment's mean snapped into it",
+         .cli = false},
+        [](auto& c) -> auto& { return c.segmenter_config.centre_at_segment_mean; });
+    t.number(
+        {.option = "seg-room-min-area",
+         .field = "room_min_area_cells",
+         .help = "distance segmenter: least room seed area",
+         .unit = "cells",
+         .cli = false},
+        [](auto& c) -> auto& { return c.segmenter_config.room_min_area_cells; });
+    t.number(
+        {.option = "seg-room-max-area",
+         .field = "room_max_area_cells",
+         .help = "distance segmenter: largest counted room seed area",
+         .unit = "cells",
+         .cli = false},
+        [](auto& c) -> auto& { return c.segmenter_config.room_max_area_cells; });
+    t.number(
+        {.option = "seg-distance-step",
+         .field = "distance_step_cells",
+         .help = "distance segmenter: step between the thresholds tried",
+         .unit = "cells",
+         .cli = false},
+        [](auto& c) -> auto& { return c.segmenter_config.distance_step_cells; });
+    t.number(
+        {.option = "graph-min-rejoin-weight",
+         .field = "min_rejoin_weight",
+         .help = "least weight of an edge added only to keep the graph connected",
+         .key = "graph_min_rejoin_weight",
+         .cli = false},
+        [](auto& c) -> auto& { return c.graph.min_rejoin_weight; });
+    return t;
+  }();
+  return table;
+}
+#pragma GCC diagnostic pop
+
 void SegmentationSettings::validate() const {
+  segmentation_params().validate(*this);
   (void)seg::make_segmenter(segmenter, segmenter_config);  // validates, and checks the name
   graph.validate();
 }
 
 nlohmann::json SegmentationSettings::to_json() const {
-  const auto& c = segmenter_config;
-  return {
-      {"segmenter", segmenter},
-      {"sampling_density", c.sampling_density},
-      {"lower_vigilance", c.lower_vigilance},
-      {"upper_vigilance", c.upper_vigilance},
-      {"vigilance_scale_cells", c.vigilance_scale_cells},
-      {"lower_needs_line_of_sight", c.lower_needs_line_of_sight},
-      {"seed", c.seed},
-      {"assign_respects_doors", c.assign_respects_doors},
-      {"resplit_min_visible_fraction", c.resplit_min_visible_fraction},
-      {"sensor_range_cells", c.sensor_range_cells},
-      {"centre_at_segment_mean", c.centre_at_segment_mean},
-      {"room_min_area_cells", c.room_min_area_cells},
-      {"room_max_area_cells", c.room_max_area_cells},
-      {"distance_step_cells", c.distance_step_cells},
-      {"graph_distance_threshold", graph.distance_threshold},
-      {"graph_min_rejoin_weight", graph.min_rejoin_weight},
-  };
+  nlohmann::json out = nlohmann::json::object();
+  add_settings(out, segmentation_params().values(*this));
+  return out;
 }
 
 void SegmentationSettings::annotate(seg::RegionGraph& region_graph,

@@ -92,6 +92,18 @@ void add_changed_settings(nlohmann::json& out, const params::Table<C>& table, co
   }
 }
 
+// The map table's rows (exp::map_params(), --map-size as "WxH" text) whose value in `source`
+// differs from the default, or all of them: a training's map settings, recorded only when not
+// the default so that runs recorded before them still resume.
+void add_changed_map_settings(nlohmann::json& out, const MapSource& source, bool all = false) {
+  static const MapSource defaults{};
+  for (const auto& p : map_params().params()) {
+    const params::Value v = p.get(source);
+    if (p.spec.identity && (all || v != p.get(defaults)))
+      out[p.spec.record_key()] = to_json(v);
+  }
+}
+
 // The defaults of the rows add_changed_settings records only when changed, so that a resume
 // check compares a missing one as its default.
 nlohmann::json training_identity_defaults() {
@@ -100,6 +112,7 @@ nlohmann::json training_identity_defaults() {
   const learn::TrainConfig trained{};
   add_changed_settings(out, sim::sim_params(), trained.sim, "", /*all=*/true);
   add_changed_settings(out, plan::planner_params(), trained.planner, "magdqn", /*all=*/true);
+  add_changed_map_settings(out, MapSource{}, /*all=*/true);
   for (const auto& [key, value] : recorded.items())
     out.erase(key);
   return out;
@@ -419,6 +432,9 @@ TrainingRunResult run_training(const TrainingRunConfig& config, const fs::path& 
   // The run's options as its manifest records them (the maps are added below).
   nlohmann::json options = config.manifest_config;
   options["segmentation"] = config.segmentation.to_json();
+  // The map settings the files share (or the generated plan's), when not the default.
+  if (!config.maps.empty())
+    add_changed_map_settings(options, config.maps.front());
   if (config.resume && fs::exists(checkpoint)) {
     // The manifest first, so that options other than the run's get the line that names the
     // option (a network of another shape would otherwise fail on the checkpoint's sizes). The

@@ -13,7 +13,9 @@
 
 #include "magex/core/files.hpp"
 #include "magex/core/folder_lock.hpp"
+#include "magex/exp/map_source.hpp"
 #include "magex/exp/map_split.hpp"
+#include "magex/exp/segmentation_settings.hpp"
 #include "magex/exp/training_run.hpp"
 #include "magex/exp/trial.hpp"
 #include "magex/map/floorplan.hpp"
@@ -62,15 +64,33 @@ TEST(Options, EveryIdentityRowHasAnExampleValue) {
       EXPECT_FALSE(p.spec.example.empty()) << p.spec.option;
     }
   }
+  for (const auto& p : exp::map_params().params()) {
+    if (p.spec.cli && p.spec.identity && p.kind != params::Kind::kFlag) {
+      EXPECT_FALSE(p.spec.example.empty()) << p.spec.option;
+    }
+  }
+  for (const auto& p : exp::segmentation_params().params()) {
+    if (p.spec.cli && p.spec.identity && p.kind != params::Kind::kFlag) {
+      EXPECT_FALSE(p.spec.example.empty()) << p.spec.option;
+    }
+  }
+}
+
+// A row the loops below change: on the command line, in the identity, and with a value to change
+// it to (text rows, such as a model path, only when they name one).
+template <class C>
+bool changeable(const params::Param<C>& p) {
+  return p.spec.cli && p.spec.identity &&
+         (p.kind != params::Kind::kText || !p.spec.example.empty());
 }
 
 const std::string kTrain =
     "train --map-size 50x40 --map-seed 3 --agents 1-2 --episodes 3 --batch 8 --seed 5 -q";
 
-// kTrain with `change` ("--batch 16") in place of the option's value there, if it has one.
-std::string train_with(const std::string& change) {
+// `base` with `change` ("--batch 16") in place of the option's value there, if it has one.
+std::string with_change(const std::string& base, const std::string& change) {
   const std::string option = change.substr(0, change.find(' '));
-  std::string args = kTrain;
+  std::string args = base;
   const auto at = args.find(" " + option + " ");
   if (at != std::string::npos) {
     const auto value_end = args.find(' ', at + option.size() + 2);
@@ -79,11 +99,14 @@ std::string train_with(const std::string& change) {
   return args + " " + change;
 }
 
+std::string train_with(const std::string& change) {
+  return with_change(kTrain, change);
+}
+
 template <class C>
 void expect_train_resume_refuses(const params::Table<C>& table, const fs::path& dir) {
   for (const auto& p : table.params()) {
-    if (!p.spec.cli || !p.spec.identity || p.kind == params::Kind::kText ||
-        !p.spec.read_by("magdqn"))
+    if (!changeable(p) || !p.spec.read_by("magdqn"))
       continue;
     const auto o = testing::run_cli(train_with(change_of(p)) + " --resume --out " + dir.string());
     EXPECT_EQ(o.code, 3) << p.spec.option << "\n" << o.output;
@@ -101,6 +124,8 @@ TEST(Options, TrainResumeRefusesEveryChangedTableOption) {
   expect_train_resume_refuses(sim::sim_params(), dir);
   expect_train_resume_refuses(plan::planner_params(), dir);
   expect_train_resume_refuses(exp::training_params(), dir);
+  expect_train_resume_refuses(exp::map_params(), dir);
+  expect_train_resume_refuses(exp::segmentation_params(), dir);
   EXPECT_EQ(read_file(dir / "train.csv"), log);  // nothing appended by a refused resume
   // The message names the option and both values, the default included.
   const auto o = testing::run_cli(kTrain + " --coverage 0.95 --resume --out " + dir.string());
@@ -135,9 +160,9 @@ TEST(Options, EvalIntoAnExistingFolderRefusesEveryChangedTableOption) {
   const std::string trials = read_file(dir / "trials.csv");
   const auto check = [&](const auto& table) {
     for (const auto& p : table.params()) {
-      if (!p.spec.cli || !p.spec.identity || p.kind == params::Kind::kText)
+      if (!changeable(p))
         continue;
-      const auto o = testing::run_cli(kEval + " " + change_of(p) + " --out " + dir.string());
+      const auto o = testing::run_cli(with_change(kEval, change_of(p)) + " --out " + dir.string());
       EXPECT_EQ(o.code, 3) << p.spec.option << "\n" << o.output;
       // "was X" for an option recorded at its default, "is new" for one recorded only when
       // changed (options added after results were recorded).
@@ -150,6 +175,8 @@ TEST(Options, EvalIntoAnExistingFolderRefusesEveryChangedTableOption) {
   };
   check(sim::sim_params());
   check(plan::planner_params());
+  check(exp::map_params());
+  check(exp::segmentation_params());
   EXPECT_EQ(read_file(dir / "trials.csv"), trials);
 }
 

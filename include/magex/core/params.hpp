@@ -172,6 +172,19 @@ class Table {
     return *this;
   }
 
+  /// Free text kept by functions: a composite value as typed ("120x100"), which `put` parses
+  /// and refuses with a ConfigError naming spec.field when it is not of the expected form.
+  Table& text(Spec spec, std::function<std::string(const C&)> get,
+              std::function<void(C&, const std::string&)> put) {
+    Param<C> p;
+    p.spec = std::move(spec);
+    p.kind = Kind::kText;
+    p.get = [get = std::move(get)](const C& c) -> Value { return get(c); };
+    p.put = [put = std::move(put)](C& c, const Value& v) { put(c, std::get<std::string>(v)); };
+    params_.push_back(std::move(p));
+    return *this;
+  }
+
   const std::vector<Param<C>>& params() const { return params_; }
 
   /// The option named `option` (without "--"), or null.

@@ -5,6 +5,7 @@
 #include <filesystem>
 #include <initializer_list>
 #include <nlohmann/json.hpp>
+#include <optional>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -48,8 +49,25 @@ void add_settings(nlohmann::json& out,
 
 /// The command-line option that a manifest key records: the option of the simulator's and the
 /// planners' tables whose record key it is, a few training keys named otherwise (lr_end ->
-/// --lr-end, layer_widths -> --widths), else "--" + the key with '-' for '_'.
-std::string option_of_key(const std::string& key);
+/// --lr-end, layer_widths -> --widths), else "--" + the key with '-' for '_'. Inside `section`
+/// "segmentation" the key is one of exp::segmentation_params() ("seed" -> --seg-seed), inside
+/// "maps" one of exp::map_params() ("path" -> --map); the map table's keys are known outside too.
+std::string option_of_key(const std::string& key, std::string_view section = {});
+
+/// The first setting that differs between two recorded configs, by its option.
+struct SettingDifference {
+  std::string option;                    ///< "--seg-density"
+  std::optional<nlohmann::json> before;  ///< empty: not set before
+  std::optional<nlohmann::json> now;     ///< empty: not set now
+};
+
+/// The first difference between `before` and `now` (keys of `now` in order, then those only in
+/// `before`), skipping the keys in `ignored`. Objects (the "segmentation") and lists of objects
+/// of one length (the "maps") are compared inside, so that the option named is the one that
+/// changed (--seg-density, --downsample), not the section. nullopt when they are equal.
+std::optional<SettingDifference> first_difference(
+    const nlohmann::json& before, const nlohmann::json& now,
+    std::initializer_list<std::string_view> ignored = {}, std::string_view section = {});
 
 /// A resumed run must continue with the options it started with: throws InputError naming
 /// `manifest_path`, the first option whose value differs between the manifest's "config" and

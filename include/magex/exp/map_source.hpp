@@ -6,6 +6,7 @@
 #include <optional>
 #include <string>
 
+#include "magex/core/params.hpp"
 #include "magex/map/floorplan.hpp"
 #include "magex/map/grid_map.hpp"
 #include "magex/map/map_io.hpp"
@@ -21,8 +22,15 @@ struct MapSource {
   map::MapPrepareConfig prepare;              ///< crop, downsample, component
   std::uint64_t floorplan_seed = 1;           ///< seed of the generated map
   map::FloorplanConfig floorplan;             ///< size and shape of the generated map
+  /// Throws ConfigError naming the field: map_params() rows out of range, then the read,
+  /// prepare and (without a path) floor plan settings.
   void validate() const;
 };
+
+/// The option table of a map source (magex/core/params.hpp, docs/cli.md): --downsample, --crop,
+/// --free-threshold, --map-seed and --map-size (WIDTHxHEIGHT, recorded as "floorplan_size").
+/// The path (--map, one or several files) is each command's own option.
+const params::Table<MapSource>& map_params();
 
 /// A working map and the name it is reported under (file stem, or `generated-<seed>-WxH`).
 struct LoadedMap {

@@ -2,10 +2,10 @@
 #pragma once
 
 #include <filesystem>
+#include <nlohmann/json.hpp>
 #include <string>
 
-#include <nlohmann/json.hpp>
-
+#include "magex/core/params.hpp"
 #include "magex/map/grid_map.hpp"
 #include "magex/seg/region_graph.hpp"
 #include "magex/seg/region_graph_builder.hpp"
@@ -18,13 +18,20 @@ struct SegmentationSettings {
   std::string segmenter = "art";  ///< a name from seg::segmenter_names()
   seg::SegmenterConfig segmenter_config;
   seg::GraphConfig graph;
-  /// Throws ConfigError: unknown segmenter, parameters out of range.
+  /// Throws ConfigError: parameters out of range (segmentation_params() rows, then the
+  /// segmenter's and the graph's own checks), unknown segmenter.
   void validate() const;
-  /// Every setting, for manifests and resume checks.
+  /// Every setting, for manifests and resume checks: segmentation_params().values().
   nlohmann::json to_json() const;
   /// Records the segmenter's name and parameters in the graph (they go into graph.json).
   void annotate(seg::RegionGraph& region_graph, const std::string& segmenter_name) const;
 };
+
+/// The option table of the segmentation (magex/core/params.hpp, docs/cli.md): --segmenter,
+/// --seg-density, --seg-lower-vigilance, --seg-upper-vigilance, --seg-scale, --seg-seed,
+/// --seg-resplit and --graph-threshold, and library-only rows for the other fields that the
+/// manifests record (their checks are the segmenter's, seg::SegmenterConfig::validate).
+const params::Table<SegmentationSettings>& segmentation_params();
 
 /// Writes a segmentation's files into `dir`: labels.png, graph.json, map.pgm and segments.png
 /// (the paper's Figure 3(d), titled "<map_name>: N segments (<segmenter>)").
