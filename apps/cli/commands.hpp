@@ -58,10 +58,7 @@ void add_planner_options(CLI::App& app, plan::PlannerConfig& config);
 /// The learning options whose names the CLI parses before they reach a learn::TrainConfig.
 struct LearningOptions {
   std::string features = "paper";
-  std::string reward = "distance";
   double distance_prior = 0.0;
-  std::string discount = "decision";
-  std::string loss = "squared";
   std::vector<int> widths{32, 32};
 };
 
@@ -73,8 +70,9 @@ struct LearningOptions {
 /// apply_learning_options.
 void add_learning_options(CLI::App& app, learn::TrainConfig& config, LearningOptions& names);
 
-/// Parses `names` into `config`: feature set (with its input count and prior), reward, discount
-/// mode, loss and layer widths. Throws ConfigError naming the option on a bad name.
+/// Parses `names` into `config`: feature set (with its input count and prior) and layer widths
+/// (the reward, discount mode, loss and decision rule come from exp::training_params()). Throws
+/// ConfigError naming the option on a bad name.
 void apply_learning_options(const LearningOptions& names, learn::TrainConfig& config);
 
 /// Parses a team-size range "N" or "MIN-MAX"; throws ConfigError otherwise.

@@ -13,7 +13,8 @@
 namespace magex::cli {
 
 void add_learning_options(CLI::App& app, learn::TrainConfig& config, LearningOptions& names) {
-  // The plain settings from their table; the commands declare --episodes themselves.
+  // The table's settings (--reward, --discount, --loss and --decision among them); the commands
+  // declare --episodes themselves.
   add_params(app, exp::training_params(), config,
              ParamFilter{.reader = "", .only = {}, .except = {"episodes", "min-agents-per-node"}});
   app.add_option("--features", names.features,
@@ -25,40 +26,22 @@ void add_learning_options(CLI::App& app, learn::TrainConfig& config, LearningOpt
                  "the network corrects (with +frontier: the distance to the node's nearest "
                  "undetected cell); needs a paper+territory feature set; 0 = none")
       ->capture_default_str();
-  app.add_option("--decision", config.network.decision,
-                 "how Q-values become targets: sequential (the paper's: idle agents in index "
-                 "order), joint (the idle agents together, maximising their summed Q) or team "
-                 "(re-assign the whole team at every event, maximising the summed Q); recorded "
-                 "in the model file")
-      ->check(
-          CLI::IsMember({learn::kSequentialDecision, learn::kJointDecision, learn::kTeamDecision}))
-      ->capture_default_str();
   app.add_option("--train-decision", config.train_decision,
                  "decision rule of the training episodes, if not --decision's (the model acts "
                  "with --decision)")
       ->check(
           CLI::IsMember({learn::kSequentialDecision, learn::kJointDecision, learn::kTeamDecision}));
-  app.add_option("--reward", names.reward,
-                 "reward: team, agent, distance, team-distance or team-mean-distance "
-                 "(docs/learning.md)")
-      ->capture_default_str();
-  app.add_option("--discount", names.discount, "decision (gamma per decision) or elapsed")
-      ->capture_default_str();
   app.add_option("--lr-end", config.learning_rate_end,
                  "learning rate at the last episode, falling linearly from --lr (default: "
                  "constant --lr)");
-  app.add_option("--loss", names.loss, "squared or huber")->capture_default_str();
 }
 
 void apply_learning_options(const LearningOptions& names, learn::TrainConfig& config) {
-  config.reward = learn::parse_reward(names.reward);
-  config.discount_mode = learn::parse_discount_mode(names.discount);
   const learn::FeatureSet features = learn::parse_feature_set(names.features);
   config.network.feature_set = learn::feature_set_name(features);
   config.network.input_features = learn::feature_count(features);
   config.network.input_prior = learn::distance_prior(features, names.distance_prior);
   config.network.layer_widths = names.widths;
-  config.dqn.loss = learn::parse_td_loss(names.loss);
 }
 
 }  // namespace magex::cli

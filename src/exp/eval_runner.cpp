@@ -106,6 +106,7 @@ nlohmann::json EvalConfig::identity() const {
     add_settings(map_json, map_params().identity(m));
     map_json[map_params().find("map-size")->spec.record_key()] = {m.floorplan.width_cells,
                                                                   m.floorplan.height_cells};
+    map_json[map_params().find("map-seed")->spec.record_key()] = m.floorplan_seed;  // a number
     maps_json.push_back(std::move(map_json));
   }
   nlohmann::json identity = {

@@ -1,11 +1,21 @@
 // SPDX-License-Identifier: MIT
 #include "magex/exp/map_source.hpp"
 
+#include <charconv>
 #include <regex>
 
 #include "magex/core/error.hpp"
 
 namespace magex::exp {
+
+std::uint64_t parse_seed(const std::string& field, const std::string& text) {
+  std::uint64_t x = 0;
+  const char* end = text.data() + text.size();
+  const auto [ptr, ec] = std::from_chars(text.data(), end, x);
+  if (text.empty() || ec != std::errc() || ptr != end)
+    throw ConfigError(field, text, "expected a seed, a whole number in [0, 2^64)");
+  return x;
+}
 
 // The rows leave the fields they do not name at their defaults; GCC before 13 warns of each.
 #pragma GCC diagnostic push
@@ -31,13 +41,16 @@ const params::Table<MapSource>& map_params() {
          .range = Range::closed(1, 255),
          .example = "200"},
         [](auto& c) -> auto& { return c.read.free_threshold; });
-    t.number(
+    // A 64-bit seed (text: an integer row holds int64); recorded as a number by its users.
+    t.text(
         {.option = "map-seed",
          .field = "floorplan_seed",
-         .help = "seed of the generated floor plan",
-         .range = Range::at_least(0),
+         .help = "seed of the generated floor plan, a whole number in [0, 2^64)",
          .example = "7"},
-        [](auto& c) -> auto& { return c.floorplan_seed; });
+        [](const MapSource& c) { return std::to_string(c.floorplan_seed); },
+        [](MapSource& c, const std::string& text) {
+          c.floorplan_seed = parse_seed("floorplan_seed", text);
+        });
     t.text(
         {.option = "map-size",
          .field = "map_size",

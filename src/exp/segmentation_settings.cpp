@@ -2,6 +2,7 @@
 #include "magex/exp/segmentation_settings.hpp"
 
 #include "magex/exp/manifest.hpp"
+#include "magex/exp/map_source.hpp"
 #include "magex/map/map_io.hpp"
 #include "magex/seg/graph_io.hpp"
 #include "magex/seg/segmenter.hpp"
@@ -52,14 +53,17 @@ const params::Table<SegmentationSettings>& segmentation_params() {
          .range = Range::above(0),
          .example = "12"},
         [](auto& c) -> auto& { return c.segmenter_config.vigilance_scale_cells; });
-    t.number(
+    // A 64-bit seed (text: an integer row holds int64); to_json() records it as a number.
+    t.text(
         {.option = "seg-seed",
          .field = "segmenter_seed",
-         .help = "seed of the dot sampling",
-         .range = Range::at_least(0),
+         .help = "seed of the dot sampling, a whole number in [0, 2^64)",
          .example = "3",
          .key = "seed"},
-        [](auto& c) -> auto& { return c.segmenter_config.seed; });
+        [](const SegmentationSettings& c) { return std::to_string(c.segmenter_config.seed); },
+        [](SegmentationSettings& c, const std::string& text) {
+          c.segmenter_config.seed = parse_seed("segmenter_seed", text);
+        });
     t.number(
         {.option = "seg-resplit",
          .field = "resplit_min_visible_fraction",
@@ -145,6 +149,7 @@ void SegmentationSettings::validate() const {
 nlohmann::json SegmentationSettings::to_json() const {
   nlohmann::json out = nlohmann::json::object();
   add_settings(out, segmentation_params().values(*this));
+  out["seed"] = segmenter_config.seed;  // the number, not the text of its row
   return out;
 }
 

@@ -99,8 +99,11 @@ void add_changed_map_settings(nlohmann::json& out, const MapSource& source, bool
   static const MapSource defaults{};
   for (const auto& p : map_params().params()) {
     const params::Value v = p.get(source);
-    if (p.spec.identity && (all || v != p.get(defaults)))
-      out[p.spec.record_key()] = to_json(v);
+    if (!p.spec.identity || (!all && v == p.get(defaults)))
+      continue;
+    out[p.spec.record_key()] = to_json(v);
+    if (p.spec.option == "map-seed")
+      out[p.spec.record_key()] = source.floorplan_seed;  // the number, not the text of its row
   }
 }
 
@@ -273,6 +276,45 @@ const params::Table<learn::TrainConfig>& training_params() {
          .range = Range::at_least(0),
          .example = "9"},
         [](auto& c) -> auto& { return c.seed; });
+    // Named settings, kept in the config as enums and names.
+    t.word(
+        {.option = "reward",
+         .field = "reward",
+         .help = "reward (docs/learning.md)",
+         .words = {"team", "agent", "distance", "team-distance", "team-mean-distance"},
+         .example = "team"},
+        [](const TrainConfig& c) { return learn::to_string(c.reward); },
+        [](TrainConfig& c, const std::string& w) { c.reward = learn::parse_reward(w); });
+    t.word(
+        {.option = "discount",
+         .field = "discount_mode",
+         .help = "decision (gamma per decision) or elapsed (gamma per unit of time)",
+         .words = {"decision", "elapsed"},
+         .example = "elapsed"},
+        [](const TrainConfig& c) { return learn::to_string(c.discount_mode); },
+        [](TrainConfig& c, const std::string& w) {
+          c.discount_mode = learn::parse_discount_mode(w);
+        });
+    t.word(
+        {.option = "loss",
+         .field = "loss",
+         .help = "the TD loss, squared or huber",
+         .words = {"squared", "huber"},
+         .example = "huber"},
+        [](const TrainConfig& c) { return learn::td_loss_name(c.dqn.loss); },
+        [](TrainConfig& c, const std::string& w) { c.dqn.loss = learn::parse_td_loss(w); });
+    t.word(
+        {.option = "decision",
+         .field = "decision",
+         .help = "how Q-values become targets: sequential (the paper's: idle agents in index "
+                 "order), joint (the idle agents together, maximising their summed Q) or team "
+                 "(re-assign the whole team at every event, maximising the summed Q); recorded "
+                 "in the model file",
+         .words = {learn::kSequentialDecision, learn::kJointDecision, learn::kTeamDecision},
+         .example = "team",
+         .recorded_when_default = false},
+        [](const TrainConfig& c) { return c.network.decision; },
+        [](TrainConfig& c, const std::string& w) { c.network.decision = w; });
     return t;
   }();
   return table;
@@ -288,15 +330,11 @@ nlohmann::json training_identity(const learn::TrainConfig& c) {
       {"features", c.network.feature_set},
       {"input_prior", c.network.input_prior},
       {"layer_widths", c.network.layer_widths},
-      {"reward", learn::to_string(c.reward)},
-      {"discount_mode", learn::to_string(c.discount_mode)},
-      {"loss", learn::td_loss_name(c.dqn.loss)},
       {"sensor_range_cells", c.sim.sensor_range_cells},
       {"explored_rule", plan::to_string(c.planner.explored_rule)}};
   add_settings(identity, training_params().identity(c));
-  // Only when not the default, so that runs recorded before the option existed still match.
-  if (c.network.decision != learn::kSequentialDecision)
-    identity["decision"] = c.network.decision;
+  // Only when not the default, so that runs recorded before the option existed still match
+  // (--decision is the table's, recorded only when not the default).
   if (!c.train_decision.empty())
     identity["train_decision"] = c.train_decision;
   if (c.learning_rate_end)

@@ -57,7 +57,7 @@ TEST(Segment, ParametersOutOfRangeAreRefused) {
       {"--seg-lower-vigilance -1", "'--seg-lower-vigilance' = -1: must be in (0, 1)"},
       {"--seg-density 0", "'--seg-density' = 0: must be in (0, 1]"},
       {"--seg-density 1.5", "'--seg-density' = 1.5: must be in (0, 1]"},
-      {"--graph-threshold -0.1", "'--graph-threshold' = -0.1: must be >= 0"},
+      {"--graph-threshold -0.1", "'--graph-threshold' = -0.1: must be finite and >= 0"},
       {"--segmenter nope", "unknown segmenter 'nope'; known: art, distance"},
   };
   for (const auto& c : cases) {

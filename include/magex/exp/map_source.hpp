@@ -27,6 +27,10 @@ struct MapSource {
   void validate() const;
 };
 
+/// A seed as typed, any 64-bit unsigned value (which an integer table row's int64 cannot hold):
+/// throws ConfigError(field, text, "expected a seed, a whole number in [0, 2^64)") otherwise.
+std::uint64_t parse_seed(const std::string& field, const std::string& text);
+
 /// The option table of a map source (magex/core/params.hpp, docs/cli.md): --downsample, --crop,
 /// --free-threshold, --map-seed and --map-size (WIDTHxHEIGHT, recorded as "floorplan_size").
 /// The path (--map, one or several files) is each command's own option.
