@@ -58,10 +58,7 @@ void add_planner_options(CLI::App& app, plan::PlannerConfig& config);
 /// The learning options whose names the CLI parses before they reach a learn::TrainConfig.
 struct LearningOptions {
   std::string features = "paper";
-  std::string reward = "distance";
   double distance_prior = 0.0;
-  std::string discount = "decision";
-  std::string loss = "squared";
   std::vector<int> widths{32, 32};
 };
 
@@ -73,8 +70,9 @@ struct LearningOptions {
 /// apply_learning_options.
 void add_learning_options(CLI::App& app, learn::TrainConfig& config, LearningOptions& names);
 
-/// Parses `names` into `config`: feature set (with its input count and prior), reward, discount
-/// mode, loss and layer widths. Throws ConfigError naming the option on a bad name.
+/// Parses `names` into `config`: feature set (with its input count and prior) and layer widths
+/// (the reward, discount mode, loss and decision rule come from exp::training_params()). Throws
+/// ConfigError naming the option on a bad name.
 void apply_learning_options(const LearningOptions& names, learn::TrainConfig& config);
 
 /// Parses a team-size range "N" or "MIN-MAX"; throws ConfigError otherwise.
@@ -131,8 +129,10 @@ struct TraceRun {
 /// Checks the options (then calls `check_more` with the planner names, for the caller's own
 /// options), prepares the map, makes the output folder and runs every planner from one start
 /// through exp::render_trace_figure: writes traces.png, trials.csv, trace_<planner>.csv and
-/// map.pgm there and prints one line per planner.
-TraceRun run_traces(const TraceOptions& options, const std::string& command,
+/// map.pgm there and prints one line per planner. Refuses (ConfigError) an option given on
+/// `app`'s command line that the run would not read: a planner option none of the planners reads,
+/// --map-seed or --map-size with --map.
+TraceRun run_traces(const TraceOptions& options, const std::string& command, const CLI::App& app,
                     const std::function<void(const std::vector<std::string>&)>& check_more = {});
 
 /// The map split file (docs/protocol.md): share/magex/configs/splits.json beside the binary's
