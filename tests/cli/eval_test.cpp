@@ -19,7 +19,7 @@ using ::testing::StartsWith;
 
 using Outcome = testing::CliOutcome;
 
-Outcome magex_cli(const std::string& args) { return testing::run_cli(args); }
+Outcome magex_eval_cli(const std::string& args) { return testing::run_cli(args); }
 
 // A small, quick sweep on a generated map.
 const std::string kSmall =
@@ -48,7 +48,7 @@ TEST(Eval, BadArgumentsGiveOneErrorLine) {
       {"--map /nonexistent/lab.png", 3, "/nonexistent/lab.png: no such file"},
   };
   for (const auto& c : cases) {
-    const auto o = magex_cli("eval " + c.args + " --out " +
+    const auto o = magex_eval_cli("eval " + c.args + " --out " +
                              testing::make_temp_dir("eval").string());
     EXPECT_EQ(o.code, c.code) << c.args << "\n" << o.output;
     EXPECT_THAT(o.output, StartsWith("error: ")) << c.args;
@@ -59,7 +59,7 @@ TEST(Eval, BadArgumentsGiveOneErrorLine) {
 
 TEST(Eval, SweepFinishesEveryTrialAndWritesSummaries) {
   const auto dir = testing::make_temp_dir("eval") / "out";
-  const auto o = magex_cli(kSmall + " --out " + dir.string());
+  const auto o = magex_eval_cli(kSmall + " --out " + dir.string());
   ASSERT_EQ(o.code, 0) << o.output;
   const auto rows = exp::read_trials_csv(dir / "trials.csv");
   ASSERT_EQ(rows.size(), 2u * 3u * 3u);
@@ -84,17 +84,17 @@ TEST(Eval, SweepFinishesEveryTrialAndWritesSummaries) {
 TEST(Eval, OutputIsByteIdenticalWhateverTheThreadCount) {
   const auto a = testing::make_temp_dir("eval") / "a";
   const auto b = testing::make_temp_dir("eval") / "b";
-  ASSERT_EQ(magex_cli(kSmall + " --threads 1 --out " + a.string()).code, 0);
-  ASSERT_EQ(magex_cli(kSmall + " --threads 2 --out " + b.string()).code, 0);
+  ASSERT_EQ(magex_eval_cli(kSmall + " --threads 1 --out " + a.string()).code, 0);
+  ASSERT_EQ(magex_eval_cli(kSmall + " --threads 2 --out " + b.string()).code, 0);
   EXPECT_EQ(read_file(a / "trials.csv"), read_file(b / "trials.csv"));
   EXPECT_EQ(read_file(a / "summary.csv"), read_file(b / "summary.csv"));
 }
 
 TEST(Eval, RerunReusesFinishedTrials) {
   const auto dir = testing::make_temp_dir("eval") / "out";
-  ASSERT_EQ(magex_cli(kSmall + " --out " + dir.string()).code, 0);
+  ASSERT_EQ(magex_eval_cli(kSmall + " --out " + dir.string()).code, 0);
   const std::string first = read_file(dir / "trials.csv");
-  const auto o = magex_cli(kSmall + " --out " + dir.string());
+  const auto o = magex_eval_cli(kSmall + " --out " + dir.string());
   ASSERT_EQ(o.code, 0) << o.output;
   EXPECT_THAT(last_line(o.output), HasSubstr("0 trials run, 18 reused"));
   EXPECT_EQ(read_file(dir / "trials.csv"), first);
@@ -102,9 +102,9 @@ TEST(Eval, RerunReusesFinishedTrials) {
 
 TEST(Eval, FolderOfAnotherConfigurationIsRefused) {
   const auto dir = testing::make_temp_dir("eval") / "out";
-  ASSERT_EQ(magex_cli(kSmall + " --out " + dir.string()).code, 0);
+  ASSERT_EQ(magex_eval_cli(kSmall + " --out " + dir.string()).code, 0);
   const std::string before = read_file(dir / "trials.csv");
-  const auto o = magex_cli(kSmall + " --seed 1 --out " + dir.string());
+  const auto o = magex_eval_cli(kSmall + " --seed 1 --out " + dir.string());
   EXPECT_EQ(o.code, 3);
   EXPECT_THAT(o.output,
               HasSubstr("holds results of a different configuration (--seed was 0, now 1)"));
@@ -118,8 +118,8 @@ TEST(Eval, TheConfigRecordsTheModelFileALearnedPlannerLoads) {
   const std::string sweep =
       "eval --map-size 40x40 --map-seed 2 --agents 2 --trials 1 "
       "--no-wall-time -q --planners ";
-  ASSERT_EQ(magex_cli(sweep + "hungarian,magdqn --out " + (dir / "learned").string()).code, 0);
-  ASSERT_EQ(magex_cli(sweep + "hungarian --out " + (dir / "classical").string()).code, 0);
+  ASSERT_EQ(magex_eval_cli(sweep + "hungarian,magdqn --out " + (dir / "learned").string()).code, 0);
+  ASSERT_EQ(magex_eval_cli(sweep + "hungarian --out " + (dir / "classical").string()).code, 0);
   const auto model_of = [](const std::filesystem::path& folder) {
     return nlohmann::json::parse(read_file(folder / "eval_config.json")).at("model");
   };
@@ -133,7 +133,7 @@ TEST(Eval, TheConfigRecordsTheModelFileALearnedPlannerLoads) {
   const std::string given =
       (std::filesystem::path(MAGEX_SOURCE_DIR) / "models" / "magdqn.json").string();
   ASSERT_EQ(
-      magex_cli(sweep + "magdqn --model " + given + " --out " + (dir / "given").string()).code, 0);
+      magex_eval_cli(sweep + "magdqn --model " + given + " --out " + (dir / "given").string()).code, 0);
   EXPECT_EQ(model_of(dir / "given"), given);
 }
 
@@ -142,7 +142,7 @@ TEST(Eval, KilledRunResumesToTheSameResults) {
   const std::string sweep =
       "eval --map-size 80x60 --map-seed 4 --agents 1-4 --trials 4 "
       "--planners frontier,graph-frontier,hungarian --no-wall-time -q --threads 2";
-  ASSERT_EQ(magex_cli(sweep + " --out " + (base / "whole").string()).code, 0);
+  ASSERT_EQ(magex_eval_cli(sweep + " --out " + (base / "whole").string()).code, 0);
   const std::string whole = read_file(base / "whole" / "trials.csv");
   const auto total_rows = exp::read_trials_csv(base / "whole" / "trials.csv").size();
 
@@ -156,7 +156,7 @@ TEST(Eval, KilledRunResumesToTheSameResults) {
   ASSERT_EQ(testing::run_command(script), 0);
   const auto partial = exp::read_trials_csv(cut / "trials.csv");
   ASSERT_LT(partial.size(), total_rows) << "the run finished before it could be killed";
-  const auto o = magex_cli(sweep + " --out " + cut.string());
+  const auto o = magex_eval_cli(sweep + " --out " + cut.string());
   ASSERT_EQ(o.code, 0) << o.output;
   EXPECT_EQ(read_file(cut / "trials.csv"), whole);
 }

@@ -117,7 +117,7 @@ std::multiset<long long> episodes_of(const std::string& csv) {
   return out;
 }
 
-const std::string kTrain =
+const std::string kMpiTrain =
     "train --map-size 60x50 --map-seed 3 --agents 1-3 --episodes 12 --batch 8 --seed 5 "
     "--checkpoint-every 5 -q";
 
@@ -126,7 +126,7 @@ TEST(MpiTrain, ActorsAndLearnerWriteLogCheckpointAndModel) {
   const auto base = testing::make_temp_dir("mpi-train");
   for (int ranks : {2, 3}) {
     const auto dir = base / ("ranks" + std::to_string(ranks));
-    const auto o = mpirun(ranks, kTrain + " --out " + dir.string());
+    const auto o = mpirun(ranks, kMpiTrain + " --out " + dir.string());
     ASSERT_EQ(o.code, 0) << o.output;
     const std::string csv = read_file(dir / "train.csv");
     EXPECT_THAT(csv, ::testing::StartsWith(
@@ -152,8 +152,8 @@ TEST(MpiTrain, ActorsAndLearnerWriteLogCheckpointAndModel) {
 TEST(MpiTrain, OneRankIsTheSingleProcessTrainer) {
   MAGEX_REQUIRE_MPIRUN();
   const auto base = testing::make_temp_dir("mpi-train");
-  ASSERT_EQ(testing::run_cli(kTrain + " --out " + (base / "plain").string()).code, 0);
-  const auto o = mpirun(1, kTrain + " --out " + (base / "one").string());
+  ASSERT_EQ(testing::run_cli(kMpiTrain + " --out " + (base / "plain").string()).code, 0);
+  const auto o = mpirun(1, kMpiTrain + " --out " + (base / "one").string());
   ASSERT_EQ(o.code, 0) << o.output;
   EXPECT_EQ(read_file(base / "one" / "train.csv"), read_file(base / "plain" / "train.csv"));
   EXPECT_EQ(read_file(base / "one" / "model.json"), read_file(base / "plain" / "model.json"));

@@ -84,7 +84,7 @@ bool changeable(const params::Param<C>& p) {
          (p.kind != params::Kind::kText || !p.spec.example.empty());
 }
 
-const std::string kTrain =
+const std::string kOptionsTrain =
     "train --map-size 50x40 --map-seed 3 --agents 1-2 --episodes 3 --batch 8 --seed 5 -q";
 
 // `base` with `change` ("--batch 16") in place of the option's value there, if it has one.
@@ -100,7 +100,7 @@ std::string with_change(const std::string& base, const std::string& change) {
 }
 
 std::string train_with(const std::string& change) {
-  return with_change(kTrain, change);
+  return with_change(kOptionsTrain, change);
 }
 
 template <class C>
@@ -119,7 +119,7 @@ void expect_train_resume_refuses(const params::Table<C>& table, const fs::path& 
 
 TEST(Options, TrainResumeRefusesEveryChangedTableOption) {
   const auto dir = testing::make_temp_dir("options") / "train";
-  ASSERT_EQ(testing::run_cli(kTrain + " --stop-after 1 --out " + dir.string()).code, 0);
+  ASSERT_EQ(testing::run_cli(kOptionsTrain + " --stop-after 1 --out " + dir.string()).code, 0);
   const std::string log = read_file(dir / "train.csv");
   expect_train_resume_refuses(sim::sim_params(), dir);
   expect_train_resume_refuses(plan::planner_params(), dir);
@@ -128,10 +128,10 @@ TEST(Options, TrainResumeRefusesEveryChangedTableOption) {
   expect_train_resume_refuses(exp::segmentation_params(), dir);
   EXPECT_EQ(read_file(dir / "train.csv"), log);  // nothing appended by a refused resume
   // The message names the option and both values, the default included.
-  const auto o = testing::run_cli(kTrain + " --coverage 0.95 --resume --out " + dir.string());
+  const auto o = testing::run_cli(kOptionsTrain + " --coverage 0.95 --resume --out " + dir.string());
   EXPECT_THAT(o.output, HasSubstr("the run was started with --coverage 1.0, the options give 0.95; "
                                   "resume with the options it started with"));
-  EXPECT_EQ(testing::run_cli(kTrain + " --resume --out " + dir.string()).code, 0);
+  EXPECT_EQ(testing::run_cli(kOptionsTrain + " --resume --out " + dir.string()).code, 0);
 }
 
 TEST(Options, TrainOffersOnlyThePlannerOptionsTrainingReads) {
@@ -140,7 +140,7 @@ TEST(Options, TrainOffersOnlyThePlannerOptionsTrainingReads) {
   for (const auto& p : plan::planner_params().params()) {
     if (!p.spec.cli || p.spec.read_by("magdqn"))
       continue;
-    const auto o = testing::run_cli(kTrain + " " + change_of(p) + " --out " + out.string());
+    const auto o = testing::run_cli(kOptionsTrain + " " + change_of(p) + " --out " + out.string());
     EXPECT_EQ(o.code, 2) << p.spec.option << "\n" << o.output;
     EXPECT_THAT(o.output, HasSubstr("--" + p.spec.option)) << o.output;
     EXPECT_THAT(o.output, HasSubstr("not expected")) << o.output;
@@ -268,7 +268,7 @@ TEST(Options, TrainRefusesATestSplitMapUnlessForced) {
   const fs::path splits = fs::path(MAGEX_SOURCE_DIR) / "configs" / "splits.json";
   const exp::MapSplit split = exp::MapSplit::read(splits);
   ASSERT_FALSE(split.files(exp::Split::kTest).empty());
-  ASSERT_FALSE(split.files(exp::Split::kTrain).empty());
+  ASSERT_FALSE(split.files(exp::Split::kOptionsTrain).empty());
   // Small maps under the names of a test and a train map (the split goes by file name).
   const auto dir = testing::make_temp_dir("options");
   map::FloorplanConfig plan;
@@ -276,7 +276,7 @@ TEST(Options, TrainRefusesATestSplitMapUnlessForced) {
   plan.height_cells = 50;
   const map::GridMap grid = map::generate_floorplan(plan, 3);
   const fs::path test_map = dir / split.files(exp::Split::kTest).front();
-  const fs::path train_map = dir / split.files(exp::Split::kTrain).front();
+  const fs::path train_map = dir / split.files(exp::Split::kOptionsTrain).front();
   map::write_map(test_map, grid);  // PNG or PGM by the listed name's extension
   map::write_map(train_map, grid);
   const std::string args = "train --agents 1 --episodes 1 --batch 8 --widths 4 -q --map ";

@@ -25,7 +25,7 @@ using ::testing::StartsWith;
 
 constexpr int kEpisodes = 40;
 // Small and quick: about 10 ms per episode in Release, a checkpoint every 3 episodes.
-const std::string kTrain = "train --map-size 50x40 --map-seed 2 --agents 1-3 --episodes " +
+const std::string kCrashTrain = "train --map-size 50x40 --map-seed 2 --agents 1-3 --episodes " +
                            std::to_string(kEpisodes) +
                            " --batch 8 --widths 8 --checkpoint-every 3 --seed 11 -q";
 constexpr int kTrainColumns = 11;
@@ -68,7 +68,7 @@ TEST(TrainCrash, KilledAndResumedRunEndsAsAnUninterruptedOne) {
   const fs::path whole = base / "whole";
   const fs::path cut = base / "cut";
   {
-    const auto o = testing::run_cli(kTrain + " --out " + whole.string());
+    const auto o = testing::run_cli(kCrashTrain + " --out " + whole.string());
     ASSERT_EQ(o.code, 0) << o.output;
   }
   const std::string whole_csv = read_file(whole / "train.csv");
@@ -85,7 +85,7 @@ TEST(TrainCrash, KilledAndResumedRunEndsAsAnUninterruptedOne) {
     const int have = check_train_csv(cut / "train.csv");
     const int target = std::min(kEpisodes - 1, have + 1 + static_cast<int>(rng() % 8));
     const auto delay = std::chrono::microseconds(rng() % 15000);
-    const int pid = testing::spawn_cli(kTrain + (round > 0 ? " --resume" : "") + " --out " +
+    const int pid = testing::spawn_cli(kCrashTrain + (round > 0 ? " --resume" : "") + " --out " +
                                        cut.string());
     ASSERT_GT(pid, 0);
     const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(20);
@@ -120,7 +120,7 @@ TEST(TrainCrash, KilledAndResumedRunEndsAsAnUninterruptedOne) {
   write_file_atomic(cut / "train.csv", read_file(cut / "train.csv") + "1000,genera");
 
   // Resume to the end; the checkpoint left by the last kill must load.
-  const auto o = testing::run_cli(kTrain + " --resume --out " + cut.string());
+  const auto o = testing::run_cli(kCrashTrain + " --resume --out " + cut.string());
   ASSERT_EQ(o.code, 0) << o.output;
   EXPECT_EQ(check_train_csv(cut / "train.csv"), kEpisodes);
   EXPECT_EQ(read_file(cut / "train.csv"), whole_csv);
