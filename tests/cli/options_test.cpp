@@ -268,7 +268,7 @@ TEST(Options, TrainRefusesATestSplitMapUnlessForced) {
   const fs::path splits = fs::path(MAGEX_SOURCE_DIR) / "configs" / "splits.json";
   const exp::MapSplit split = exp::MapSplit::read(splits);
   ASSERT_FALSE(split.files(exp::Split::kTest).empty());
-  ASSERT_FALSE(split.files(exp::Split::kOptionsTrain).empty());
+  ASSERT_FALSE(split.files(exp::Split::kTrain).empty());
   // Small maps under the names of a test and a train map (the split goes by file name).
   const auto dir = testing::make_temp_dir("options");
   map::FloorplanConfig plan;
@@ -276,7 +276,7 @@ TEST(Options, TrainRefusesATestSplitMapUnlessForced) {
   plan.height_cells = 50;
   const map::GridMap grid = map::generate_floorplan(plan, 3);
   const fs::path test_map = dir / split.files(exp::Split::kTest).front();
-  const fs::path train_map = dir / split.files(exp::Split::kOptionsTrain).front();
+  const fs::path train_map = dir / split.files(exp::Split::kTrain).front();
   map::write_map(test_map, grid);  // PNG or PGM by the listed name's extension
   map::write_map(train_map, grid);
   const std::string args = "train --agents 1 --episodes 1 --batch 8 --widths 4 -q --map ";
