@@ -108,7 +108,7 @@ std::span<const float> Environment::observation(int row) const {
 void Environment::step(std::span<const int> choices) {
   MAGEX_CHECK(!done_);
   closed_.clear();
-  decisions_.take(choices, assignments_);  // validates the choices first
+  decisions_.take(simulation_->world(), choices, assignments_);  // validates the choices first
   const sim::World& world = simulation_->world();
   const Turn& t = decisions_.turn();
   for (std::size_t r = 0; r < t.agents.size(); ++r) {

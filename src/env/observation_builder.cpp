@@ -138,8 +138,9 @@ void ObservationBuilder::update_centre_distances(const sim::World& world,
 
 void ObservationBuilder::update_frontier_distances(const sim::World& world,
                                                    const plan::NodeTracker& tracker) {
-  // One field per agent and decision event, shared by every agent's state (the agents' cells
-  // would only churn the world's cache of centre fields).
+  // One field per agent and decision event, shared by every agent's state: the world's cached
+  // field from the agent's planning cell, the one frontier targets (GraphTarget::kFrontier)
+  // plan and walk on, so under that semantics the features cost no search of their own.
   if (frontier_stamp_ && frontier_stamp_->first == world.time() &&
       frontier_stamp_->second == world.detected_count())
     return;
@@ -151,7 +152,7 @@ void ObservationBuilder::update_frontier_distances(const sim::World& world,
   for (int j = 0; j < world.num_agents(); ++j) {
     std::vector<double>& nearest = agent_frontier_[static_cast<std::size_t>(j)];
     nearest.assign(static_cast<std::size_t>(n), kInf);
-    const map::DistanceField field(world.map(), world.agent(j).planning_cell());
+    const map::DistanceField& field = world.distances().field(world.agent(j).planning_cell());
     for (std::size_t i = 0; i < g.labels.size(); ++i) {
       const int v = g.labels[i];
       if (v >= 0 && !world.is_detected(i))

@@ -322,7 +322,12 @@ void PlannerTeacher::label(const env::Environment& environment, TeacherLabels& l
     const std::optional<Cell>& target = environment.world().agent(turn.agents[r]).target;
     if (!target)
       continue;
-    const int node = environment.tracker().node_at_centre(*target);
+    // Its node: the one whose centre it heads for, else (frontier targets: an undetected cell)
+    // the segment holding the cell.
+    int node = environment.tracker().node_at_centre(*target);
+    if (node < 0 && graph_ != nullptr && target->x >= 0 && target->y >= 0 &&
+        target->x < graph_->width && target->y < graph_->height)
+      node = graph_->label(*target);
     if (node < 0 || turn.valid[static_cast<std::size_t>(node)] == 0)
       continue;
     if (turn.distinct && taken[static_cast<std::size_t>(node)] != 0)

@@ -104,7 +104,7 @@ plan::PlanResult MagDqnPlanner::plan(const sim::World& world, std::span<const in
               .subspan(r * static_cast<std::size_t>(size), static_cast<std::size_t>(size)));
     }
     policy_.act(turn, observations_, builder_.width(), *operator_, choices_);
-    decisions_.take(choices_, result.assignments);
+    decisions_.take(world, choices_, result.assignments);
   }
   return result;
 }

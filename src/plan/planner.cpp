@@ -129,7 +129,7 @@ const params::Table<PlannerConfig>& planner_params() {
          .words = {"centre", "frontier"},
          .example = "frontier",
          .recorded_when_default = false,
-         .readers = {"graph-frontier", "hungarian", "mtsp", "rollout"}},
+         .readers = {"graph-frontier", "hungarian", "mtsp", "rollout", "magdqn"}},
         [](const PlannerConfig& c) { return to_string(c.graph_target); },
         [](PlannerConfig& c, const std::string& w) { c.graph_target = parse_graph_target(w); });
     t.word(
@@ -140,7 +140,7 @@ const params::Table<PlannerConfig>& planner_params() {
          .words = {"seen", "explored"},
          .example = "explored",
          .recorded_when_default = false,
-         .readers = {"graph-frontier", "hungarian", "mtsp", "rollout"}},
+         .readers = {"graph-frontier", "hungarian", "mtsp", "rollout", "magdqn"}},
         [](const PlannerConfig& c) { return to_string(c.graph_redecide); },
         [](PlannerConfig& c, const std::string& w) { c.graph_redecide = parse_graph_redecide(w); });
     t.text(

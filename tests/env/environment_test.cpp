@@ -334,5 +334,121 @@ TEST(Environment, AHungarianTeacherCallableOnTheEnvironmentsStateReplaysItsEpiso
   }
 }
 
+// Frontier targets on the corridor (sensor range 0, centre rule), one agent from B's centre:
+// choosing D sends it to D's undetected cell nearest to it (9, not the centre 11), and it is
+// asked again as soon as that cell is detected (on arrival at t = 5, passing C's centre on the
+// way, so C counts explored). Choosing D again sends it to 10 (t = 6), then to 11 (t = 7, D's
+// centre: D explored); A's nearest undetected cell is then 2 (t = 16), its centre 1 (t = 17,
+// every node explored), and the clean-up takes it to 0 and then 12 (t = 30).
+TEST(Environment, FrontierTargetsHeadForTheNearestUndetectedCellAndAreAskedAgainWhenItIsSeen) {
+  const Corridor corridor;
+  EnvConfig c = corridor_config(FeatureSet::kPaperTerritoryFrontier, DecisionRule::kSequential,
+                                RewardKind::kDistance);
+  c.planner.graph_target = plan::GraphTarget::kFrontier;
+  Environment env(c);
+  env.reset(corridor.env_map(), 1, Cell{4, 0});
+  EXPECT_EQ(env.turn().valid, (std::vector<std::uint8_t>{1, 0, 1, 1}));  // B: explored
+  env.step(std::vector<int>{3});
+  EXPECT_EQ(env.world().time(), 5.0);
+  EXPECT_EQ(env.world().agent(0).position, (Cell{9, 0}));
+  EXPECT_EQ(env.turn().valid, (std::vector<std::uint8_t>{1, 0, 0, 1}));  // C's centre passed
+  ASSERT_EQ(env.closed().size(), 1u);  // asked again: the transition to D closes
+  EXPECT_EQ(env.closed()[0].action, 3);
+  EXPECT_EQ(env.closed()[0].end_time, 5.0);
+  env.step(std::vector<int>{3});
+  EXPECT_EQ(env.world().time(), 6.0);
+  EXPECT_EQ(env.world().agent(0).position, (Cell{10, 0}));
+  env.step(std::vector<int>{3});
+  EXPECT_EQ(env.world().time(), 7.0);
+  EXPECT_EQ(env.turn().valid, (std::vector<std::uint8_t>{1, 0, 0, 0}));
+  env.step(std::vector<int>{0});
+  EXPECT_EQ(env.world().time(), 16.0);
+  EXPECT_EQ(env.world().agent(0).position, (Cell{2, 0}));
+  env.step(std::vector<int>{0});
+  ASSERT_TRUE(env.done());
+  EXPECT_TRUE(env.closed().back().terminated);
+  EXPECT_DOUBLE_EQ(env.result().mean_distance, 30.0);
+
+  // The centre semantics, the default, walks to D's centre at once.
+  Environment centre(corridor_config(FeatureSet::kPaperTerritoryFrontier, DecisionRule::kSequential,
+                                     RewardKind::kDistance));
+  centre.reset(corridor.env_map(), 1, Cell{4, 0});
+  centre.step(std::vector<int>{3});
+  EXPECT_EQ(centre.world().time(), 7.0);
+  EXPECT_EQ(centre.world().agent(0).position, (Cell{11, 0}));
+}
+
+// The Hungarian planner under frontier targets as a teacher (each target cell labelled with
+// the node whose segment holds it): its labels replay its own episode, under the team rule
+// (--graph-redecide seen, the whole team re-solved) and the joint rule (explored: idle agents
+// only, each kept on its region until it counts explored).
+TEST(Environment, AFrontierTargetHungarianTeacherReplaysItsEpisode) {
+  for (const plan::GraphRedecide redecide :
+       {plan::GraphRedecide::kSeen, plan::GraphRedecide::kExplored}) {
+    plan::PlannerConfig pc;
+    pc.graph_target = plan::GraphTarget::kFrontier;
+    pc.graph_redecide = redecide;
+    for (std::uint64_t seed = 1; seed <= 3; ++seed) {
+      const map::GridMap m = plan::testutil::random_connected_map(36, 24, 0.25, seed);
+      const seg::RegionGraph g = plan::testutil::tile_region_graph(m, 6);
+      const Cell start = plan::testutil::random_free_cell(m, seed + 10);
+      for (int agents : {1, 3, 5}) {
+        SCOPED_TRACE(plan::testutil::describe(seed, m, start, agents) + " " +
+                     plan::to_string(redecide));
+        plan::Problem p;
+        p.map = &m;
+        p.graph = &g;
+        p.start = start;
+        p.num_agents = agents;
+        plan::HungarianPlanner reference{pc};
+        reference.reset(p);
+        plan::PlannerController reference_controller(reference);
+        const sim::EpisodeResult expected =
+            sim::run_episode(m, start, agents, reference_controller, sim::SimConfig{});
+
+        EnvConfig c;
+        c.planner = pc;
+        c.decision =
+            redecide == plan::GraphRedecide::kSeen ? DecisionRule::kTeam : DecisionRule::kJoint;
+        Environment env(c);
+        plan::HungarianPlanner teacher{pc};
+        teacher.reset(p);
+        plan::PlannerController watcher(teacher);
+        env.set_watcher(&watcher);
+        env.reset({"random", &m, &g}, agents, start);
+        int labelled_turns = 0;
+        while (!env.done()) {
+          const Turn& turn = env.turn();
+          // The teacher plans for every idle agent of the event, as the simulator asks it (those
+          // kept on their region get no turn).
+          std::vector<int> idle;
+          for (int j = 0; j < env.world().num_agents(); ++j) {
+            if (!env.world().agent(j).target)
+              idle.push_back(j);
+          }
+          const plan::PlanResult targets = teacher.plan(env.world(), idle);
+          std::vector<int> labels(turn.agents.size(), -1);
+          for (const sim::Assignment& a : targets.assignments) {
+            const auto row = std::find(turn.agents.begin(), turn.agents.end(), a.agent);
+            if (row != turn.agents.end())
+              labels[static_cast<std::size_t>(row - turn.agents.begin())] = g.label(a.target);
+          }
+          ++labelled_turns;
+          env.step(labels);
+        }
+        EXPECT_GT(labelled_turns, 0);
+        const sim::EpisodeResult& got = env.result();
+        ASSERT_EQ(got.decision_log.size(), expected.decision_log.size());
+        for (std::size_t i = 0; i < got.decision_log.size(); ++i) {
+          EXPECT_EQ(got.decision_log[i].agent, expected.decision_log[i].agent) << i;
+          EXPECT_EQ(got.decision_log[i].target, expected.decision_log[i].target) << i;
+          EXPECT_EQ(got.decision_log[i].t, expected.decision_log[i].t) << i;
+        }
+        EXPECT_EQ(got.mean_distance, expected.mean_distance);
+      }
+    }
+  }
+}
+
 }  // namespace
 }  // namespace magex::env

@@ -4,6 +4,7 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <set>
@@ -704,6 +705,44 @@ TEST(MagDqnPlanner, JointAndTeamRulesOnDistancesDecideAsHungarian) {
       plan::HungarianPlanner hungarian(pc);
       expect_same_decisions(corridor_decisions(corridor, magdqn, agents),
                             corridor_decisions(corridor, hungarian, agents));
+    }
+  }
+}
+
+// Frontier targets (--graph-target frontier): with Q = -(the distance to each node's nearest
+// undetected cell, paper+territory+frontier column 6), the team rule makes the decisions of
+// Hungarian under frontier targets (redecide seen, the whole team re-solved) event by event, and
+// the joint rule those of Hungarian assigning only the idle agents.
+TEST(MagDqnPlanner, FrontierTargetsOnFrontierDistancesDecideAsHungarian) {
+  const Corridor corridor;
+  for (const bool team : {true, false}) {
+    plan::PlannerConfig pc;
+    pc.graph_target = plan::GraphTarget::kFrontier;
+    pc.hungarian_reassign_all = team;
+    ChebGcnConfig c;
+    c.feature_set = "paper+territory+frontier";
+    c.input_features = 8;
+    c.chebyshev_order = 1;
+    c.layer_widths = {1};
+    c.decision = team ? kTeamDecision : kJointDecision;
+    ChebGcn net(c, 1);
+    const std::vector<float> p = {0, 0, 0, 0, 0, 0, 1, 0, /*bias*/ 0, /*head w*/ -1, /*c*/ 0};
+    ASSERT_EQ(net.parameter_count(), p.size());
+    std::copy(p.begin(), p.end(), net.parameters().begin());
+    // Three or more agents re-solved as a team meet equal-cost assignments on the corridor (at
+    // t = 1 with three, agents at 4 and 6 to cells 8 and 9 either way: 4 + 3 = 5 + 2), which
+    // the two solvers break differently.
+    for (int agents : team ? std::vector<int>{1, 2} : std::vector<int>{1, 2, 3, 5}) {
+      SCOPED_TRACE(std::to_string(agents) + (team ? " team" : " joint"));
+      MagDqnPlanner magdqn(pc, net);
+      plan::HungarianPlanner hungarian(pc);
+      const auto got = corridor_decisions(corridor, magdqn, agents);
+      const auto want = corridor_decisions(corridor, hungarian, agents);
+      expect_same_decisions(got, want);
+      // Not the centre semantics: some target is not a node's centre.
+      EXPECT_TRUE(std::any_of(got.begin(), got.end(), [&](const sim::DecisionRecord& d) {
+        return d.target.x != 1 && d.target.x != 4 && d.target.x != 7 && d.target.x != 11;
+      }));
     }
   }
 }

@@ -9,6 +9,7 @@
 #include "magex/map/grid_map.hpp"
 #include "magex/plan/node_tracker.hpp"
 #include "magex/plan/planner.hpp"
+#include "magex/plan/undetected_cells.hpp"
 #include "magex/seg/region_graph.hpp"
 #include "magex/sim/episode.hpp"
 #include "magex/sim/world.hpp"
@@ -19,8 +20,14 @@ namespace magex::env {
 /// shared plan::ExploredRule), the decision events and their turns under a DecisionRule, when an
 /// agent is asked again, and the clean-up fallback. The rules are plan::GraphPlanner's, so the
 /// learned policy and the classical graph planners target nodes alike:
-/// - every target is the centre cell of an unexplored node; an agent is asked again as soon as
-///   its target node counts as explored;
+/// - under plan::GraphTarget::kCentre (the paper's) every target is the centre cell of an
+///   unexplored node; an agent is asked again as soon as its target node counts as explored;
+/// - under plan::GraphTarget::kFrontier the valid nodes are the unexplored ones that still hold
+///   undetected reachable cells (GraphPlanner::targetable_nodes()); an agent that chooses node v
+///   heads for v's undetected cell nearest to the cell it plans from (ties to the lowest
+///   row-major index) and is asked again when v counts explored or that cell is detected. Under
+///   plan::GraphRedecide::kExplored an agent whose cell was seen keeps v, retargeted to v's next
+///   nearest undetected cell without a turn, until v counts explored;
 /// - once every node counts explored but coverage is short of the target, idle agents follow the
 ///   simulator's built-in rule (sim::NearestUndetectedController) and are asked again when
 ///   their cell is detected.
@@ -52,15 +59,19 @@ class NodeDecisions {
   bool next_turn() { return turns_.next(); }
   const Turn& turn() const { return turns_.turn(); }
   /// The current turn's choices (per row a node or -1, see DecisionTurns::take): appends an
-  /// assignment to the node's centre for each new target.
-  void take(std::span<const int> choices, std::vector<sim::Assignment>& out);
+  /// assignment for each new target, to the node's centre or under kFrontier to its undetected
+  /// cell nearest to the agent's planning cell. `world` is the event's.
+  void take(const sim::World& world, std::span<const int> choices,
+            std::vector<sim::Assignment>& out);
 
   const plan::NodeTracker& tracker() const { return tracker_; }
   /// Per agent, the node it heads for as the current event's observations mark it: its target
   /// node, or -1 (idle, in clean-up, or under the team rule, where targets are chosen again).
   std::span<const int> marked_targets() const { return marked_; }
-  /// The node whose centre `agent` heads for, or -1 (idle, or in clean-up).
+  /// The node `agent` heads for (its centre, or under kFrontier one of its undetected cells), or
+  /// -1 (idle, or in clean-up).
   int target_node(const sim::World& world, int agent) const;
+  bool frontier_targets() const { return planner_.graph_target == plan::GraphTarget::kFrontier; }
 
  private:
   plan::PlannerConfig planner_;
@@ -70,6 +81,12 @@ class NodeDecisions {
   std::vector<int> marked_;
   DecisionTurns turns_;
   std::vector<std::pair<int, int>> assigned_;
+  // The frontier target semantics.
+  plan::UndetectedCells undetected_;
+  std::vector<int> agent_node_;  ///< kFrontier: per agent, the node of its target, or -1
+  std::vector<plan::UndetectedCells::Nearest> nearest_;
+  void assign_frontier(const sim::World& world, int agent, int node,
+                       std::vector<sim::Assignment>& out);
 };
 
 }  // namespace magex::env
