@@ -271,6 +271,13 @@ const bool kRegistered = [] {
     config.model_path = std::string(MAGEX_SOURCE_DIR) + "/" + model;
     planners.push_back({label, config});
   }
+  {
+    // The learned model for frontier targets, acting under them.
+    plan::PlannerConfig config;
+    config.model_path = std::string(MAGEX_SOURCE_DIR) + "/models/magdqn-frontier.json";
+    config.graph_target = plan::GraphTarget::kFrontier;
+    planners.push_back({"magdqn@frontier", config});
+  }
   for (int which = 0; which < 2; ++which) {
     for (const bool cold : {false, true}) {
       for (const auto& [label, config] : planners) {

@@ -1,0 +1,158 @@
+// SPDX-License-Identifier: MIT
+// The shipped frontier-target model, models/magdqn-frontier.json: its shape, and its first
+// decisions on a generated floor plan under --graph-target frontier against its own Q-values and
+// an independent shortest-path search for the cells the chosen regions send the agents to.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <filesystem>
+#include <limits>
+#include <queue>
+#include <set>
+#include <string>
+#include <vector>
+
+#include "magex/env/environment.hpp"
+#include "magex/exp/trial.hpp"
+#include "magex/learn/magdqn_planner.hpp"
+#include "magex/learn/model_file.hpp"
+#include "magex/sim/simulation.hpp"
+#include "test_support.hpp"
+
+namespace magex {
+namespace {
+
+namespace fs = std::filesystem;
+
+const fs::path kSource(MAGEX_SOURCE_DIR);
+
+// Path distances from `from` under the simulator's motion rule (8-connected, sqrt 2 diagonals
+// that need both side cells free), by a plain Dijkstra written for this test.
+std::vector<double> distances_from(const map::GridMap& m, Cell from) {
+  constexpr double kInf = std::numeric_limits<double>::infinity();
+  std::vector<double> d(m.size(), kInf);
+  using Item = std::pair<double, std::size_t>;
+  std::priority_queue<Item, std::vector<Item>, std::greater<>> open;
+  d[m.index(from)] = 0.0;
+  open.push({0.0, m.index(from)});
+  while (!open.empty()) {
+    const auto [dist, i] = open.top();
+    open.pop();
+    if (dist > d[i])
+      continue;
+    const Cell c = m.cell(i);
+    for (int dy = -1; dy <= 1; ++dy) {
+      for (int dx = -1; dx <= 1; ++dx) {
+        const Cell n{c.x + dx, c.y + dy};
+        if ((dx == 0 && dy == 0) || !m.in_bounds(n) || !m.is_free(n))
+          continue;
+        if (dx != 0 && dy != 0 &&
+            (!m.is_free(Cell{c.x + dx, c.y}) || !m.is_free(Cell{c.x, c.y + dy})))
+          continue;
+        const double nd = dist + (dx != 0 && dy != 0 ? std::sqrt(2.0) : 1.0);
+        if (nd < d[m.index(n)]) {
+          d[m.index(n)] = nd;
+          open.push({nd, m.index(n)});
+        }
+      }
+    }
+  }
+  return d;
+}
+
+// Three agents at one start of a generated 80 x 60 floor plan. Their first observations are
+// equal rows (the same cell, node and distances), so the team rule's max-Q assignment gives them
+// the three valid regions of largest Q; under frontier targets each heads for its region's
+// undetected cell nearest to the start (ties to the lowest row-major index).
+TEST(FrontierModel, FirstDecisionsAreTheRegionsOfLargestQAndTheirNearestUndetectedCells) {
+  const fs::path file = kSource / "models" / "magdqn-frontier.json";
+  const learn::ChebGcn net = learn::load_model(file);
+  ASSERT_EQ(net.config().feature_set, "paper+territory+frontier");
+  ASSERT_GE(net.config().chebyshev_order, 2) << "decisions use more than one hop";
+  ASSERT_TRUE(net.config().learned_prior) << "no hand-set term in Q";
+  ASSERT_EQ(net.config().decision, "team");
+
+  exp::MapSource source;
+  source.floorplan_seed = 11;
+  source.floorplan.width_cells = 80;
+  source.floorplan.height_cells = 60;
+  const exp::PreparedMap prepared = exp::prepare(source, exp::SegmentationSettings{}, 10);
+  const map::GridMap& m = prepared.map;
+  const seg::RegionGraph& g = prepared.graph;
+  const int n = g.num_nodes();
+  const int agents = 3;
+  const Cell start = g.nodes[0].centre;
+
+  env::EnvConfig ec;
+  ec.features = env::FeatureSet::kPaperTerritoryFrontier;
+  ec.decision = env::DecisionRule::kTeam;
+  ec.planner.graph_target = plan::GraphTarget::kFrontier;
+  env::Environment environment(ec);
+  environment.reset({"floorplan", &m, &g}, agents, start);
+  ASSERT_FALSE(environment.done());
+  const int width = environment.feature_count();
+  ASSERT_EQ(width, net.config().input_features);
+  for (int r = 1; r < agents; ++r) {
+    const auto a = environment.observation(0);
+    const auto b = environment.observation(r);
+    ASSERT_TRUE(std::equal(a.begin(), a.end(), b.begin())) << "rows differ";
+  }
+  learn::ChebGcn::Matrix x(n, width);
+  const auto row = environment.observation(0);
+  for (int v = 0; v < n; ++v) {
+    for (int f = 0; f < width; ++f)
+      x(v, f) = row[static_cast<std::size_t>(v * width + f)];
+  }
+  const auto op = learn::region_graph_operator(g);
+  learn::ChebGcn::Workspace ws;
+  learn::ChebGcn::Vector q;
+  net.q_values(*op, x, ws, q, environment.turn().valid);
+  std::vector<std::pair<float, int>> ranked;
+  for (int v = 0; v < n; ++v) {
+    if (environment.turn().valid[static_cast<std::size_t>(v)] != 0)
+      ranked.push_back({q(v), v});
+  }
+  ASSERT_GE(ranked.size(), 4u);
+  std::sort(ranked.rbegin(), ranked.rend());
+  ASSERT_GT(ranked[2].first - ranked[3].first, 1e-4f) << "no near tie for the third place";
+
+  // Each chosen region's nearest undetected reachable cell, by this test's own search.
+  const std::vector<double> d = distances_from(m, start);
+  std::set<Cell> expected;
+  for (int k = 0; k < agents; ++k) {
+    const int v = ranked[static_cast<std::size_t>(k)].second;
+    std::size_t best = m.size();
+    for (std::size_t i = 0; i < m.size(); ++i) {
+      if (g.labels[i] != v || !std::isfinite(d[i]) || environment.world().is_detected(i))
+        continue;
+      if (best == m.size() || d[i] < d[best])
+        best = i;
+    }
+    ASSERT_LT(best, m.size()) << "region " << v << " holds no undetected cell";
+    expected.insert(m.cell(best));
+  }
+
+  plan::PlannerConfig config;
+  config.model_path = file.string();
+  config.graph_target = plan::GraphTarget::kFrontier;
+  const std::unique_ptr<plan::Planner> planner = exp::planner_registry().create("magdqn", config);
+  plan::Problem problem;
+  problem.map = &m;
+  problem.graph = &g;
+  problem.start = start;
+  problem.num_agents = agents;
+  planner->reset(problem);
+  plan::PlannerController controller(*planner);
+  sim::Simulation sim(m, start, agents, sim::SimConfig{});
+  std::vector<sim::Assignment> out;
+  controller.decide(sim.world(), sim.idle_agents(), out);
+  std::set<Cell> got;
+  for (const sim::Assignment& a : out)
+    got.insert(a.target);
+  ASSERT_EQ(out.size(), 3u);
+  EXPECT_EQ(got, expected);
+}
+
+}  // namespace
+}  // namespace magex
