@@ -284,7 +284,10 @@ Demonstrations read_demonstrations(const std::filesystem::path& path) {
 }
 
 PlannerTeacher::PlannerTeacher(const std::string& planner, const plan::PlannerConfig& config)
-    : name_(planner), planner_(plan::PlannerRegistry::instance().create(planner, config)) {
+    : name_(planner),
+      planner_(plan::PlannerRegistry::instance().create(planner, config)),
+      plan_for_all_idle_(config.graph_target == plan::GraphTarget::kFrontier &&
+                         config.graph_redecide == plan::GraphRedecide::kExplored) {
   controller_ = std::make_unique<plan::PlannerController>(*planner_);
 }
 
@@ -297,7 +300,17 @@ void PlannerTeacher::label(const env::Environment& environment, TeacherLabels& l
   const env::Turn& turn = environment.turn();
   labels.choices.assign(turn.agents.size(), -1);
   labels.values.clear();
-  const plan::PlanResult targets = planner_->plan(environment.world(), turn.idle);
+  std::vector<int> idle(turn.idle.begin(), turn.idle.end());
+  if (plan_for_all_idle_) {
+    // The simulator's idle agents, as the planner would be asked for them (the environment
+    // retargets those it keeps on their region without a turn; the planner does the same).
+    idle.clear();
+    for (int j = 0; j < environment.world().num_agents(); ++j) {
+      if (!environment.world().agent(j).target)
+        idle.push_back(j);
+    }
+  }
+  const plan::PlanResult targets = planner_->plan(environment.world(), idle);
   std::vector<std::uint8_t> taken(turn.valid.size(), 0);
   for (const sim::Assignment& a : targets.assignments) {
     const auto row = std::find(turn.agents.begin(), turn.agents.end(), a.agent);

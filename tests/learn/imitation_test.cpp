@@ -554,6 +554,40 @@ TEST(DemoRecorder, RecordsHungarianDeterministicallyAndDaggerLetsTheStudentAct) 
   EXPECT_GT(labelled, 0);
 }
 
+// Under frontier targets the recorded episodes are Hungarian's own too: with redecide seen under
+// the team rule, and with redecide explored under the joint rule (the teacher is asked for every
+// idle agent, including those the environment keeps on their region without a turn).
+TEST(DemoRecorder, RecordsHungarianUnderFrontierTargets) {
+  for (const plan::GraphRedecide redecide :
+       {plan::GraphRedecide::kSeen, plan::GraphRedecide::kExplored}) {
+    CorridorRun run;
+    run.config.agents_max = 4;
+    run.config.environment.planner.graph_target = plan::GraphTarget::kFrontier;
+    run.config.environment.planner.graph_redecide = redecide;
+    run.config.environment.sim.sensor_range_cells = 1;
+    if (redecide == plan::GraphRedecide::kExplored)
+      run.config.environment.decision = env::DecisionRule::kJoint;
+    std::unique_ptr<Teacher> teacher = make_teacher("hungarian", run.config.environment.planner);
+    DemoRecorder recorder(run.config, {run.corridor.env_map()}, {run.op}, *teacher);
+    for (std::uint64_t e = 0; e < 8; ++e) {
+      const DemoEpisode a = recorder.record(e);
+      SCOPED_TRACE(std::to_string(e) + " " + plan::to_string(redecide));
+      ASSERT_FALSE(a.turns.empty());
+      plan::Problem p;
+      p.map = &run.corridor.map;
+      p.graph = &run.corridor.graph;
+      p.start = a.start;
+      p.num_agents = a.agents;
+      plan::HungarianPlanner reference{run.config.environment.planner};
+      reference.reset(p);
+      plan::PlannerController controller(reference);
+      EXPECT_DOUBLE_EQ(a.mean_distance, sim::run_episode(run.corridor.map, a.start, a.agents,
+                                                         controller, run.config.environment.sim)
+                                            .mean_distance);
+    }
+  }
+}
+
 // A teacher that values candidates plugs in by name: here Hungarian's choices with, per row, each
 // valid node valued at minus its path distance (column 4). The recorder stores the values with
 // the turn, the file keeps them, and the trainer's value losses read them.

@@ -139,6 +139,9 @@ class PlannerTeacher final : public Teacher {
   std::string name_;
   std::unique_ptr<plan::Planner> planner_;
   std::unique_ptr<plan::PlannerController> controller_;
+  /// Frontier targets with redecide explored: the planner is asked for every idle agent of the
+  /// event (those the environment keeps on their region get no turn but are idle to it).
+  bool plan_for_all_idle_ = false;
   const seg::RegionGraph* graph_ = nullptr;
 };
 
