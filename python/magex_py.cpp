@@ -381,6 +381,8 @@ class Planner {
     }
     plan::PlannerConfig config = env_->environment.config().planner;
     config.model_path = model;
+    // The environment fixes the target semantics: a model trained under others is refused.
+    config.graph_target_given = config.graph_redecide_given = true;
     planner_ = exp::planner_registry().create(name, config);
     controller_ = std::make_unique<plan::PlannerController>(*planner_);
     env_->planners.push_back(this);

@@ -94,6 +94,8 @@ void run(const DemonstrateOptions& o) {
     if (o.student.empty())
       throw ConfigError("beta", std::to_string(o.beta), "needs a student model (--student FILE)");
     student = learn::Policy::load(o.student);
+    // The student plays under the episodes' semantics: it must have been trained under them.
+    (void)learn::with_model_semantics(o.planner, student->network().config(), o.student);
     if (student->network().config().feature_set !=
         learn::feature_set_name(config.environment.features))
       throw ConfigError("student", o.student,
@@ -118,6 +120,10 @@ void run(const DemonstrateOptions& o) {
   header.features = learn::feature_count(config.environment.features);
   header.decision = env::to_string(config.environment.decision);
   header.teacher = teacher->name();
+  const learn::ChebGcnConfig semantics =
+      learn::with_planner_semantics({}, config.environment.planner);
+  header.graph_target = semantics.graph_target;
+  header.graph_redecide = semantics.graph_redecide;
   for (const exp::MapSource& s : sources) {
     prepared.push_back(exp::prepare(s, o.segmentation, o.sim.sensor_range_cells));
     const exp::PreparedMap& p = prepared.back();
@@ -141,6 +147,10 @@ void run(const DemonstrateOptions& o) {
                              {"beta", o.beta},
                              {"student", o.student},
                              {"segmentation", o.segmentation.to_json()}};
+  if (header.graph_target != "centre") {
+    manifest["graph_target"] = header.graph_target;
+    manifest["graph_redecide"] = header.graph_redecide;
+  }
   for (const exp::PreparedMap& p : prepared)
     manifest["maps"].push_back(p.name);
   write_file_atomic(dir / "manifest.json", manifest.dump(2) + "\n");

@@ -67,6 +67,8 @@ void run(ImitateOptions& o) {
   c.network.layer_widths = o.widths;
   c.network.input_prior = learn::distance_prior(features, o.distance_prior);
   c.network.decision = o.decision.empty() ? demos->header.decision : o.decision;
+  c.network.graph_target = demos->header.graph_target;  // what the teacher's episodes played
+  c.network.graph_redecide = demos->header.graph_redecide;
   c.value_loss = learn::parse_value_loss(o.value_loss);
   c.validate();
   if (o.checkpoint_every < 1)
@@ -101,6 +103,10 @@ void run(ImitateOptions& o) {
                              {"state_value", c.network.state_value},
                              {"epochs", c.epochs},
                              {"seed", c.seed}};
+  if (c.network.graph_target != "centre") {
+    manifest["graph_target"] = c.network.graph_target;
+    manifest["graph_redecide"] = c.network.graph_redecide;
+  }
   write_file_atomic(dir / "manifest.json", manifest.dump(2) + "\n");
   log_info(std::to_string(trainer.train_samples().size()) + " training rows, " +
            std::to_string(trainer.validation_samples().size()) + " held-out rows from " +

@@ -15,6 +15,7 @@
 #include "magex/core/rng.hpp"
 #include "magex/exp/manifest.hpp"
 #include "magex/exp/trial.hpp"
+#include "magex/learn/magdqn_planner.hpp"
 #include "magex/learn/model_file.hpp"
 #include "magex/learn/td_loss.hpp"
 #include "magex/map/floorplan.hpp"
@@ -356,7 +357,8 @@ PreparedTraining prepare_training(const TrainingRunConfig& config, bool quiet) {
   const learn::TrainConfig& c = config.train;
   std::optional<learn::ChebGcn> initial;
   if (config.initial_model)
-    initial = learn::load_model(*config.initial_model, c.network);
+    initial = learn::load_model(*config.initial_model,
+                                learn::with_planner_semantics(c.network, c.planner));
   PreparedTraining run;
   run.maps.reserve(config.maps.size());
   for (const MapSource& s : config.maps) {

@@ -43,6 +43,14 @@ void ChebGcnConfig::validate() const {
   if (!is_decision_rule(decision)) {
     throw ConfigError("decision", decision, "must be 'sequential', 'joint' or 'team'");
   }
+  if (graph_target != "centre" && graph_target != "frontier")
+    throw ConfigError("graph_target", graph_target, "must be 'centre' or 'frontier'");
+  if (graph_redecide != "seen" && graph_redecide != "explored")
+    throw ConfigError("graph_redecide", graph_redecide, "must be 'seen' or 'explored'");
+  if (graph_target == "centre" && graph_redecide != "seen") {
+    throw ConfigError("graph_redecide", graph_redecide,
+                      "must be 'seen' under graph_target 'centre' (it plays no part there)");
+  }
   if (chebyshev_order < 1) {
     throw ConfigError("chebyshev_order", std::to_string(chebyshev_order), "must be >= 1");
   }

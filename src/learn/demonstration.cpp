@@ -47,6 +47,10 @@ std::string header_bytes(const DemoHeader& h) {
     w.put_span(m.graph->columns());
     w.put_span(m.graph->values());
   }
+  if (h.graph_target != "centre" || h.graph_redecide != "seen") {
+    w.put_string(h.graph_target);
+    w.put_string(h.graph_redecide);
+  }
   return w.take();
 }
 
@@ -140,6 +144,13 @@ DemoHeader parse_header(std::string bytes, const std::string& source) {
     }
     m.graph = std::make_shared<const ScaledLaplacian>(dense);
     h.maps.push_back(std::move(m));
+  }
+  if (!r.at_end()) {  // the target semantics, recorded when not centre
+    h.graph_target = r.get_string(64);
+    h.graph_redecide = r.get_string(64);
+    if ((h.graph_target != "centre" && h.graph_target != "frontier") ||
+        (h.graph_redecide != "seen" && h.graph_redecide != "explored"))
+      r.fail("unknown target semantics '" + h.graph_target + "/" + h.graph_redecide + "'");
   }
   if (!r.at_end())
     r.fail("bytes left over after the header");
@@ -251,6 +262,10 @@ DemoWriter::DemoWriter(const std::filesystem::path& path, const DemoHeader& head
           field = "decision rule ('" + old.decision + "' and '" + header.decision + "')";
         else if (old.teacher != header.teacher)
           field = "teacher ('" + old.teacher + "' and '" + header.teacher + "')";
+        else if (old.graph_target != header.graph_target ||
+                 old.graph_redecide != header.graph_redecide)
+          field = "target semantics ('" + old.graph_target + "/" + old.graph_redecide + "' and '" +
+                  header.graph_target + "/" + header.graph_redecide + "')";
         throw InputError(path_.string(), "was recorded with another " + field +
                                              " than this run's; use another --out");
       }

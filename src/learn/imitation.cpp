@@ -21,6 +21,15 @@
 namespace magex::learn {
 namespace {
 
+// `network` with the target semantics of the demonstrations' episodes.
+ChebGcnConfig with_demo_semantics(ChebGcnConfig network,
+                                  const std::shared_ptr<const Demonstrations>& demos) {
+  MAGEX_CHECK(demos != nullptr);
+  network.graph_target = demos->header.graph_target;
+  network.graph_redecide = demos->header.graph_redecide;
+  return network;
+}
+
 constexpr const char* kCheckpointFormat = "magex-imitation-checkpoint";
 
 // The rows of a turn that have something to learn from.
@@ -159,6 +168,13 @@ double imitation_row_loss(const ImitationConfig& config, std::span<const double>
 std::pair<Demonstrations, std::vector<bool>> merge_demonstrations(Demonstrations a,
                                                                   Demonstrations b,
                                                                   const std::string& b_source) {
+  if (a.header.graph_target != b.header.graph_target ||
+      a.header.graph_redecide != b.header.graph_redecide) {
+    throw InputError(b_source, "recorded under target semantics '" + b.header.graph_target + "/" +
+                                   b.header.graph_redecide +
+                                   "', the training demonstrations under '" +
+                                   a.header.graph_target + "/" + a.header.graph_redecide + "'");
+  }
   if (a.header.feature_set != b.header.feature_set || a.header.features != b.header.features ||
       a.header.decision != b.header.decision)
     throw InputError(b_source, "recorded with feature set '" + b.header.feature_set +
@@ -184,11 +200,22 @@ ImitationTrainer::ImitationTrainer(const ImitationConfig& config,
     : config_(config),
       demos_(std::move(demos)),
       network_(initial ? std::move(*initial)
-                       : ChebGcn(config.network, mix_seed(config.seed, {hash_string("network")}))),
+                       : ChebGcn(with_demo_semantics(config.network, demos_),
+                                 mix_seed(config.seed, {hash_string("network")}))),
       adam_(config.adam, network_.parameter_count()) {
   config_.validate();
   MAGEX_CHECK(demos_ != nullptr);
   const DemoHeader& h = demos_->header;
+  // The model records the target semantics the teacher's episodes were played under.
+  config_.network = with_demo_semantics(config_.network, demos_);
+  if (network_.config().graph_target != h.graph_target ||
+      network_.config().graph_redecide != h.graph_redecide) {
+    throw ConfigError("graph_target",
+                      network_.config().graph_target + "/" + network_.config().graph_redecide,
+                      "the initial network must be trained under the demonstrations' target "
+                      "semantics ('" +
+                          h.graph_target + "/" + h.graph_redecide + "')");
+  }
   if (config_.network.feature_set != h.feature_set || config_.network.input_features != h.features)
     throw ConfigError("features", config_.network.feature_set,
                       "the demonstrations were recorded with feature set '" + h.feature_set +

@@ -5,6 +5,7 @@
 
 #include "magex/core/error.hpp"
 #include "magex/graph/laplacian.hpp"
+#include "magex/learn/model_file.hpp"
 #include "magex/seg/region_graph_builder.hpp"
 
 namespace magex::learn {
@@ -16,6 +17,11 @@ Policy load_for_planner(const plan::PlannerConfig& config,
     throw ConfigError("model_path", "", "planner 'magdqn' needs a model file (--model PATH)");
   }
   return Policy::load(config.model_path, expected);
+}
+
+std::string option_value(bool target, const plan::PlannerConfig& c) {
+  return target ? "--graph-target " + plan::to_string(c.graph_target)
+                : "--graph-redecide " + plan::to_string(c.graph_redecide);
 }
 
 FeatureSet feature_set_of(const ChebGcn& network, const std::string& where) {
@@ -36,9 +42,51 @@ std::shared_ptr<const ScaledLaplacian> region_graph_operator(const seg::RegionGr
   return std::make_shared<const ScaledLaplacian>(spectral.scaled_laplacian);
 }
 
+plan::PlannerConfig with_model_semantics(const plan::PlannerConfig& config,
+                                         const ChebGcnConfig& model, const std::string& where) {
+  const plan::GraphTarget target = plan::parse_graph_target(model.graph_target);
+  const plan::GraphRedecide redecide = plan::parse_graph_redecide(model.graph_redecide);
+  const auto refuse = [&](bool target_option) {
+    throw InputError(where, "trained under " + semantics_text(model) + ", the options ask for " +
+                                option_value(target_option, config) +
+                                " (drop the option to run the model as trained)");
+  };
+  if (config.graph_target_given && config.graph_target != target)
+    refuse(true);
+  plan::PlannerConfig out = config;
+  out.graph_target = target;
+  if (target == plan::GraphTarget::kFrontier) {
+    if (config.graph_redecide_given && config.graph_redecide != redecide)
+      refuse(false);
+    out.graph_redecide = redecide;
+  }
+  return out;
+}
+
+ChebGcnConfig with_planner_semantics(ChebGcnConfig network, const plan::PlannerConfig& config) {
+  network.graph_target = plan::to_string(config.graph_target);
+  network.graph_redecide = config.graph_target == plan::GraphTarget::kFrontier
+                               ? plan::to_string(config.graph_redecide)
+                               : std::string("seen");
+  return network;
+}
+
+struct MagDqnPlanner::Loaded {
+  plan::PlannerConfig config;
+  Policy policy;
+};
+
 MagDqnPlanner::MagDqnPlanner(const plan::PlannerConfig& config,
                              const std::optional<ChebGcnConfig>& expected)
-    : MagDqnPlanner(config, load_for_planner(config, expected)) {}
+    : MagDqnPlanner([&] {
+        Policy policy = load_for_planner(config, expected);
+        plan::PlannerConfig resolved =
+            with_model_semantics(config, policy.network().config(), config.model_path);
+        return Loaded{std::move(resolved), std::move(policy)};
+      }()) {}
+
+MagDqnPlanner::MagDqnPlanner(Loaded loaded)
+    : MagDqnPlanner(loaded.config, std::move(loaded.policy)) {}
 
 MagDqnPlanner::MagDqnPlanner(const plan::PlannerConfig& config, ChebGcn network)
     : MagDqnPlanner(config, Policy(std::move(network))) {}

@@ -117,6 +117,11 @@ nlohmann::json network_json(const ChebGcn& network) {
   if (config.state_value) doc["state_value"] = true;
   if (config.learned_prior)
     doc["learned_prior"] = true;
+  // The target semantics only when not the paper's, so that centre-target files stay as they were.
+  if (config.graph_target != "centre" || config.graph_redecide != "seen") {
+    doc["graph_target"] = config.graph_target;
+    doc["graph_redecide"] = config.graph_redecide;
+  }
   doc["parameter_count"] = network.parameter_count();
   nlohmann::json params = nlohmann::json::array();
   for (float p : network.parameters()) params.push_back(p);
@@ -159,6 +164,11 @@ ChebGcn network_from_json(const nlohmann::json& doc, const std::string& where,
     }
     config.learned_prior = it->get<bool>();
   }
+  // Absent in files written before the semantics was recorded: those were trained under centre.
+  if (doc.contains("graph_target"))
+    config.graph_target = field<std::string>(doc, where, "graph_target");
+  if (doc.contains("graph_redecide"))
+    config.graph_redecide = field<std::string>(doc, where, "graph_redecide");
   try {
     config.validate();
   } catch (const ConfigError& e) {
@@ -208,6 +218,11 @@ ChebGcn network_from_json(const nlohmann::json& doc, const std::string& where,
                                   "', the options ask for '" + expected->decision +
                                   "' (--decision)");
     }
+    if (config.graph_target != expected->graph_target ||
+        config.graph_redecide != expected->graph_redecide) {
+      throw InputError(where, "trained under " + semantics_text(config) + ", the options ask for " +
+                                  semantics_text(*expected));
+    }
   }
   const auto declared = field<std::size_t>(doc, where, "parameter_count");
   if (declared != config.parameter_count()) {
@@ -255,6 +270,13 @@ SwitchedModel switched_from_json(const nlohmann::json& doc, const std::string& w
 }
 
 }  // namespace
+
+std::string semantics_text(const ChebGcnConfig& config) {
+  std::string text = "--graph-target " + config.graph_target;
+  if (config.graph_target != "centre")
+    text += " --graph-redecide " + config.graph_redecide;
+  return text;
+}
 
 void save_model(const std::filesystem::path& path, const ChebGcn& network) {
   write_file_atomic(path, network_json(network).dump() + "\n");
@@ -315,6 +337,10 @@ void check_switched_model(const SwitchedModel& model, const std::string& where) 
     differ("input prior", nlohmann::json(a.input_prior).dump(),
            nlohmann::json(b.input_prior).dump());
   }
+  if (a.graph_target != b.graph_target)
+    differ("graph target", a.graph_target, b.graph_target);
+  if (a.graph_redecide != b.graph_redecide)
+    differ("graph redecide", a.graph_redecide, b.graph_redecide);
 }
 
 }  // namespace magex::learn

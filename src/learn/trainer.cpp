@@ -251,6 +251,8 @@ class Trainer::EpisodeSink {
 Trainer::Trainer(const TrainConfig& config, std::vector<TrainingMap> maps)
     : config_(config), maps_(std::move(maps)) {
   config_.validate();
+  // The model files record the target semantics the episodes were played under.
+  config_.network = with_planner_semantics(config_.network, config_.planner);
   if (maps_.empty())
     throw ConfigError("maps", "", "training needs at least one map");
   for (const TrainingMap& m : maps_) {

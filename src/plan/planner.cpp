@@ -131,7 +131,10 @@ const params::Table<PlannerConfig>& planner_params() {
          .recorded_when_default = false,
          .readers = {"graph-frontier", "hungarian", "mtsp", "rollout", "magdqn"}},
         [](const PlannerConfig& c) { return to_string(c.graph_target); },
-        [](PlannerConfig& c, const std::string& w) { c.graph_target = parse_graph_target(w); });
+        [](PlannerConfig& c, const std::string& w) {
+          c.graph_target = parse_graph_target(w);
+          c.graph_target_given = true;
+        });
     t.word(
         {.option = "graph-redecide",
          .field = "graph_redecide",
@@ -142,7 +145,10 @@ const params::Table<PlannerConfig>& planner_params() {
          .recorded_when_default = false,
          .readers = {"graph-frontier", "hungarian", "mtsp", "rollout", "magdqn"}},
         [](const PlannerConfig& c) { return to_string(c.graph_redecide); },
-        [](PlannerConfig& c, const std::string& w) { c.graph_redecide = parse_graph_redecide(w); });
+        [](PlannerConfig& c, const std::string& w) {
+          c.graph_redecide = parse_graph_redecide(w);
+          c.graph_redecide_given = true;
+        });
     t.text(
         {.option = "rollout-base",
          .field = "rollout_base",

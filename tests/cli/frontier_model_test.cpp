@@ -72,6 +72,8 @@ TEST(FrontierModel, FirstDecisionsAreTheRegionsOfLargestQAndTheirNearestUndetect
   ASSERT_GE(net.config().chebyshev_order, 2) << "decisions use more than one hop";
   ASSERT_TRUE(net.config().learned_prior) << "no hand-set term in Q";
   ASSERT_EQ(net.config().decision, "team");
+  ASSERT_EQ(net.config().graph_target, "frontier") << "the file records what it was trained under";
+  ASSERT_EQ(net.config().graph_redecide, "seen");
 
   exp::MapSource source;
   source.floorplan_seed = 11;
@@ -134,8 +136,7 @@ TEST(FrontierModel, FirstDecisionsAreTheRegionsOfLargestQAndTheirNearestUndetect
   }
 
   plan::PlannerConfig config;
-  config.model_path = file.string();
-  config.graph_target = plan::GraphTarget::kFrontier;
+  config.model_path = file.string();  // no graph target given: the planner takes the file's
   const std::unique_ptr<plan::Planner> planner = exp::planner_registry().create("magdqn", config);
   plan::Problem problem;
   problem.map = &m;

@@ -467,6 +467,42 @@ TEST(Demonstrations, RoundTripResumeAndATornTail) {
   EXPECT_THAT([&] { read_demonstrations(dir / "missing"); }, ::testing::Throws<InputError>());
 }
 
+// The target semantics of the episodes rides in the header only when not centre (so centre files
+// are byte for byte as before), reads back, refuses a resume under others, and the imitated
+// network records it.
+TEST(Demonstrations, RecordTheirTargetSemanticsAndTheStudentInheritsThem) {
+  const auto demos = tiny_demos(true);
+  const std::filesystem::path centre_dir = magex::testing::make_temp_dir("demo_centre");
+  const std::filesystem::path frontier_dir = magex::testing::make_temp_dir("demo_frontier");
+  DemoHeader frontier = demos->header;
+  frontier.graph_target = "frontier";
+  frontier.graph_redecide = "seen";
+  { DemoWriter w(centre_dir, demos->header, false); }
+  {
+    DemoWriter w(frontier_dir, frontier, false);
+    w.append(demos->episodes[0]);
+  }
+  const std::string centre_bytes = read_file(centre_dir / "demos.bin");
+  const std::string frontier_bytes = read_file(frontier_dir / "demos.bin");
+  EXPECT_EQ(centre_bytes.find("frontier"), std::string::npos);
+  EXPECT_NE(frontier_bytes.find("frontier"), std::string::npos);
+  EXPECT_EQ(read_demonstrations(centre_dir).header.graph_target, "centre");
+  const Demonstrations back = read_demonstrations(frontier_dir);
+  EXPECT_EQ(back.header.graph_target, "frontier");
+  EXPECT_EQ(back.header.graph_redecide, "seen");
+  EXPECT_THAT([&] { DemoWriter(frontier_dir, demos->header, true); },
+              ::testing::ThrowsMessage<InputError>(HasSubstr("target semantics")));
+
+  auto recorded = std::make_shared<Demonstrations>(*demos);
+  recorded->header.graph_target = "frontier";
+  ImitationTrainer student(tiny_config(), recorded);
+  EXPECT_EQ(student.network().config().graph_target, "frontier");
+  EXPECT_EQ(ImitationTrainer(tiny_config(), demos).network().config().graph_target, "centre");
+  ChebGcn centre_network(tiny_config().network, 1);
+  EXPECT_THAT([&] { ImitationTrainer(tiny_config(), recorded, centre_network); },
+              ::testing::ThrowsMessage<ConfigError>(HasSubstr("target semantics")));
+}
+
 // ---------------------------------------------------------------------------------------------
 // Imitating Hungarian on the corridor.
 

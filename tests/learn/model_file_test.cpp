@@ -268,5 +268,36 @@ TEST(ModelFile, StateValueRoundTripsAndAMismatchIsOneClearError) {
               ::testing::ThrowsMessage<InputError>(HasSubstr("'state_value' has the wrong type")));
 }
 
+TEST(ModelFile, TargetSemanticsRoundTripAndAMismatchIsOneClearError) {
+  const auto dir = magex::testing::make_temp_dir("learn_model_semantics");
+  ChebGcnConfig centre;
+  save_model(dir / "centre.json", ChebGcn(centre, 3));
+  // The paper's semantics is the default and is not written, so older files read the same.
+  EXPECT_EQ(read_file(dir / "centre.json").find("graph_"), std::string::npos);
+  ChebGcnConfig frontier = centre;
+  frontier.graph_target = "frontier";
+  frontier.graph_redecide = "explored";
+  save_model(dir / "frontier.json", ChebGcn(frontier, 3));
+  const std::string text = read_file(dir / "frontier.json");
+  EXPECT_NE(text.find("\"graph_redecide\":\"explored\",\"graph_target\":\"frontier\""),
+            std::string::npos);
+  EXPECT_EQ(load_model(dir / "frontier.json").config(), frontier);
+  EXPECT_EQ(load_model(dir / "centre.json").config().graph_target, "centre");
+  EXPECT_THAT([&] { load_model(dir / "frontier.json", centre); },
+              ::testing::ThrowsMessage<InputError>(::testing::AllOf(
+                  HasSubstr("frontier.json"),
+                  HasSubstr("trained under --graph-target frontier --graph-redecide explored, the "
+                            "options ask for --graph-target centre"))));
+  std::string odd = text;
+  odd.replace(odd.find("\"frontier\""), 10, "\"frontear\"");
+  write_file_atomic(dir / "odd.json", odd);
+  EXPECT_THAT([&] { load_model(dir / "odd.json"); },
+              ::testing::ThrowsMessage<InputError>(HasSubstr("must be 'centre' or 'frontier'")));
+  // Halves of a switched model trained under different semantics are refused.
+  SwitchedModel two{ChebGcn(centre, 1), ChebGcn(frontier, 2), 0.2};
+  EXPECT_THAT([&] { save_switched_model(dir / "switch.json", two); },
+              ::testing::ThrowsMessage<InputError>(HasSubstr("differ in graph target")));
+}
+
 }  // namespace
 }  // namespace magex::learn

@@ -7,11 +7,13 @@
 #include <algorithm>
 #include <cmath>
 #include <filesystem>
+#include <memory>
 #include <set>
 #include <string>
 #include <vector>
 
 #include "magex/core/error.hpp"
+#include "magex/core/files.hpp"
 #include "magex/learn/magdqn_planner.hpp"
 #include "magex/learn/model_file.hpp"
 #include "magex/map/grid_map.hpp"
@@ -745,6 +747,113 @@ TEST(MagDqnPlanner, FrontierTargetsOnFrontierDistancesDecideAsHungarian) {
       }));
     }
   }
+}
+
+// The frontier-distance network of the test above as a model file trained under frontier targets.
+ChebGcn frontier_distance_network(bool record_semantics) {
+  ChebGcnConfig c;
+  c.feature_set = "paper+territory+frontier";
+  c.input_features = 8;
+  c.chebyshev_order = 1;
+  c.layer_widths = {1};
+  c.decision = kTeamDecision;
+  if (record_semantics)
+    c.graph_target = "frontier";
+  ChebGcn net(c, 1);
+  const std::vector<float> p = {0, 0, 0, 0, 0, 0, 1, 0, 0, -1, 0};
+  std::copy(p.begin(), p.end(), net.parameters().begin());
+  return net;
+}
+
+// A model file records the target semantics it was trained under; the planner follows it where
+// the options give none, accepts the same one given, and refuses another one given with one
+// error naming the file, the option and both values. A file without them (written before they
+// were recorded) was trained under centre.
+TEST(MagDqnPlanner, FollowsTheModelFilesTargetSemanticsUnlessTheOptionsGiveAnother) {
+  const Corridor corridor;
+  const auto dir = magex::testing::make_temp_dir("magdqn_semantics");
+  const auto file = dir / "frontier.json";
+  save_model(file, frontier_distance_network(true));
+  plan::PlannerConfig frontier;
+  frontier.graph_target = plan::GraphTarget::kFrontier;
+  MagDqnPlanner trained(frontier, frontier_distance_network(true));
+  const auto as_trained = corridor_decisions(corridor, trained, 2);
+
+  // None given: the file's semantics, so the decisions of the planner run under frontier.
+  plan::PlannerConfig none;
+  none.model_path = file.string();
+  MagDqnPlanner followed(none);
+  EXPECT_EQ(followed.config().graph_target, plan::GraphTarget::kFrontier);
+  EXPECT_EQ(followed.config().graph_redecide, plan::GraphRedecide::kSeen);
+  expect_same_decisions(corridor_decisions(corridor, followed, 2), as_trained);
+  MagDqnPlanner centre_run(plan::PlannerConfig{}, frontier_distance_network(true));
+  const auto under_centre = corridor_decisions(corridor, centre_run, 2);
+  const bool same_targets =
+      under_centre.size() == as_trained.size() &&
+      std::equal(under_centre.begin(), under_centre.end(), as_trained.begin(),
+                 [](const sim::DecisionRecord& a, const sim::DecisionRecord& b) {
+                   return a.target == b.target;
+                 });
+  EXPECT_FALSE(same_targets) << "the corridor must tell the two semantics apart";
+
+  // The same one given: accepted, by the option table as the command line sets it.
+  plan::PlannerConfig same = none;
+  plan::planner_params().set(same, "graph-target", "frontier");
+  plan::planner_params().set(same, "graph-redecide", "seen");
+  EXPECT_TRUE(same.graph_target_given && same.graph_redecide_given);
+  EXPECT_NO_THROW(MagDqnPlanner planner(same));
+
+  // Another one given: refused, naming the file, the option and both values.
+  plan::PlannerConfig centre = none;
+  plan::planner_params().set(centre, "graph-target", "centre");
+  EXPECT_THAT([&] { MagDqnPlanner planner(centre); },
+              ::testing::ThrowsMessage<InputError>(
+                  HasSubstr("frontier.json: trained under --graph-target frontier "
+                            "--graph-redecide seen, the options ask for --graph-target centre")));
+  plan::PlannerConfig explored = none;
+  plan::planner_params().set(explored, "graph-redecide", "explored");
+  EXPECT_THAT([&] { MagDqnPlanner planner(explored); },
+              ::testing::ThrowsMessage<InputError>(
+                  HasSubstr("the options ask for --graph-redecide explored")));
+
+  // An old file (no semantics recorded): centre, whatever the redecide rule; frontier refused.
+  const auto old_file = dir / "old.json";
+  save_model(old_file, frontier_distance_network(false));
+  EXPECT_EQ(read_file(old_file).find("graph_target"), std::string::npos);
+  plan::PlannerConfig old_none;
+  old_none.model_path = old_file.string();
+  EXPECT_EQ(MagDqnPlanner(old_none).config().graph_target, plan::GraphTarget::kCentre);
+  plan::PlannerConfig old_redecide = old_none;
+  plan::planner_params().set(old_redecide, "graph-redecide", "explored");
+  EXPECT_NO_THROW(MagDqnPlanner planner(old_redecide));
+  plan::PlannerConfig old_frontier = old_none;
+  plan::planner_params().set(old_frontier, "graph-target", "frontier");
+  EXPECT_THAT([&] { MagDqnPlanner planner(old_frontier); },
+              ::testing::ThrowsMessage<InputError>(
+                  HasSubstr("old.json: trained under --graph-target centre, the options ask for "
+                            "--graph-target frontier")));
+}
+
+// The trainer records what it trained under: the network and its file carry frontier targets
+// (and the redecide rule) when the episodes used them, and nothing under centre.
+TEST(Trainer, RecordsTheTargetSemanticsOfItsEpisodes) {
+  const Corridor corridor;
+  const auto dir = magex::testing::make_temp_dir("trainer_semantics");
+  TrainConfig c = learning_config(TrainMode::kCentralised);
+  {
+    Trainer centre(c, corridor.maps());
+    EXPECT_EQ(centre.network().config().graph_target, "centre");
+    save_model(dir / "centre.json", centre.network());
+    EXPECT_EQ(read_file(dir / "centre.json").find("graph_"), std::string::npos);
+  }
+  c.planner.graph_target = plan::GraphTarget::kFrontier;
+  c.planner.graph_redecide = plan::GraphRedecide::kExplored;
+  Trainer frontier(c, corridor.maps());
+  frontier.run_episode();
+  save_model(dir / "frontier.json", frontier.network());
+  const ChebGcn back = load_model(dir / "frontier.json");
+  EXPECT_EQ(back.config().graph_target, "frontier");
+  EXPECT_EQ(back.config().graph_redecide, "explored");
 }
 
 }  // namespace

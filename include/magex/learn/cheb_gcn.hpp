@@ -58,9 +58,17 @@ struct ChebGcnConfig {
   /// cannot change an agent's argmax, nor, under the joint and team rules, which agents wait.
   /// Bootstrapped TD targets add the target network's V(s') (DqnLearner). Off by default.
   bool state_value = false;
+  /// The target semantics the network was trained under (plan::GraphTarget's name: "centre", the
+  /// paper's, or "frontier"), recorded in model files when not "centre"; the magdqn planner
+  /// follows it when the options name none and refuses another (with_model_semantics).
+  std::string graph_target = "centre";
+  /// Under graph_target "frontier", when an agent is asked again (plan::GraphRedecide's name:
+  /// "seen" or "explored"); recorded with graph_target, "seen" under "centre" (where it plays no
+  /// part).
+  std::string graph_redecide = "seen";
   /// Throws ConfigError for a count below 1 or unlike the named feature set's, an unknown set, an
-  /// order below 1, an empty or non-positive width, a prior of the wrong size or an unknown
-  /// decision rule.
+  /// order below 1, an empty or non-positive width, a prior of the wrong size, an unknown
+  /// decision rule or target semantics.
   void validate() const;
   /// Number of parameters: sum over layers of K F_in F_out + F_out, plus F_last + 1 for the head,
   /// plus F_0 for the state value when state_value is set, plus F_0 for a learned prior.

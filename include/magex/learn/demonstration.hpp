@@ -65,12 +65,17 @@ struct DemoHeader {
   std::string decision;     ///< the decision rule of the episodes
   std::string teacher;      ///< the teacher's name
   std::vector<DemoMap> maps;
+  /// The target semantics of the episodes (ChebGcnConfig::graph_target, graph_redecide),
+  /// recorded after the maps only when not centre, so centre-target files are as they were.
+  std::string graph_target = "centre";
+  std::string graph_redecide = "seen";
 };
 
 /// A demonstration file: DIR/demos.bin, in magex's binary serialiser (core/binary_io.hpp). A
 /// sequence of records, each a uint64 byte count, the record's bytes, then the count again (so
 /// a torn last record is recognised): first the header (format "magex-demos", version, feature
-/// set, F, decision rule, teacher, and per map its name and L~ in CSR form), then one record per
+/// set, F, decision rule, teacher, per map its name and L~ in CSR form, then, when not centre, the
+/// graph target and redecide rule), then one record per
 /// episode, appended and flushed to disk as each finishes. A killed run keeps every finished
 /// episode; reopening drops a torn tail.
 class DemoWriter {

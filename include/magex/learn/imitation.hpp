@@ -101,7 +101,9 @@ class ImitationTrainer {
   /// Validates the config against the demonstrations' feature set and count; builds the network
   /// from the seed (or takes `initial`, which must have the config's shape). With an input prior
   /// (fixed or learned) and no initial network, the head starts at zero, so the untrained
-  /// student is the prior (as `magex train` starts).
+  /// student is the prior (as `magex train` starts). The network records the demonstrations'
+  /// target semantics (DemoHeader::graph_target); an initial network trained under others is
+  /// refused (ConfigError).
   /// `held_out`, when given (one flag per episode), says which episodes are held out instead of
   /// validation_fraction's draw (episodes from validation-split maps, merge_demonstrations).
   ImitationTrainer(const ImitationConfig& config, std::shared_ptr<const Demonstrations> demos,

@@ -22,6 +22,20 @@ namespace magex::learn {
 /// reads it. Throws PlanningError for a graph without nodes.
 std::shared_ptr<const ScaledLaplacian> region_graph_operator(const seg::RegionGraph& graph);
 
+/// `config` with the target semantics (graph_target, graph_redecide) of a model trained under
+/// `model`'s: each one the options did not give (PlannerConfig::graph_target_given and
+/// graph_redecide_given) is taken from the model (a file without them was trained under centre);
+/// one the options gave must be the model's, else one InputError naming `where` (the model
+/// file), the option and both values: "m.json: trained under --graph-target frontier
+/// --graph-redecide seen, the options ask for --graph-target centre (drop the option to run the
+/// model as trained)". Under centre the redecide rule plays no part and is not compared.
+plan::PlannerConfig with_model_semantics(const plan::PlannerConfig& config,
+                                         const ChebGcnConfig& model, const std::string& where);
+
+/// `network` with the target semantics of `config` (graph_target, and graph_redecide under
+/// frontier; "seen" under centre), as a trainer records what it trained under.
+ChebGcnConfig with_planner_semantics(ChebGcnConfig network, const plan::PlannerConfig& config);
+
 /// MAG-DQN (Luo, Subagdja, Wang and Tan 2019, "Multi-Agent Collaborative Exploration through
 /// Graph-based Deep Reinforcement Learning", IEEE ICA, Sections II-C and III-B) as a
 /// plan::Planner: a thin adapter from a trained Policy to the planner interface. Each idle agent
@@ -42,14 +56,15 @@ std::shared_ptr<const ScaledLaplacian> region_graph_operator(const seg::RegionGr
 /// The same weights serve every graph and team size. Not thread-safe: one per trial.
 class MagDqnPlanner final : public plan::Planner {
  public:
-  /// Loads the model from config.model_path (Policy::load). Throws ConfigError when no path is
-  /// given and one InputError for a missing, truncated or mismatched file; `expected`, when
+  /// Loads the model from config.model_path (Policy::load) and acts under its target semantics
+  /// (with_model_semantics). Throws ConfigError when no path is given and one InputError for a
+  /// missing, truncated or mismatched file or semantics the options refuse; `expected`, when
   /// given, is the shape the caller requires (another feature set or K is refused).
   explicit MagDqnPlanner(const plan::PlannerConfig& config,
                          const std::optional<ChebGcnConfig>& expected = std::nullopt);
-  /// Acts with a network in memory.
+  /// Acts with a network in memory, under config's target semantics as they are.
   MagDqnPlanner(const plan::PlannerConfig& config, ChebGcn network);
-  /// Acts with a policy.
+  /// Acts with a policy, under config's target semantics as they are.
   MagDqnPlanner(const plan::PlannerConfig& config, Policy policy);
 
   std::string name() const override { return "magdqn"; }
@@ -68,6 +83,8 @@ class MagDqnPlanner final : public plan::Planner {
   void set_operator(const seg::RegionGraph* graph, std::shared_ptr<const ScaledLaplacian> op);
   const std::shared_ptr<const ScaledLaplacian>& graph_operator() const { return operator_; }
   const Policy& policy() const { return policy_; }
+  /// The settings it acts under: the given ones, with a model file's target semantics.
+  const plan::PlannerConfig& config() const { return config_; }
   const ChebGcn& network() const { return policy_.network(); }
   /// See Policy::network_for.
   const ChebGcn& network_for(int agent) const { return policy_.network_for(agent); }
@@ -76,6 +93,9 @@ class MagDqnPlanner final : public plan::Planner {
   const plan::NodeTracker& tracker() const { return decisions_.tracker(); }
 
  private:
+  struct Loaded;  // a model file's policy and the config it acts under
+  explicit MagDqnPlanner(Loaded loaded);
+
   plan::PlannerConfig config_;
   Policy policy_;
   env::NodeDecisions decisions_;

@@ -14,13 +14,19 @@ namespace magex::learn {
 inline constexpr int kModelFormatVersion = 1;
 
 /// Writes a network as one self-describing JSON document (format "magex-chebgcn", version,
-/// feature set name and count, K, layer widths, parameter count, then the parameters as numbers
-/// that read back to the same floats), atomically: a crash leaves the old file or the new one.
+/// feature set name and count, K, layer widths, the target semantics when not centre
+/// ("graph_target", "graph_redecide"), parameter count, then the parameters as numbers that read
+/// back to the same floats), atomically: a crash leaves the old file or the new one.
 /// Throws InputError when the file cannot be written.
 void save_model(const std::filesystem::path& path, const ChebGcn& network);
 
+/// The target semantics a network was trained under, as options: "--graph-target centre" or
+/// "--graph-target frontier --graph-redecide seen".
+std::string semantics_text(const ChebGcnConfig& config);
+
 /// Reads a model file written by save_model. When `expected` is given, the file must have been
-/// built for exactly that shape (feature set, feature count, K, layer widths). Throws one
+/// built for exactly that shape (feature set, feature count, K, layer widths) and trained under
+/// its target semantics (a file without them was trained under centre). Throws one
 /// InputError naming the path for a missing, unreadable, truncated, malformed or mismatched file,
 /// e.g. "model.json: built for 6 input features (feature set 'paper+distance'), the options ask
 /// for 4 (feature set 'paper')".

@@ -69,6 +69,11 @@ struct PlannerConfig {
   std::string model_path;  ///< learned planners: the model file
   GraphTarget graph_target = GraphTarget::kCentre;      ///< graph planners: what a target is
   GraphRedecide graph_redecide = GraphRedecide::kSeen;  ///< graph planners under kFrontier
+  /// Set when graph_target / graph_redecide were given (by the option table: the command line, a
+  /// config file, Python). A learned planner follows its model file's semantics where they were
+  /// not given, and refuses a model trained under other ones where they were.
+  bool graph_target_given = false;
+  bool graph_redecide_given = false;
   std::string rollout_base = "hungarian";  ///< rollout: the base planner's registered name
   int rollout_candidates = 2;              ///< rollout: next-best nodes tried per agent, >= 0
   bool rollout_stop = false;               ///< rollout: also try "this agent stops here"
