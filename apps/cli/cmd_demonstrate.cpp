@@ -35,6 +35,7 @@ struct DemonstrateOptions {
   exp::SegmentationSettings segmentation;
   std::vector<fs::path> maps;
   int generated = 0;
+  int generated_max_side = 360;  ///< the generated buildings' largest side, cells
   plan::PlannerConfig planner;
   sim::SimConfig sim;
   std::string teacher = "hungarian";
@@ -51,16 +52,18 @@ struct DemonstrateOptions {
 };
 
 // Generated training buildings of the full variety (map::random_training_floorplan: office, lab
-// and mixed, half furnished), seeded from (seed, "demo-floorplan", g).
-std::vector<exp::MapSource> generated_buildings(std::uint64_t seed, int count) {
+// and mixed, half furnished), seeded from (seed, "demo-floorplan", g), sides 60..max_side.
+std::vector<exp::MapSource> generated_buildings(std::uint64_t seed, int count, int max_side) {
   if (count < 0)
     throw ConfigError("generated", std::to_string(count), "must be >= 0");
+  if (max_side < 60 || max_side > 360)
+    throw ConfigError("generated-max-side", std::to_string(max_side), "must be in 60..360");
   std::vector<exp::MapSource> out;
   for (int g = 0; g < count; ++g) {
     exp::MapSource s;
     s.floorplan_seed =
         mix_seed(seed, {hash_string("demo-floorplan"), static_cast<std::uint64_t>(g)});
-    s.floorplan = map::random_training_floorplan(s.floorplan_seed);
+    s.floorplan = map::random_training_floorplan(s.floorplan_seed, 60, max_side);
     out.push_back(s);
   }
   return out;
@@ -107,7 +110,7 @@ void run(const DemonstrateOptions& o) {
   // --map files, or without them and without --generated the generated default (--map-size).
   if (!o.maps.empty() || o.generated == 0)
     sources = map_sources(o.shared, o.maps);
-  for (const exp::MapSource& s : generated_buildings(o.seed, o.generated))
+  for (const exp::MapSource& s : generated_buildings(o.seed, o.generated, o.generated_max_side))
     sources.push_back(s);
   const auto dir = prepare_out_dir(o.out, "demonstrate", /*allow_existing=*/o.resume);
   const auto t0 = std::chrono::steady_clock::now();
@@ -199,6 +202,10 @@ void add_demonstrate_command(CLI::App& parent) {
   app->add_option("--generated", o->generated,
                   "also record on N generated training buildings (office, lab, mixed; half "
                   "furnished)")
+      ->capture_default_str();
+  app->add_option("--generated-max-side", o->generated_max_side,
+                  "the generated buildings' largest side in cells, 60..360 (small ones make a "
+                  "rollout teacher affordable)")
       ->capture_default_str();
   app->add_option("--teacher", o->teacher, "the teacher: a planner (" + known_planners() + ")")
       ->capture_default_str();

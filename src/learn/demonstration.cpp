@@ -425,6 +425,7 @@ DemoEpisode DemoRecorder::record(std::uint64_t episode) {
   problem.start = out.start;
   problem.num_agents = out.agents;
   problem.seed = planner_seed;
+  problem.sim = config_.environment.sim;  // a rollout teacher plays the episode's simulator
   teacher_->reset(problem);
   env::EnvConfig setting = config_.environment;
   setting.keep_observations = false;
