@@ -590,6 +590,38 @@ TEST(DemoRecorder, RecordsHungarianDeterministicallyAndDaggerLetsTheStudentAct) 
   EXPECT_GT(labelled, 0);
 }
 
+// A rollout teacher (rollout over hungarian under frontier targets) records its own one-agent
+// episodes: it plays its candidates with the episode's simulator settings (Problem::sim), so the
+// recorded distance is the rollout planner's, and never more than its base's.
+TEST(DemoRecorder, RecordsTheRolloutTeachersOneAgentEpisodes) {
+  CorridorRun run;
+  run.config.agents_max = 1;
+  run.config.environment.planner.graph_target = plan::GraphTarget::kFrontier;
+  run.config.environment.sim.sensor_range_cells = 1;
+  std::unique_ptr<Teacher> teacher = make_teacher("rollout", run.config.environment.planner);
+  DemoRecorder recorder(run.config, {run.corridor.env_map()}, {run.op}, *teacher);
+  for (std::uint64_t e = 0; e < 4; ++e) {
+    const DemoEpisode a = recorder.record(e);
+    SCOPED_TRACE(std::to_string(e));
+    ASSERT_FALSE(a.turns.empty());
+    plan::Problem p;
+    p.map = &run.corridor.map;
+    p.graph = &run.corridor.graph;
+    p.start = a.start;
+    p.num_agents = 1;
+    p.sim = run.config.environment.sim;
+    const auto own = [&](const std::string& name) {
+      const std::unique_ptr<plan::Planner> planner =
+          plan::PlannerRegistry::instance().create(name, run.config.environment.planner);
+      planner->reset(p);
+      plan::PlannerController controller(*planner);
+      return sim::run_episode(run.corridor.map, a.start, 1, controller, p.sim).mean_distance;
+    };
+    EXPECT_DOUBLE_EQ(a.mean_distance, own("rollout"));
+    EXPECT_LE(a.mean_distance, own("hungarian"));
+  }
+}
+
 // Under frontier targets the recorded episodes are Hungarian's own too: with redecide seen under
 // the team rule, and with redecide explored under the joint rule (the teacher is asked for every
 // idle agent, including those the environment keeps on their region without a turn).
