@@ -47,6 +47,10 @@ std::string header_bytes(const DemoHeader& h) {
     w.put_span(m.graph->columns());
     w.put_span(m.graph->values());
   }
+  if (h.graph_target != "centre" || h.graph_redecide != "seen") {
+    w.put_string(h.graph_target);
+    w.put_string(h.graph_redecide);
+  }
   return w.take();
 }
 
@@ -140,6 +144,13 @@ DemoHeader parse_header(std::string bytes, const std::string& source) {
     }
     m.graph = std::make_shared<const ScaledLaplacian>(dense);
     h.maps.push_back(std::move(m));
+  }
+  if (!r.at_end()) {  // the target semantics, recorded when not centre
+    h.graph_target = r.get_string(64);
+    h.graph_redecide = r.get_string(64);
+    if ((h.graph_target != "centre" && h.graph_target != "frontier") ||
+        (h.graph_redecide != "seen" && h.graph_redecide != "explored"))
+      r.fail("unknown target semantics '" + h.graph_target + "/" + h.graph_redecide + "'");
   }
   if (!r.at_end())
     r.fail("bytes left over after the header");
@@ -251,6 +262,10 @@ DemoWriter::DemoWriter(const std::filesystem::path& path, const DemoHeader& head
           field = "decision rule ('" + old.decision + "' and '" + header.decision + "')";
         else if (old.teacher != header.teacher)
           field = "teacher ('" + old.teacher + "' and '" + header.teacher + "')";
+        else if (old.graph_target != header.graph_target ||
+                 old.graph_redecide != header.graph_redecide)
+          field = "target semantics ('" + old.graph_target + "/" + old.graph_redecide + "' and '" +
+                  header.graph_target + "/" + header.graph_redecide + "')";
         throw InputError(path_.string(), "was recorded with another " + field +
                                              " than this run's; use another --out");
       }
@@ -284,7 +299,10 @@ Demonstrations read_demonstrations(const std::filesystem::path& path) {
 }
 
 PlannerTeacher::PlannerTeacher(const std::string& planner, const plan::PlannerConfig& config)
-    : name_(planner), planner_(plan::PlannerRegistry::instance().create(planner, config)) {
+    : name_(planner),
+      planner_(plan::PlannerRegistry::instance().create(planner, config)),
+      plan_for_all_idle_(config.graph_target == plan::GraphTarget::kFrontier &&
+                         config.graph_redecide == plan::GraphRedecide::kExplored) {
   controller_ = std::make_unique<plan::PlannerController>(*planner_);
 }
 
@@ -297,7 +315,17 @@ void PlannerTeacher::label(const env::Environment& environment, TeacherLabels& l
   const env::Turn& turn = environment.turn();
   labels.choices.assign(turn.agents.size(), -1);
   labels.values.clear();
-  const plan::PlanResult targets = planner_->plan(environment.world(), turn.idle);
+  std::vector<int> idle(turn.idle.begin(), turn.idle.end());
+  if (plan_for_all_idle_) {
+    // The simulator's idle agents, as the planner would be asked for them (the environment
+    // retargets those it keeps on their region without a turn; the planner does the same).
+    idle.clear();
+    for (int j = 0; j < environment.world().num_agents(); ++j) {
+      if (!environment.world().agent(j).target)
+        idle.push_back(j);
+    }
+  }
+  const plan::PlanResult targets = planner_->plan(environment.world(), idle);
   std::vector<std::uint8_t> taken(turn.valid.size(), 0);
   for (const sim::Assignment& a : targets.assignments) {
     const auto row = std::find(turn.agents.begin(), turn.agents.end(), a.agent);
@@ -322,7 +350,12 @@ void PlannerTeacher::label(const env::Environment& environment, TeacherLabels& l
     const std::optional<Cell>& target = environment.world().agent(turn.agents[r]).target;
     if (!target)
       continue;
-    const int node = environment.tracker().node_at_centre(*target);
+    // Its node: the one whose centre it heads for, else (frontier targets: an undetected cell)
+    // the segment holding the cell.
+    int node = environment.tracker().node_at_centre(*target);
+    if (node < 0 && graph_ != nullptr && target->x >= 0 && target->y >= 0 &&
+        target->x < graph_->width && target->y < graph_->height)
+      node = graph_->label(*target);
     if (node < 0 || turn.valid[static_cast<std::size_t>(node)] == 0)
       continue;
     if (turn.distinct && taken[static_cast<std::size_t>(node)] != 0)
@@ -392,6 +425,7 @@ DemoEpisode DemoRecorder::record(std::uint64_t episode) {
   problem.start = out.start;
   problem.num_agents = out.agents;
   problem.seed = planner_seed;
+  problem.sim = config_.environment.sim;  // a rollout teacher plays the episode's simulator
   teacher_->reset(problem);
   env::EnvConfig setting = config_.environment;
   setting.keep_observations = false;

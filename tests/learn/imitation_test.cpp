@@ -467,6 +467,42 @@ TEST(Demonstrations, RoundTripResumeAndATornTail) {
   EXPECT_THAT([&] { read_demonstrations(dir / "missing"); }, ::testing::Throws<InputError>());
 }
 
+// The target semantics of the episodes rides in the header only when not centre (so centre files
+// are byte for byte as before), reads back, refuses a resume under others, and the imitated
+// network records it.
+TEST(Demonstrations, RecordTheirTargetSemanticsAndTheStudentInheritsThem) {
+  const auto demos = tiny_demos(true);
+  const std::filesystem::path centre_dir = magex::testing::make_temp_dir("demo_centre");
+  const std::filesystem::path frontier_dir = magex::testing::make_temp_dir("demo_frontier");
+  DemoHeader frontier = demos->header;
+  frontier.graph_target = "frontier";
+  frontier.graph_redecide = "seen";
+  { DemoWriter w(centre_dir, demos->header, false); }
+  {
+    DemoWriter w(frontier_dir, frontier, false);
+    w.append(demos->episodes[0]);
+  }
+  const std::string centre_bytes = read_file(centre_dir / "demos.bin");
+  const std::string frontier_bytes = read_file(frontier_dir / "demos.bin");
+  EXPECT_EQ(centre_bytes.find("frontier"), std::string::npos);
+  EXPECT_NE(frontier_bytes.find("frontier"), std::string::npos);
+  EXPECT_EQ(read_demonstrations(centre_dir).header.graph_target, "centre");
+  const Demonstrations back = read_demonstrations(frontier_dir);
+  EXPECT_EQ(back.header.graph_target, "frontier");
+  EXPECT_EQ(back.header.graph_redecide, "seen");
+  EXPECT_THAT([&] { DemoWriter(frontier_dir, demos->header, true); },
+              ::testing::ThrowsMessage<InputError>(HasSubstr("target semantics")));
+
+  auto recorded = std::make_shared<Demonstrations>(*demos);
+  recorded->header.graph_target = "frontier";
+  ImitationTrainer student(tiny_config(), recorded);
+  EXPECT_EQ(student.network().config().graph_target, "frontier");
+  EXPECT_EQ(ImitationTrainer(tiny_config(), demos).network().config().graph_target, "centre");
+  ChebGcn centre_network(tiny_config().network, 1);
+  EXPECT_THAT([&] { ImitationTrainer(tiny_config(), recorded, centre_network); },
+              ::testing::ThrowsMessage<ConfigError>(HasSubstr("target semantics")));
+}
+
 // ---------------------------------------------------------------------------------------------
 // Imitating Hungarian on the corridor.
 
@@ -552,6 +588,72 @@ TEST(DemoRecorder, RecordsHungarianDeterministicallyAndDaggerLetsTheStudentAct) 
     for (int c : t.choices)
       labelled += c >= 0 ? 1 : 0;
   EXPECT_GT(labelled, 0);
+}
+
+// A rollout teacher (rollout over hungarian under frontier targets) records its own one-agent
+// episodes: it plays its candidates with the episode's simulator settings (Problem::sim), so the
+// recorded distance is the rollout planner's, and never more than its base's.
+TEST(DemoRecorder, RecordsTheRolloutTeachersOneAgentEpisodes) {
+  CorridorRun run;
+  run.config.agents_max = 1;
+  run.config.environment.planner.graph_target = plan::GraphTarget::kFrontier;
+  run.config.environment.sim.sensor_range_cells = 1;
+  std::unique_ptr<Teacher> teacher = make_teacher("rollout", run.config.environment.planner);
+  DemoRecorder recorder(run.config, {run.corridor.env_map()}, {run.op}, *teacher);
+  for (std::uint64_t e = 0; e < 4; ++e) {
+    const DemoEpisode a = recorder.record(e);
+    SCOPED_TRACE(std::to_string(e));
+    ASSERT_FALSE(a.turns.empty());
+    plan::Problem p;
+    p.map = &run.corridor.map;
+    p.graph = &run.corridor.graph;
+    p.start = a.start;
+    p.num_agents = 1;
+    p.sim = run.config.environment.sim;
+    const auto own = [&](const std::string& name) {
+      const std::unique_ptr<plan::Planner> planner =
+          plan::PlannerRegistry::instance().create(name, run.config.environment.planner);
+      planner->reset(p);
+      plan::PlannerController controller(*planner);
+      return sim::run_episode(run.corridor.map, a.start, 1, controller, p.sim).mean_distance;
+    };
+    EXPECT_DOUBLE_EQ(a.mean_distance, own("rollout"));
+    EXPECT_LE(a.mean_distance, own("hungarian"));
+  }
+}
+
+// Under frontier targets the recorded episodes are Hungarian's own too: with redecide seen under
+// the team rule, and with redecide explored under the joint rule (the teacher is asked for every
+// idle agent, including those the environment keeps on their region without a turn).
+TEST(DemoRecorder, RecordsHungarianUnderFrontierTargets) {
+  for (const plan::GraphRedecide redecide :
+       {plan::GraphRedecide::kSeen, plan::GraphRedecide::kExplored}) {
+    CorridorRun run;
+    run.config.agents_max = 4;
+    run.config.environment.planner.graph_target = plan::GraphTarget::kFrontier;
+    run.config.environment.planner.graph_redecide = redecide;
+    run.config.environment.sim.sensor_range_cells = 1;
+    if (redecide == plan::GraphRedecide::kExplored)
+      run.config.environment.decision = env::DecisionRule::kJoint;
+    std::unique_ptr<Teacher> teacher = make_teacher("hungarian", run.config.environment.planner);
+    DemoRecorder recorder(run.config, {run.corridor.env_map()}, {run.op}, *teacher);
+    for (std::uint64_t e = 0; e < 8; ++e) {
+      const DemoEpisode a = recorder.record(e);
+      SCOPED_TRACE(std::to_string(e) + " " + plan::to_string(redecide));
+      ASSERT_FALSE(a.turns.empty());
+      plan::Problem p;
+      p.map = &run.corridor.map;
+      p.graph = &run.corridor.graph;
+      p.start = a.start;
+      p.num_agents = a.agents;
+      plan::HungarianPlanner reference{run.config.environment.planner};
+      reference.reset(p);
+      plan::PlannerController controller(reference);
+      EXPECT_DOUBLE_EQ(a.mean_distance, sim::run_episode(run.corridor.map, a.start, a.agents,
+                                                         controller, run.config.environment.sim)
+                                            .mean_distance);
+    }
+  }
 }
 
 // A teacher that values candidates plugs in by name: here Hungarian's choices with, per row, each
