@@ -19,7 +19,9 @@ using ::testing::StartsWith;
 
 using Outcome = testing::CliOutcome;
 
-Outcome magex_eval_cli(const std::string& args) { return testing::run_cli(args); }
+Outcome magex_eval_cli(const std::string& args) {
+  return testing::run_cli(args);
+}
 
 // A small, quick sweep on a generated map.
 const std::string kSmall =
@@ -48,8 +50,8 @@ TEST(Eval, BadArgumentsGiveOneErrorLine) {
       {"--map /nonexistent/lab.png", 3, "/nonexistent/lab.png: no such file"},
   };
   for (const auto& c : cases) {
-    const auto o = magex_eval_cli("eval " + c.args + " --out " +
-                             testing::make_temp_dir("eval").string());
+    const auto o =
+        magex_eval_cli("eval " + c.args + " --out " + testing::make_temp_dir("eval").string());
     EXPECT_EQ(o.code, c.code) << c.args << "\n" << o.output;
     EXPECT_THAT(o.output, StartsWith("error: ")) << c.args;
     EXPECT_EQ(std::count(o.output.begin(), o.output.end(), '\n'), 1) << c.args << "\n" << o.output;
@@ -133,7 +135,8 @@ TEST(Eval, TheConfigRecordsTheModelFileALearnedPlannerLoads) {
   const std::string given =
       (std::filesystem::path(MAGEX_SOURCE_DIR) / "models" / "magdqn.json").string();
   ASSERT_EQ(
-      magex_eval_cli(sweep + "magdqn --model " + given + " --out " + (dir / "given").string()).code, 0);
+      magex_eval_cli(sweep + "magdqn --model " + given + " --out " + (dir / "given").string()).code,
+      0);
   EXPECT_EQ(model_of(dir / "given"), given);
 }
 

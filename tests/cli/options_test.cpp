@@ -128,7 +128,8 @@ TEST(Options, TrainResumeRefusesEveryChangedTableOption) {
   expect_train_resume_refuses(exp::segmentation_params(), dir);
   EXPECT_EQ(read_file(dir / "train.csv"), log);  // nothing appended by a refused resume
   // The message names the option and both values, the default included.
-  const auto o = testing::run_cli(kOptionsTrain + " --coverage 0.95 --resume --out " + dir.string());
+  const auto o =
+      testing::run_cli(kOptionsTrain + " --coverage 0.95 --resume --out " + dir.string());
   EXPECT_THAT(o.output, HasSubstr("the run was started with --coverage 1.0, the options give 0.95; "
                                   "resume with the options it started with"));
   EXPECT_EQ(testing::run_cli(kOptionsTrain + " --resume --out " + dir.string()).code, 0);

@@ -18,7 +18,9 @@ using ::testing::StartsWith;
 
 using Outcome = testing::CliOutcome;
 
-Outcome magex_segment_cli(const std::string& args) { return testing::run_cli(args); }
+Outcome magex_segment_cli(const std::string& args) {
+  return testing::run_cli(args);
+}
 
 void expect_one_error_line(const Outcome& o, int code, const std::string& message) {
   EXPECT_EQ(o.code, code) << o.output;
@@ -63,8 +65,8 @@ TEST(Segment, ParametersOutOfRangeAreRefused) {
   for (const auto& c : cases) {
     SCOPED_TRACE(c.args);
     expect_one_error_line(
-        magex_segment_cli("segment " + c.args + " --out " + testing::make_temp_dir("seg").string()), 2,
-        c.message);
+        magex_segment_cli("segment " + c.args + " --out " + testing::make_temp_dir("seg").string()),
+        2, c.message);
   }
 }
 
@@ -72,8 +74,8 @@ TEST(Segment, MapTooSmallToHoldASegmentIsRefused) {
   // A segment needs at least one free cell; a single free cell is a valid one-cell segment.
   const auto dir = testing::make_temp_dir("seg");
   map::write_map(dir / "walls.pgm", map::GridMap::from_ascii("###\n###\n"));
-  expect_one_error_line(magex_segment_cli("segment --map " + (dir / "walls.pgm").string() + " --out " +
-                                  (dir / "out").string()),
+  expect_one_error_line(magex_segment_cli("segment --map " + (dir / "walls.pgm").string() +
+                                          " --out " + (dir / "out").string()),
                         3, "free");
 }
 
@@ -84,7 +86,7 @@ TEST(SegmentEval, GroundTruthOfAnotherSizeIsRefused) {
   map::write_png_gray(dir / "room.png", room);
   map::write_png_gray(dir / "room_gt_segmentation.png", gt);
   expect_one_error_line(magex_segment_cli("segment-eval --maps-dir " + dir.string() + " --out " +
-                                  (dir / "out").string()),
+                                          (dir / "out").string()),
                         3, "ground truth is 50 x 40 px, but the map is 60 x 40 px");
 }
 

@@ -26,8 +26,8 @@ using ::testing::StartsWith;
 constexpr int kEpisodes = 40;
 // Small and quick: about 10 ms per episode in Release, a checkpoint every 3 episodes.
 const std::string kCrashTrain = "train --map-size 50x40 --map-seed 2 --agents 1-3 --episodes " +
-                           std::to_string(kEpisodes) +
-                           " --batch 8 --widths 8 --checkpoint-every 3 --seed 11 -q";
+                                std::to_string(kEpisodes) +
+                                " --batch 8 --widths 8 --checkpoint-every 3 --seed 11 -q";
 constexpr int kTrainColumns = 11;
 
 std::vector<std::string> lines_of(const std::string& text, bool* torn) {
@@ -85,8 +85,8 @@ TEST(TrainCrash, KilledAndResumedRunEndsAsAnUninterruptedOne) {
     const int have = check_train_csv(cut / "train.csv");
     const int target = std::min(kEpisodes - 1, have + 1 + static_cast<int>(rng() % 8));
     const auto delay = std::chrono::microseconds(rng() % 15000);
-    const int pid = testing::spawn_cli(kCrashTrain + (round > 0 ? " --resume" : "") + " --out " +
-                                       cut.string());
+    const int pid =
+        testing::spawn_cli(kCrashTrain + (round > 0 ? " --resume" : "") + " --out " + cut.string());
     ASSERT_GT(pid, 0);
     const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(20);
     while (testing::is_running(pid) && std::chrono::steady_clock::now() < deadline) {
