@@ -20,8 +20,7 @@ option(MAGEX_NATIVE "Optimise for this machine's CPU (-march=native)" OFF)
 # Precompiled headers change no generated code, only the time to compile (docs/testing.md).
 option(MAGEX_PCH "Precompile GoogleTest and GoogleMock for the tests and CLI11 for the magex program" ON)
 # Unity builds (CMake's UNITY_BUILD, batches of 8 files per translation unit) change no results,
-# only the time of a build from scratch: about a third less CPU for the libraries and tests
-# (docs/testing.md). Off by default for incremental work; `make test` and `make asan` turn it on.
+# only the time of a build from scratch (docs/testing.md). Off by default for incremental work; `make test` and `make asan` turn it on.
 option(MAGEX_UNITY "Compile the libraries and tests as unity builds" OFF)
 if(MAGEX_UNITY)
   set(CMAKE_UNITY_BUILD ON)

@@ -47,8 +47,8 @@ bench: setup
 # builds and runs the module tests only (ASAN_SKIP_MODULES=cli: not the program nor its tests,
 # which `make test` runs; `make asan ASAN_SKIP_MODULES=` builds and runs them too), and skips the
 # tests labelled slow (`make test-slow` runs them) and mpi (Open MPI's own allocations, in libmpi
-# and the plugins it loads, show as leaks). Built with clang as a unity build: a third of the CPU
-# time of GCC's Debug build of the same files (docs/testing.md); setup installs clang for it.
+# and the plugins it loads, show as leaks). Built with clang as a unity build, which compiles
+# these files faster than GCC's Debug build (docs/testing.md); setup installs clang for it.
 ASAN_SKIP_MODULES ?= cli
 ASAN_SETUP_EXTRA = clang libclang-rt-14-dev
 ASAN_ENV = ASAN_OPTIONS=detect_leaks=1:strict_string_checks=1 \
