@@ -27,39 +27,7 @@ namespace fs = std::filesystem;
 
 const fs::path kSource(MAGEX_SOURCE_DIR);
 
-// Path distances from `from` under the simulator's motion rule (8-connected, sqrt 2 diagonals
-// that need both side cells free), by a plain Dijkstra written for this test.
-std::vector<double> distances_from(const map::GridMap& m, Cell from) {
-  constexpr double kInf = std::numeric_limits<double>::infinity();
-  std::vector<double> d(m.size(), kInf);
-  using Item = std::pair<double, std::size_t>;
-  std::priority_queue<Item, std::vector<Item>, std::greater<>> open;
-  d[m.index(from)] = 0.0;
-  open.push({0.0, m.index(from)});
-  while (!open.empty()) {
-    const auto [dist, i] = open.top();
-    open.pop();
-    if (dist > d[i])
-      continue;
-    const Cell c = m.cell(i);
-    for (int dy = -1; dy <= 1; ++dy) {
-      for (int dx = -1; dx <= 1; ++dx) {
-        const Cell n{c.x + dx, c.y + dy};
-        if ((dx == 0 && dy == 0) || !m.in_bounds(n) || !m.is_free(n))
-          continue;
-        if (dx != 0 && dy != 0 &&
-            (!m.is_free(Cell{c.x + dx, c.y}) || !m.is_free(Cell{c.x, c.y + dy})))
-          continue;
-        const double nd = dist + (dx != 0 && dy != 0 ? std::sqrt(2.0) : 1.0);
-        if (nd < d[m.index(n)]) {
-          d[m.index(n)] = nd;
-          open.push({nd, m.index(n)});
-        }
-      }
-    }
-  }
-  return d;
-}
+using testing::distances_from;
 
 // Three agents at one start of a generated 80 x 60 floor plan. Their first observations are
 // equal rows (the same cell, node and distances), so the team rule's max-Q assignment gives them

@@ -4,7 +4,9 @@
 #include <filesystem>
 #include <optional>
 #include <string>
+#include <vector>
 
+#include "magex/core/cell.hpp"
 #include "magex/map/grid_map.hpp"
 
 namespace magex::testing {
@@ -53,6 +55,11 @@ bool kill_cli(int pid);
 
 /// Whether a process started by spawn_cli is still running (not reaped, not a zombie).
 bool is_running(int pid);
+
+/// Path distances from `from` under the simulator's motion rule (8-connected, sqrt 2 diagonals
+/// that need both side cells free), by a plain Dijkstra written for the tests, independent of
+/// the library's search; +infinity where unreachable.
+std::vector<double> distances_from(const map::GridMap& m, Cell from);
 
 }  // namespace magex::testing
 
