@@ -24,32 +24,35 @@ struct Node {
   std::int32_t diagonal;
 };
 
-struct Entry {
-  double key;
-  std::uint32_t cell;  // padded index
-};
-
 struct SearchScratch {
   std::vector<Node> nodes;
-  // Entries reached by a straight step and by a diagonal step: two FIFO queues.
-  std::vector<Entry> queue[2];
+  // Cells reached by a straight step and by a diagonal step: two FIFO queues of padded indices,
+  // each sized to the grid (a cell enters each at most once, see search()).
+  std::vector<std::uint32_t> queue[2];
+  std::size_t tail[2] = {0, 0};
+  // Per touched cell: 1 when its distance was last set by a straight step, so that its entry in
+  // the diagonal queue, if any, is stale. Written with every distance, never reset.
+  std::vector<std::uint8_t> via_straight;
   std::uint32_t source = 0;
 
   void prepare(std::size_t n) {
-    if (nodes.size() < n)
+    if (nodes.size() < n) {
       nodes.assign(n, Node{kInfinity, 0, 0});
-    queue[0].clear();
-    queue[1].clear();
+      via_straight.assign(n, 0);
+      queue[0].assign(n, 0);
+      queue[1].assign(n, 0);
+    }
+    tail[0] = tail[1] = 0;
   }
   // Makes every touched cell untouched again.
   void reset() {
     nodes[source].d = kInfinity;
-    for (const auto& q : queue) {
-      for (const Entry& e : q)
-        nodes[e.cell].d = kInfinity;
+    for (int q = 0; q < 2; ++q) {
+      for (std::size_t i = 0; i < tail[q]; ++i) {
+        nodes[queue[q][i]].d = kInfinity;
+      }
+      tail[q] = 0;
     }
-    queue[0].clear();
-    queue[1].clear();
   }
 };
 
@@ -79,6 +82,11 @@ constexpr std::uint32_t kNone = 0xFFFFFFFFu;
 // the answer's distance) and for paths, which are recovered from the distances by the settle-order
 // rule (DistanceField::path_to).
 //
+// A cell enters each queue at most once, so the queues are plain arrays sized to the grid: the
+// first neighbour to reach a cell is the first to leave (distance d); a later one leaves at d' >=
+// d, so it improves the cell only by a straight step after a diagonal one (d' + 1 < d + sqrt 2),
+// and nothing improves it after that.
+//
 // Distances are kept exactly as a count of straight and diagonal steps, a + b sqrt(2); the double
 // key is recomputed from the counts rather than accumulated, so equal path lengths give
 // bit-identical distances whichever way they were reached (and distance(a, b) == distance(b, a)).
@@ -89,71 +97,80 @@ std::uint32_t search(const MotionGrid& grid, std::uint32_t source, Accept&& acce
   SearchScratch& s = scratch();
   s.prepare(grid.padded_size());
   s.source = source;
-  Node* nodes = s.nodes.data();
-  const std::uint8_t* moves = grid.moves_data();
+  Node* const nodes = s.nodes.data();
+  std::uint8_t* const via_straight = s.via_straight.data();
+  const std::uint8_t* const moves = grid.moves_data();
   std::int32_t off[8];
   for (int k = 0; k < 8; ++k)
     off[k] = grid.offset(k);
-  std::vector<Entry>& straight = s.queue[0];
-  std::vector<Entry>& diagonal = s.queue[1];
-  nodes[source] = Node{0.0, 0, 0};
-  straight.push_back({0.0, source});
+  std::uint32_t* const straight = s.queue[0].data();
+  std::uint32_t* const diagonal = s.queue[1].data();
   std::size_t hs = 0;
+  std::size_t ts = 0;
   std::size_t hd = 0;
+  std::size_t td = 0;
+  nodes[source] = Node{0.0, 0, 0};
+  straight[ts++] = source;
   std::uint32_t found = kNone;
   double found_key = 0.0;
   while (true) {
-    Entry e;
-    if (hs < straight.size()) {
-      if (hd < diagonal.size() && diagonal[hd].key < straight[hs].key) {
-        e = diagonal[hd++];
+    std::uint32_t u;
+    // A queue's head key is read from its cell: exact for every straight entry and for a live
+    // diagonal one. A stale diagonal entry (its cell since improved by a straight step) shows
+    // the improved, smaller distance, so it may leave early, never holding back a live entry;
+    // it is skipped.
+    if (hs < ts) {
+      if (hd < td && nodes[diagonal[hd]].d < nodes[straight[hs]].d) {
+        u = diagonal[hd++];
+        if (via_straight[u] != 0)
+          continue;
       } else {
-        e = straight[hs++];
+        u = straight[hs++];
       }
-    } else if (hd < diagonal.size()) {
-      e = diagonal[hd++];
+    } else if (hd < td) {
+      u = diagonal[hd++];
+      if (via_straight[u] != 0)
+        continue;
     } else {
       break;
     }
-    const Node nu = nodes[e.cell];
-    // The one live entry of a cell carries its distance; any other is stale (improvements push
-    // strictly smaller keys).
-    if (e.key != nu.d)
-      continue;
+    const Node nu = nodes[u];
     if constexpr (kStops) {
       if (found != kNone) {
         // Every cell at the answer's distance leaves before any farther one: the first in
         // row-major order among the accepted ones is the answer.
-        if (e.key > found_key)
+        if (nu.d > found_key)
           break;
-        if (e.cell < found && accept(e.cell))
-          found = e.cell;
+        if (u < found && accept(u))
+          found = u;
         continue;
       }
-      if (accept(e.cell)) {
-        found = e.cell;
-        found_key = e.key;
+      if (accept(u)) {
+        found = u;
+        found_key = nu.d;
         continue;
       }
     }
-    const unsigned mv = moves[e.cell];
+    const unsigned mv = moves[u];
     const double b_part = static_cast<double>(nu.diagonal) * kSqrt2;
     const std::int32_t a1 = nu.straight + 1;
     const std::int32_t b1 = nu.diagonal + 1;
     const double ds = static_cast<double>(a1) + b_part;
     const double dd = static_cast<double>(nu.straight) + static_cast<double>(b1) * kSqrt2;
     const auto relax_straight = [&](int k) {
-      const std::uint32_t v = e.cell + static_cast<std::uint32_t>(off[k]);
+      const std::uint32_t v = u + static_cast<std::uint32_t>(off[k]);
       if (ds < nodes[v].d) {
         nodes[v] = Node{ds, a1, nu.diagonal};
-        straight.push_back({ds, v});
+        via_straight[v] = 1;
+        straight[ts++] = v;
       }
     };
     const auto relax_diagonal = [&](int k) {
-      const std::uint32_t v = e.cell + static_cast<std::uint32_t>(off[k]);
+      const std::uint32_t v = u + static_cast<std::uint32_t>(off[k]);
       if (dd < nodes[v].d) {
         nodes[v] = Node{dd, nu.straight, b1};
-        diagonal.push_back({dd, v});
+        via_straight[v] = 0;
+        diagonal[td++] = v;
       }
     };
     if (mv == 0xFFu) {  // every move legal, as inside rooms: no tests
@@ -168,6 +185,8 @@ std::uint32_t search(const MotionGrid& grid, std::uint32_t source, Accept&& acce
     for (unsigned bits = mv >> 4; bits != 0; bits &= bits - 1)
       relax_diagonal(4 + std::countr_zero(bits));
   }
+  s.tail[0] = ts;
+  s.tail[1] = td;
   return found;
 }
 
@@ -582,7 +601,7 @@ std::size_t default_capacity(std::size_t free_cells) {
   return std::max<std::size_t>(kBudgetBytes / per_field, 8);
 }
 
-constexpr std::size_t kRememberedPaths = 4;
+constexpr std::size_t kRememberedPaths = 16;
 
 }  // namespace
 

@@ -6,11 +6,13 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <vector>
 
 #include "magex/map/floorplan.hpp"
 #include "magex/map/grid_map.hpp"
+#include "magex/map/motion_grid.hpp"
 #include "reference_distance_field.hpp"
 #include "sim_test_util.hpp"
 
@@ -266,6 +268,56 @@ TEST(NearestPath, FindsTheNearestAcceptedCellWithRowMajorTies) {
   EXPECT_THAT(nearest_path(one, {0, 0}, [](std::size_t) { return true; }),
               ::testing::ElementsAre(Cell{0, 0}));
   EXPECT_TRUE(nearest_path(one, {0, 0}, [](std::size_t) { return false; }).empty());
+}
+
+TEST(NearestUnmarkedPath, EqualsTheReferenceDijkstraOnRandomMapsAndMarks) {
+  // The nearest cell unmarked in both masks, its distance and its path, against the reference
+  // Dijkstra's field: the first such cell in (distance, row-major index) order. Mark densities
+  // from sparse to nearly full (long searches, many equal distances), several searches on one
+  // thread's scratch in a row (each must leave it clean for the next, on any map size).
+  std::uint64_t seed = 0;
+  int found = 0;
+  for (const GridMap& m : reference_maps()) {
+    ++seed;
+    const std::vector<Cell> free = m.free_cells();
+    if (free.empty())
+      continue;
+    const MotionGrid grid(m);
+    Rng rng(seed + 900);
+    for (int trial = 0; trial < 6; ++trial) {
+      const Cell s = free[rng.uniform_index(free.size())];
+      const testing::ReferenceField r = testing::reference_field(m, s);
+      const double density = std::array{0.0, 0.5, 0.9, 0.97, 0.995, 1.0}[trial];
+      std::vector<std::uint8_t> a(grid.padded_size(), 0);
+      std::vector<std::uint8_t> b(grid.padded_size(), 0);
+      for (std::size_t i = 0; i < m.size(); ++i) {
+        (rng.bernoulli(0.5) ? a : b)[grid.padded(i)] = rng.bernoulli(density) ? 1 : 0;
+      }
+      std::size_t best = m.size();
+      for (std::size_t i = 0; i < m.size(); ++i) {
+        const std::uint32_t p = grid.padded(i);
+        if (a[p] == 0 && b[p] == 0 && r.distance[i] < kUnreachable &&
+            (best == m.size() || r.distance[i] < r.distance[best])) {
+          best = i;  // row-major ties: the first index of the least distance
+        }
+      }
+      const std::vector<Cell> path = nearest_unmarked_path(grid, s, a, b);
+      if (best == m.size()) {
+        ASSERT_TRUE(path.empty()) << "from (" << s.x << ", " << s.y << ")\n" << m.to_ascii();
+        continue;
+      }
+      ++found;
+      ASSERT_EQ(path, r.path_to(m.cell(best)))
+          << "from (" << s.x << ", " << s.y << "), density " << density << "\n"
+          << m.to_ascii();
+      // A whole field between two searches shares the scratch too.
+      if (trial == 2) {
+        const DistanceField f(grid, s);
+        ASSERT_EQ(f.distance(best), r.distance[best]);
+      }
+    }
+  }
+  EXPECT_GT(found, 100);
 }
 
 TEST(DistanceCache, FindNeverComputes) {
