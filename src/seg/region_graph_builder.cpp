@@ -67,90 +67,108 @@ constexpr double kSqrt2 = 1.4142135623730951;
 // it: the graph's distances do not depend on the order in which equal cells are settled). Steps
 // cost 1 or sqrt(2), so the queue is two FIFO queues, one per step length, each in nondecreasing
 // order because cells leave in nondecreasing distance (the two-queue form of Dial's 1969 bucket
-// queue); no sorting. The distance array is +infinity between searches: each search resets the
-// cells it touched, so a relaxation is one load and one comparison.
+// queue); no sorting. A cell enters each queue at most once (rounding is monotone, so a later,
+// farther neighbour improves a cell only by a straight step after a diagonal one, and nothing
+// improves it after that), so the queues are plain arrays of cell indices sized to the grid, the
+// head keys are read from the cells, and a stale diagonal entry (its cell improved since by a
+// straight step) is told by a per-cell flag written with every distance; read from its cell, a
+// stale head shows the improved, smaller distance, so it may leave early and is skipped, never
+// holding back a live entry. The distance array is +infinity between searches: each search
+// resets the cells it touched, so a relaxation is one load and one comparison.
 class CompactSearch {
  public:
   explicit CompactSearch(const map::MotionGrid& grid)
-      : grid_(grid), dist_(grid.padded_size(), std::numeric_limits<double>::infinity()) {}
+      : grid_(grid),
+        dist_(grid.padded_size(), std::numeric_limits<double>::infinity()),
+        via_straight_(grid.padded_size(), 0),
+        straight_(grid.padded_size()),
+        diagonal_(grid.padded_size()) {}
 
   // Runs the search from padded cell `source` and writes the distance of every padded cell in
   // `cells` to out[k] (+infinity when not reached).
   void run(std::uint32_t source, const std::vector<std::uint8_t>& is_target, int targets,
            std::span<const std::uint32_t> cells, double* out) {
-    straight_.clear();
-    diagonal_.clear();
-    double* dist = dist_.data();
+    double* const dist = dist_.data();
+    std::uint8_t* const via_straight = via_straight_.data();
+    std::uint32_t* const straight = straight_.data();
+    std::uint32_t* const diagonal = diagonal_.data();
     const std::uint8_t* moves = grid_.moves_data();
     std::int32_t off[8];
     for (int k = 0; k < 8; ++k)
       off[k] = grid_.offset(k);
     dist[source] = 0.0;
-    straight_.push_back({0.0, source});
     std::size_t hs = 0;
+    std::size_t ts = 0;
     std::size_t hd = 0;
+    std::size_t td = 0;
+    straight[ts++] = source;
     int remaining = targets;
     while (remaining > 0) {
-      Entry e;
-      if (hs < straight_.size()) {
-        if (hd < diagonal_.size() && diagonal_[hd].key < straight_[hs].key) {
-          e = diagonal_[hd++];
+      std::uint32_t u;
+      if (hs < ts) {
+        if (hd < td && dist[diagonal[hd]] < dist[straight[hs]]) {
+          u = diagonal[hd++];
+          if (via_straight[u] != 0)
+            continue;
         } else {
-          e = straight_[hs++];
+          u = straight[hs++];
         }
-      } else if (hd < diagonal_.size()) {
-        e = diagonal_[hd++];
+      } else if (hd < td) {
+        u = diagonal[hd++];
+        if (via_straight[u] != 0)
+          continue;
       } else {
         break;
       }
-      // The one live entry of a cell carries its distance; any other is stale (improvements push
-      // strictly smaller keys).
-      if (e.key != dist[e.cell])
-        continue;
-      if (is_target[e.cell] != 0)
+      if (is_target[u] != 0)
         --remaining;
-      const double du = e.key;
-      const unsigned mv = moves[e.cell];
-      const auto relax = [&](std::uint32_t v, double d, std::vector<Entry>& queue) {
-        if (d < dist[v]) {
-          dist[v] = d;
-          queue.push_back({d, v});
-        }
-      };
+      const double du = dist[u];
+      const unsigned mv = moves[u];
       const double ds = du + 1.0;
       const double dd = du + kSqrt2;
+      const auto relax_straight = [&](std::uint32_t v) {
+        if (ds < dist[v]) {
+          dist[v] = ds;
+          via_straight[v] = 1;
+          straight[ts++] = v;
+        }
+      };
+      const auto relax_diagonal = [&](std::uint32_t v) {
+        if (dd < dist[v]) {
+          dist[v] = dd;
+          via_straight[v] = 0;
+          diagonal[td++] = v;
+        }
+      };
       if (mv == 0xFFu) {  // every move legal, as inside rooms: no tests
         for (int k = 0; k < 4; ++k)
-          relax(e.cell + static_cast<std::uint32_t>(off[k]), ds, straight_);
+          relax_straight(u + static_cast<std::uint32_t>(off[k]));
         for (int k = 4; k < 8; ++k)
-          relax(e.cell + static_cast<std::uint32_t>(off[k]), dd, diagonal_);
+          relax_diagonal(u + static_cast<std::uint32_t>(off[k]));
         continue;
       }
       for (unsigned bits = mv & 0x0Fu; bits != 0; bits &= bits - 1)
-        relax(e.cell + static_cast<std::uint32_t>(off[std::countr_zero(bits)]), ds, straight_);
+        relax_straight(u + static_cast<std::uint32_t>(off[std::countr_zero(bits)]));
       for (unsigned bits = mv >> 4; bits != 0; bits &= bits - 1)
-        relax(e.cell + static_cast<std::uint32_t>(off[4 + std::countr_zero(bits)]), dd, diagonal_);
+        relax_diagonal(u + static_cast<std::uint32_t>(off[4 + std::countr_zero(bits)]));
     }
     for (std::size_t k = 0; k < cells.size(); ++k)
       out[k] = dist[cells[k]];
     // Every touched cell was queued at least once: reset them all for the next search.
     constexpr double kInf = std::numeric_limits<double>::infinity();
     dist[source] = kInf;
-    for (const Entry& e : straight_)
-      dist[e.cell] = kInf;
-    for (const Entry& e : diagonal_)
-      dist[e.cell] = kInf;
+    for (std::size_t i = 0; i < ts; ++i)
+      dist[straight[i]] = kInf;
+    for (std::size_t i = 0; i < td; ++i)
+      dist[diagonal[i]] = kInf;
   }
 
  private:
-  struct Entry {
-    double key;
-    std::uint32_t cell;
-  };
   const map::MotionGrid& grid_;
   std::vector<double> dist_;
-  std::vector<Entry> straight_;
-  std::vector<Entry> diagonal_;
+  std::vector<std::uint8_t> via_straight_;  // per touched cell: last set by a straight step
+  std::vector<std::uint32_t> straight_;
+  std::vector<std::uint32_t> diagonal_;
 };
 }  // namespace
 
