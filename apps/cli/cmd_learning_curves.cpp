@@ -20,7 +20,6 @@ struct CurvesOptions {
   exp::SegmentationSettings segmentation;
   std::string agents = "1-10";
   std::string modes = "centralised,decentralised";
-  LearningOptions learning;
   std::int64_t last = 100;
   int threads = 1;
   std::string out;
@@ -30,7 +29,6 @@ void run(CurvesOptions& o) {
   exp::LearningCurvesConfig curves;
   learn::TrainConfig& c = o.config;
   const auto [lo, hi] = parse_agent_range(o.agents);
-  apply_learning_options(o.learning, c);
   curves.modes.clear();
   for (const std::string& m : split_list(o.modes))
     curves.modes.push_back(learn::parse_train_mode(m));
@@ -66,7 +64,7 @@ void add_learning_curves_command(CLI::App& parent) {
   app->add_option("--agents", o->agents, "team sizes, N or MIN-MAX")->capture_default_str();
   app->add_option("--modes", o->modes, "comma-separated: centralised, decentralised")
       ->capture_default_str();
-  add_learning_options(*app, o->config, o->learning);
+  add_learning_options(*app, o->config);
   app->add_option("--threads", o->threads,
                   "trainings at once; 0 = all cores (the numbers do not depend on it)")
       ->capture_default_str();

@@ -21,13 +21,12 @@ namespace {
 
 struct TrainOptions {
   learn::TrainConfig config;
+  exp::TrainingRunConfig run;  ///< the run's table rows (--generated)
   exp::MapSource shared;
   exp::SegmentationSettings segmentation;
   std::vector<std::filesystem::path> maps;
-  int generated = 0;
   std::string agents = "1-10";
   std::string mode = "centralised";
-  LearningOptions learning;
   std::int64_t checkpoint_every = 50;
   std::int64_t eval_every = 0;
   std::int64_t snapshot_every = 0;
@@ -64,7 +63,7 @@ void check_training_maps(const TrainOptions& o) {
 
 void run(TrainOptions& o) {
   check_training_maps(o);
-  exp::TrainingRunConfig run;
+  exp::TrainingRunConfig run = o.run;
   learn::TrainConfig& c = o.config;
   const TeamSizes teams = parse_team_sizes(o.agents);
   if (!teams.list.empty()) {
@@ -75,7 +74,6 @@ void run(TrainOptions& o) {
   c.agents_min = teams.min;
   c.agents_max = teams.max;
   c.mode = learn::parse_train_mode(o.mode);
-  apply_learning_options(o.learning, c);
   run.eval_agents.clear();
   for (const std::string& s : split_list(o.eval_agents)) {
     const auto [a, b] = parse_agent_range(s);
@@ -83,10 +81,10 @@ void run(TrainOptions& o) {
       run.eval_agents.push_back(k);
   }
   run.train = c;
-  if (!o.maps.empty() || o.generated == 0)
+  // The --map files (or the generated default unless --generated plans replace it); the
+  // --generated plans follow (TrainingRunConfig::training_maps).
+  if (!o.maps.empty() || run.generated == 0)
     run.maps = map_sources(o.shared, o.maps);
-  for (const exp::MapSource& s : exp::generated_training_maps(c.seed, o.generated))
-    run.maps.push_back(s);
   run.segmentation = o.segmentation;
   run.checkpoint_every = o.checkpoint_every;
   run.eval_every = o.eval_every;
@@ -97,7 +95,7 @@ void run(TrainOptions& o) {
   if (!c.planner.model_path.empty())
     run.initial_model = c.planner.model_path;
   run.manifest_config = exp::training_identity(c);
-  run.manifest_config["distance_prior"] = o.learning.distance_prior;
+  run.manifest_config["distance_prior"] = c.distance_prior;
   run.validate();
   if (o.sync_every < 1)
     throw ConfigError("sync_every", std::to_string(o.sync_every), "must be >= 1");
@@ -128,15 +126,14 @@ void add_train_command(CLI::App& parent) {
   // Only the planner options training reads (the magdqn rows: the explored rule, the model).
   add_planner_options(*app, o->config.planner,
                       ParamFilter{.reader = "magdqn", .only = {}, .except = {}});
-  app->add_option("--generated", o->generated, "also train on N generated floor plans")
-      ->capture_default_str();
+  add_params(*app, exp::training_run_params(), o->run);
   app->add_option("--agents", o->agents, "team sizes drawn per episode, N or MIN-MAX")
       ->capture_default_str();
   app->add_option("--mode", o->mode, "centralised (one shared network) or decentralised")
       ->capture_default_str();
   add_params(*app, exp::training_params(), o->config,
              ParamFilter{.reader = "", .only = {"episodes", "min-agents-per-node"}, .except = {}});
-  add_learning_options(*app, o->config, o->learning);
+  add_learning_options(*app, o->config);
   app->add_option("--checkpoint-every", o->checkpoint_every, "episodes between checkpoints")
       ->capture_default_str();
   app->add_option("--eval-every", o->eval_every,

@@ -55,25 +55,13 @@ void add_planner_options(CLI::App& app, plan::PlannerConfig& config, const Param
 /// Every planner option.
 void add_planner_options(CLI::App& app, plan::PlannerConfig& config);
 
-/// The learning options whose names the CLI parses before they reach a learn::TrainConfig.
-struct LearningOptions {
-  std::string features = "paper";
-  double distance_prior = 0.0;
-  std::vector<int> widths{32, 32};
-};
-
-/// Adds the options of one MAG-DQN training, shared by `train` and `learning-curves`: the
-/// network (--features, --widths, --chebyshev-order, --distance-prior, --decision,
-/// --train-decision), the reward and discount, the DQN (--lr, --lr-end, --batch, --target-sync,
-/// --replay, --loss, --double-dqn, --no-mask, --n-step, --updates-per-transition), exploration
-/// (--epsilon-*), --max-decisions and --seed. Fills `config` directly and `names` for
-/// apply_learning_options.
-void add_learning_options(CLI::App& app, learn::TrainConfig& config, LearningOptions& names);
-
-/// Parses `names` into `config`: feature set (with its input count and prior) and layer widths
-/// (the reward, discount mode, loss and decision rule come from exp::training_params()). Throws
-/// ConfigError naming the option on a bad name.
-void apply_learning_options(const LearningOptions& names, learn::TrainConfig& config);
+/// Adds the options of one MAG-DQN training, shared by `train` and `learning-curves`: the rows
+/// of exp::training_params() but --episodes and --min-agents-per-node (the network: --features,
+/// --distance-prior, --widths, --chebyshev-order, --decision, --train-decision; the reward and
+/// discount; the DQN: --lr, --lr-end, --batch, --target-sync, --replay, --loss, --double-dqn,
+/// --no-mask, --n-step, --updates-per-transition; exploration, --max-decisions and --seed),
+/// filling `config`.
+void add_learning_options(CLI::App& app, learn::TrainConfig& config);
 
 /// Parses a team-size range "N" or "MIN-MAX"; throws ConfigError otherwise.
 std::pair<int, int> parse_agent_range(const std::string& text);

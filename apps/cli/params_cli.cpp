@@ -34,6 +34,8 @@ std::string param_help(const params::Spec& spec, params::Kind kind) {
   std::string tail;
   if (kind == params::Kind::kInteger || kind == params::Kind::kReal)
     tail = spec.range.describe();
+  if (kind == params::Kind::kIntegers && !spec.range.describe().empty())
+    tail = "each " + spec.range.describe();
   if (kind == params::Kind::kWord) {
     for (const auto& w : spec.words)
       tail += (tail.empty() ? "one of " : ", ") + w;

@@ -53,12 +53,26 @@ void add_params(CLI::App& app, const params::Table<C>& table, C& config,
           name, [&config, &p](std::int64_t) { p.put(config, params::Value{p.flag_sets}); }, help);
       continue;
     }
-    CLI::Option* option = app.add_option_function<std::string>(
-        name,
-        [&config, &p](const std::string& text) {
-          p.put(config, params::parse_value(p.spec, p.kind, text));
-        },
-        help);
+    CLI::Option* option = nullptr;
+    if (p.kind == params::Kind::kIntegers) {
+      // Several values (`--widths 16 16`), each of which may hold commas.
+      option = app.add_option_function<std::vector<std::string>>(
+          name,
+          [&config, &p](const std::vector<std::string>& items) {
+            std::string text;
+            for (const auto& item : items)
+              text += (text.empty() ? "" : " ") + item;
+            p.put(config, params::parse_value(p.spec, p.kind, text));
+          },
+          help);
+    } else {
+      option = app.add_option_function<std::string>(
+          name,
+          [&config, &p](const std::string& text) {
+            p.put(config, params::parse_value(p.spec, p.kind, text));
+          },
+          help);
+    }
     const std::string shown = params::to_text(p.get(config));
     if (!shown.empty())
       option->default_str(shown);
@@ -71,6 +85,9 @@ void add_params(CLI::App& app, const params::Table<C>& table, C& config,
         break;
       case params::Kind::kWord:
         option->type_name("WORD");
+        break;
+      case params::Kind::kIntegers:
+        option->type_name("INT");
         break;
       default:
         option->type_name("TEXT");

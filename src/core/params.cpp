@@ -39,6 +39,14 @@ std::string to_text(const Value& value) {
     return format_number(*d);
   if (const auto* b = std::get_if<bool>(&value))
     return *b ? "true" : "false";
+  if (const auto* list = std::get_if<Integers>(&value)) {
+    std::string out;
+    for (const std::int64_t x : *list)
+      out += (out.empty() ? "" : " ") + std::to_string(x);
+    return out;
+  }
+  if (std::holds_alternative<std::monostate>(value))
+    return "";
   return std::get<std::string>(value);
 }
 
@@ -79,7 +87,20 @@ bool Spec::read_by(std::string_view reader) const {
 }
 
 std::optional<std::string> check_value(const Spec& spec, Kind kind, const Value& value) {
+  // Unset: only an optional row's value, and its default.
+  if (std::holds_alternative<std::monostate>(value))
+    return std::nullopt;
   switch (kind) {
+    case Kind::kIntegers: {
+      const auto& list = std::get<Integers>(value);
+      if (list.empty())
+        return "must list at least one integer" + range_tail(spec.range);
+      for (const std::int64_t x : list) {
+        if (!spec.range.contains(static_cast<double>(x)))
+          return "must list integers" + range_tail(spec.range);
+      }
+      return std::nullopt;
+    }
     case Kind::kInteger: {
       const auto x = static_cast<double>(std::get<std::int64_t>(value));
       if (!spec.range.contains(x))
@@ -113,12 +134,37 @@ std::optional<std::string> check_value(const Spec& spec, Kind kind, const Value&
 
 void require_valid(const Spec& spec, Kind kind, const Value& value) {
   if (auto why = check_value(spec, kind, value))
-    throw ConfigError(spec.field, to_text(value), *why);
+    throw_invalid(spec, value, *why);
+}
+
+void throw_invalid(const Spec& spec, const Value& value, const std::string& expectation) {
+  throw ConfigError(spec.field, to_text(value), expectation);
 }
 
 Value parse_value(const Spec& spec, Kind kind, const std::string& text) {
   Value value;
   switch (kind) {
+    case Kind::kIntegers: {
+      // Items separated by commas or spaces; each one an integer in the range.
+      Integers list;
+      std::string item;
+      const auto take = [&] {
+        if (item.empty())
+          return;
+        list.push_back(std::get<std::int64_t>(parse_value(spec, Kind::kInteger, item)));
+        item.clear();
+      };
+      for (const char c : text) {
+        if (c == ',' || c == ' ') {
+          take();
+        } else {
+          item += c;
+        }
+      }
+      take();
+      value = std::move(list);
+      break;
+    }
     case Kind::kInteger: {
       std::int64_t x = 0;
       const char* end = text.data() + text.size();

@@ -77,6 +77,10 @@ nlohmann::json to_json(const params::Value& value) {
     return *d;
   if (const auto* b = std::get_if<bool>(&value))
     return *b;
+  if (const auto* list = std::get_if<params::Integers>(&value))
+    return *list;
+  if (std::holds_alternative<std::monostate>(value))
+    return nullptr;
   return std::get<std::string>(value);
 }
 

@@ -17,6 +17,7 @@
 #include "magex/exp/trial.hpp"
 #include "magex/learn/magdqn_planner.hpp"
 #include "magex/learn/model_file.hpp"
+#include "magex/learn/node_features.hpp"
 #include "magex/learn/td_loss.hpp"
 #include "magex/map/floorplan.hpp"
 
@@ -34,10 +35,19 @@ int count_fields(std::string_view line) {
 
 }  // namespace
 
+std::vector<MapSource> TrainingRunConfig::training_maps() const {
+  std::vector<MapSource> out = maps;
+  for (const MapSource& s : generated_training_maps(train.seed, generated))
+    out.push_back(s);
+  return out;
+}
+
 void TrainingRunConfig::validate() const {
+  training_run_params().validate(*this);
+  training_params().validate(train);
   train.validate();
   segmentation.validate();
-  if (maps.empty())
+  if (maps.empty() && generated == 0)
     throw ConfigError("maps", "(none)", "training needs at least one map");
   for (const MapSource& m : maps)
     m.validate();
@@ -59,13 +69,22 @@ void TrainingRunConfig::validate() const {
   }
 }
 
+namespace {
+
+// The floor-plan seed of the g-th generated training plan of root seed `seed`.
+std::uint64_t generated_plan_seed(std::uint64_t seed, int g) {
+  return mix_seed(seed, {hash_string("floorplan"), static_cast<std::uint64_t>(g)});
+}
+
+}  // namespace
+
 std::vector<MapSource> generated_training_maps(std::uint64_t seed, int count) {
   if (count < 0)
     throw ConfigError("generated", std::to_string(count), "must be >= 0");
   std::vector<MapSource> out;
   for (int g = 0; g < count; ++g) {
     MapSource s;
-    s.floorplan_seed = mix_seed(seed, {hash_string("floorplan"), static_cast<std::uint64_t>(g)});
+    s.floorplan_seed = generated_plan_seed(seed, g);
     s.floorplan = map::random_floorplan_config(s.floorplan_seed, 50, 120);
     out.push_back(s);
   }
@@ -120,6 +139,62 @@ nlohmann::json training_identity_defaults() {
   for (const auto& [key, value] : recorded.items())
     out.erase(key);
   return out;
+}
+
+}  // namespace
+
+namespace {
+
+// The feature set names of --features, in kFeatureSetNames' order.
+std::vector<std::string> feature_set_words() {
+  std::vector<std::string> words;
+  const std::string_view names = learn::kFeatureSetNames;
+  std::size_t start = 0;
+  while (start < names.size()) {
+    const std::size_t comma = names.find(", ", start);
+    const std::size_t end = comma == std::string_view::npos ? names.size() : comma;
+    words.emplace_back(names.substr(start, end - start));
+    start = end == names.size() ? end : end + 2;
+  }
+  return words;
+}
+
+// The network's input count and distance prior from its feature set and the prior's weight
+// (what --features and --distance-prior set together, in either order). A weight the set has
+// no column for leaves no prior; the --distance-prior row's check refuses it.
+void derive_inputs(learn::TrainConfig& c) {
+  const learn::FeatureSet set = learn::parse_feature_set(c.network.feature_set);
+  c.network.input_features = learn::feature_count(set);
+  c.network.input_prior.clear();
+  if (c.distance_prior != 0.0 && learn::distance_prior_column(set) >= 0)
+    c.network.input_prior = learn::distance_prior(set, c.distance_prior);
+}
+
+// The --generated count of a training's manifest that does not record it (runs recorded before
+// it was): how many of generated_training_maps(its seed, ...) its "maps" list, by name. 0 when
+// the manifest is unreadable (check_resumed_config then says so).
+int recorded_generated(const fs::path& manifest_path) {
+  try {
+    const nlohmann::json config = nlohmann::json::parse(read_file(manifest_path)).at("config");
+    if (config.contains("generated"))
+      return config.at("generated").get<int>();
+    const auto seed = config.at("seed").get<std::uint64_t>();
+    std::vector<std::string> names;
+    for (const auto& m : config.at("maps"))
+      names.push_back(m.get<std::string>());
+    int count = 0;
+    for (;; ++count) {
+      const std::string prefix =
+          "generated-" + std::to_string(generated_plan_seed(seed, count)) + "-";
+      const bool listed = std::any_of(names.begin(), names.end(), [&](const std::string& n) {
+        return n.rfind(prefix, 0) == 0;
+      });
+      if (!listed)
+        return count;
+    }
+  } catch (const std::exception&) {
+    return 0;
+  }
 }
 
 }  // namespace
@@ -316,6 +391,80 @@ const params::Table<learn::TrainConfig>& training_params() {
          .recorded_when_default = false},
         [](const TrainConfig& c) { return c.network.decision; },
         [](TrainConfig& c, const std::string& w) { c.network.decision = w; });
+    // The network's inputs: the feature set (which also sets the input count) and the distance
+    // prior's weight; the identity records the prior they make ("input_prior") and not the
+    // weight, which `train` records beside it.
+    t.word(
+         {.option = "features",
+          .field = "feature_set",
+          .help = "node features",
+          .words = feature_set_words(),
+          .example = "paper+distance",
+          .key = "features"},
+         [](const TrainConfig& c) { return c.network.feature_set; },
+         [](TrainConfig& c, const std::string& w) { c.network.feature_set = w; })
+        .then(derive_inputs);
+    t.number(
+         {.option = "distance-prior",
+          .field = "distance_prior",
+          .help = "add -W x (path distance in mean edge lengths) to every Q-value, a fixed prior "
+                  "the network corrects (with +frontier: the distance to the node's nearest "
+                  "undetected cell); needs a paper+territory feature set; 0 = none",
+          .range = Range::at_least(0),
+          .identity = false},
+         [](auto& c) -> auto& { return c.distance_prior; })
+        .then(derive_inputs)
+        .check([](const TrainConfig& c) -> std::optional<std::string> {
+          const learn::FeatureSet set = learn::parse_feature_set(c.network.feature_set);
+          if (c.distance_prior == 0.0 || learn::distance_prior_column(set) >= 0)
+            return std::nullopt;
+          return "needs a paper+territory feature set, not " + c.network.feature_set;
+        });
+    t.integers(
+        {.option = "widths",
+         .field = "layer_widths",
+         .help = "Chebyshev layer widths",
+         .range = Range::at_least(1),
+         .example = "16"},
+        [](auto& c) -> auto& { return c.network.layer_widths; });
+    t.optional_word(
+        {.option = "train-decision",
+         .field = "train_decision",
+         .help = "decision rule of the training episodes, if not --decision's (the model acts "
+                 "with --decision)",
+         .words = {learn::kSequentialDecision, learn::kJointDecision, learn::kTeamDecision},
+         .example = "joint",
+         .recorded_when_default = false},
+        [](auto& c) -> auto& { return c.train_decision; });
+    t.optional_number(
+        {.option = "lr-end",
+         .field = "learning_rate_end",
+         .help = "learning rate at the last episode, falling linearly from --lr (default: "
+                 "constant --lr)",
+         .range = Range::above(0),
+         .example = "0.001",
+         .key = "lr_end",
+         .recorded_when_default = false},
+        [](auto& c) -> auto& { return c.learning_rate_end; });
+    return t;
+  }();
+  return table;
+}
+#pragma GCC diagnostic pop
+
+#pragma GCC diagnostic push
+#pragma GCC diagnostic ignored "-Wmissing-field-initializers"
+const params::Table<TrainingRunConfig>& training_run_params() {
+  static const params::Table<TrainingRunConfig> table = [] {
+    params::Table<TrainingRunConfig> t;
+    t.number(
+        {.option = "generated",
+         .field = "generated",
+         .help = "also train on N generated floor plans",
+         .range = params::Range::at_least(0),
+         .example = "1",
+         .recorded_when_default = false},
+        [](auto& c) -> auto& { return c.generated; });
     return t;
   }();
   return table;
@@ -323,23 +472,18 @@ const params::Table<learn::TrainConfig>& training_params() {
 #pragma GCC diagnostic pop
 
 nlohmann::json training_identity(const learn::TrainConfig& c) {
-  // The settings the CLI parses from names, then the table's rows (lr, batch, seed, ...; n_step,
-  // state_value, learned_prior and min_agents_per_node only when not the default).
+  // The team sizes and the mode (the command's own --agents and --mode), the prior, the
+  // simulator's and planner's rows training always recorded, then the table's rows.
   nlohmann::json identity = {
       {"agents", std::to_string(c.agents_min) + "-" + std::to_string(c.agents_max)},
       {"mode", learn::to_string(c.mode)},
-      {"features", c.network.feature_set},
+      // The prior --features and --distance-prior make (the weight is not an identity row).
       {"input_prior", c.network.input_prior},
-      {"layer_widths", c.network.layer_widths},
       {"sensor_range_cells", c.sim.sensor_range_cells},
       {"explored_rule", plan::to_string(c.planner.explored_rule)}};
+  // The table's rows: features, layer_widths and the rest; train_decision, lr_end, n_step and
+  // the others recorded only when not the default, so that runs recorded before them resume.
   add_settings(identity, training_params().identity(c));
-  // Only when not the default, so that runs recorded before the option existed still match
-  // (--decision is the table's, recorded only when not the default).
-  if (!c.train_decision.empty())
-    identity["train_decision"] = c.train_decision;
-  if (c.learning_rate_end)
-    identity["lr_end"] = *c.learning_rate_end;
   // The simulator's and the planner's table rows that training reads and the list above does
   // not name (--coverage, --explored-fraction, what is added to the tables later), only when
   // not the default, so that runs recorded before them still resume.
@@ -411,8 +555,9 @@ PreparedTraining prepare_training(const TrainingRunConfig& config, bool quiet) {
     initial = learn::load_model(*config.initial_model,
                                 learn::with_planner_semantics(c.network, c.planner));
   PreparedTraining run;
-  run.maps.reserve(config.maps.size());
-  for (const MapSource& s : config.maps) {
+  const std::vector<MapSource> sources = config.training_maps();
+  run.maps.reserve(sources.size());
+  for (const MapSource& s : sources) {
     run.maps.push_back(prepare(s, config.segmentation, c.sim.sensor_range_cells));
   }
   std::vector<learn::TrainingMap> maps;
@@ -472,16 +617,23 @@ TrainingRunResult run_training(const TrainingRunConfig& config, const fs::path& 
   // The run's options as its manifest records them (the maps are added below).
   nlohmann::json options = config.manifest_config;
   options["segmentation"] = config.segmentation.to_json();
-  // The map settings the files share (or the generated plan's), when not the default.
-  if (!config.maps.empty())
-    add_changed_map_settings(options, config.maps.front());
+  // The map settings the files share (or the first generated plan's), when not the default.
+  const std::vector<MapSource> sources = config.training_maps();
+  if (!sources.empty())
+    add_changed_map_settings(options, sources.front());
+  // The run's own rows (--generated), when not the default.
+  add_settings(options, training_run_params().identity(config));
   if (config.resume && fs::exists(checkpoint)) {
     // The manifest first, so that options other than the run's get the line that names the
     // option (a network of another shape would otherwise fail on the checkpoint's sizes). The
     // checkpoint then checks the seed, features, mode and maps (by name). How the run is spread
     // over processes ("dispatch", with what a distributed run adds at its end) may change.
-    check_resumed_config(dir / "manifest.json", options, {"dispatch", "maps"},
-                         training_identity_defaults());
+    // --generated is compared always; a manifest without it holds the count its map names show.
+    nlohmann::json compared = options;
+    compared["generated"] = config.generated;
+    nlohmann::json defaults = training_identity_defaults();
+    defaults["generated"] = recorded_generated(dir / "manifest.json");
+    check_resumed_config(dir / "manifest.json", compared, {"dispatch", "maps"}, defaults);
     trainer.load_checkpoint(checkpoint);
     log_info("resuming at episode " + std::to_string(trainer.episode()));
   }

@@ -8,8 +8,10 @@
 #include <algorithm>
 #include <chrono>
 #include <filesystem>
+#include <nlohmann/json.hpp>
 #include <string>
 #include <thread>
+#include <utility>
 
 #include "magex/core/files.hpp"
 #include "magex/core/folder_lock.hpp"
@@ -60,6 +62,11 @@ TEST(Options, EveryIdentityRowHasAnExampleValue) {
     }
   }
   for (const auto& p : exp::training_params().params()) {
+    if (p.spec.cli && p.spec.identity && p.kind != params::Kind::kFlag) {
+      EXPECT_FALSE(p.spec.example.empty()) << p.spec.option;
+    }
+  }
+  for (const auto& p : exp::training_run_params().params()) {
     if (p.spec.cli && p.spec.identity && p.kind != params::Kind::kFlag) {
       EXPECT_FALSE(p.spec.example.empty()) << p.spec.option;
     }
@@ -124,6 +131,7 @@ TEST(Options, TrainResumeRefusesEveryChangedTableOption) {
   expect_train_resume_refuses(sim::sim_params(), dir);
   expect_train_resume_refuses(plan::planner_params(), dir);
   expect_train_resume_refuses(exp::training_params(), dir);
+  expect_train_resume_refuses(exp::training_run_params(), dir);
   expect_train_resume_refuses(exp::map_params(), dir);
   expect_train_resume_refuses(exp::segmentation_params(), dir);
   EXPECT_EQ(read_file(dir / "train.csv"), log);  // nothing appended by a refused resume
@@ -133,6 +141,72 @@ TEST(Options, TrainResumeRefusesEveryChangedTableOption) {
   EXPECT_THAT(o.output, HasSubstr("the run was started with --coverage 1.0, the options give 0.95; "
                                   "resume with the options it started with"));
   EXPECT_EQ(testing::run_cli(kOptionsTrain + " --resume --out " + dir.string()).code, 0);
+}
+
+// The options whose value is not one plain number or word: a list (--widths), a feature set that
+// also sets the input count and the prior (--features, --distance-prior), options unset by
+// default (--lr-end, --train-decision) and the generated plans (--generated). A changed one is
+// refused on resume with its name and both values; the same ones resume.
+TEST(Options, TrainResumeRefusesAChangedListFeatureSetUnsetOrGeneratedOption) {
+  const auto dir = testing::make_temp_dir("options") / "kinds";
+  const std::string started =
+      kOptionsTrain + " --features paper+territory --distance-prior 1 --generated 1";
+  ASSERT_EQ(testing::run_cli(started + " --stop-after 1 --out " + dir.string()).code, 0);
+  const auto manifest = nlohmann::json::parse(read_file(dir / "manifest.json")).at("config");
+  EXPECT_EQ(manifest.at("generated"), 1);
+  EXPECT_EQ(manifest.at("distance_prior"), 1.0);
+  EXPECT_EQ(manifest.at("layer_widths"), nlohmann::json::array({32, 32}));
+  EXPECT_FALSE(manifest.contains("lr_end"));
+  EXPECT_FALSE(manifest.contains("train_decision"));
+  const std::pair<const char*, const char*> cases[] = {
+      {"--widths 16 8", "--widths [32,32], the options give [16,8]"},
+      {"--features paper+territory+team",
+       "--features \"paper+territory\", the options give \"paper+territory+team\""},
+      {"--distance-prior 0.5", "--distance-prior 1.0, the options give 0.5"},
+      {"--lr-end 0.001", "--lr-end (unset), the options give 0.001"},
+      {"--train-decision joint", "--train-decision (unset), the options give \"joint\""},
+      {"--generated 2", "--generated 1, the options give 2"},
+  };
+  for (const auto& [change, message] : cases) {
+    const auto o =
+        testing::run_cli(with_change(started, change) + " --resume --out " + dir.string());
+    EXPECT_EQ(o.code, 3) << change << "\n" << o.output;
+    EXPECT_THAT(o.output,
+                HasSubstr("manifest.json: the run was started with " + std::string(message) +
+                          "; resume with the options it started with"))
+        << o.output;
+    EXPECT_EQ(lines(o.output), 1) << o.output;
+  }
+  EXPECT_EQ(testing::run_cli(started + " --resume --out " + dir.string()).code, 0);
+
+  // A run started with the unset options set resumes with them and refuses them dropped.
+  const auto set = testing::make_temp_dir("options") / "set";
+  const std::string with_set = kOptionsTrain + " --lr-end 0.001 --train-decision joint";
+  ASSERT_EQ(testing::run_cli(with_set + " --stop-after 1 --out " + set.string()).code, 0);
+  const auto o =
+      testing::run_cli(kOptionsTrain + " --train-decision joint --resume --out " + set.string());
+  EXPECT_THAT(o.output, HasSubstr("the run was started with --lr-end 0.001, the options give "
+                                  "(unset)"));
+  EXPECT_EQ(testing::run_cli(with_set + " --resume --out " + set.string()).code, 0);
+}
+
+// A training recorded before --generated was (its manifest without "generated") still resumes
+// with the --generated it was started with: the count is read from its maps' names.
+TEST(Options, TrainResumeReadsTheGeneratedCountOfAnEarlierManifestFromItsMaps) {
+  const auto dir = testing::make_temp_dir("options") / "earlier";
+  const std::string started = kOptionsTrain + " --generated 2";
+  ASSERT_EQ(testing::run_cli(started + " --stop-after 1 --out " + dir.string()).code, 0);
+  auto manifest = nlohmann::json::parse(read_file(dir / "manifest.json"));
+  // Without --map the generated plans replace the --map-size one.
+  ASSERT_EQ(manifest.at("config").at("maps").size(), 2u);
+  manifest["config"].erase("generated");
+  write_file_atomic(dir / "manifest.json", manifest.dump(2) + "\n");
+  const auto other =
+      testing::run_cli(kOptionsTrain + " --generated 1 --resume --out " + dir.string());
+  EXPECT_EQ(other.code, 3) << other.output;
+  EXPECT_THAT(other.output,
+              HasSubstr("the run was started with --generated 2, the options give 1"));
+  EXPECT_EQ(testing::run_cli(started + " --resume --out " + dir.string()).code, 0);
 }
 
 TEST(Options, TrainOffersOnlyThePlannerOptionsTrainingReads) {

@@ -6,7 +6,9 @@
 #include <gtest/gtest.h>
 
 #include <limits>
+#include <optional>
 #include <string>
+#include <vector>
 
 #include "magex/core/error.hpp"
 
@@ -142,6 +144,117 @@ TEST(Params, FlagsSetTheirValueAndReadersFilter) {
   EXPECT_TRUE(params::Spec{}.read_by("anything"));
   EXPECT_EQ(params::to_text(params::Value{0.15}), "0.15");
   EXPECT_EQ(params::to_text(params::Value{std::int64_t{-3}}), "-3");
+}
+
+// A config with the value kinds that are not one plain value: a list, an optional number, an
+// optional word, and a word whose row also sets a field that follows from it.
+struct Network {
+  std::vector<int> widths{32, 32};
+  std::optional<double> rate_end;
+  std::string rule;  // empty: unset
+  std::string set = "small";
+  int inputs = 4;
+  double prior = 0.0;
+};
+
+const params::Table<Network>& network_params() {
+  using params::Range;
+  static const params::Table<Network> table = [] {
+    params::Table<Network> t;
+    t.integers(
+        {.option = "widths", .field = "widths", .range = Range::at_least(1)},
+        [](auto& c) -> auto& { return c.widths; });
+    t.optional_number(
+        {.option = "rate-end",
+         .field = "rate_end",
+         .range = Range::above(0),
+         .recorded_when_default = false},
+        [](auto& c) -> auto& { return c.rate_end; });
+    t.optional_word(
+        {.option = "rule",
+         .field = "rule",
+         .words = {"joint", "team"},
+         .recorded_when_default = false},
+        [](auto& c) -> auto& { return c.rule; });
+    t.word(
+         {.option = "set", .field = "set", .words = {"small", "large"}},
+         [](const Network& c) { return c.set; },
+         [](Network& c, const std::string& w) { c.set = w; })
+        .then([](Network& c) { c.inputs = c.set == "large" ? 8 : 4; });
+    t.number(
+         {.option = "prior", .field = "prior", .range = Range::at_least(0)},
+         [](auto& c) -> auto& { return c.prior; })
+        .check([](const Network& c) -> std::optional<std::string> {
+          if (c.prior > 0 && c.set != "large")
+            return "needs the large set, not " + c.set;
+          return std::nullopt;
+        });
+    return t;
+  }();
+  return table;
+}
+
+TEST(Params, ListsParseEachItemInRangeFromSpacesOrCommas) {
+  Network n;
+  network_params().set(n, "widths", "16 8");
+  EXPECT_EQ(n.widths, (std::vector<int>{16, 8}));
+  network_params().set(n, "widths", "4,2");
+  EXPECT_EQ(n.widths, (std::vector<int>{4, 2}));
+  EXPECT_EQ(message_of([&] { network_params().set(n, "widths", "16 0"); }),
+            "option 'widths' = 0: must be >= 1");
+  EXPECT_EQ(message_of([&] { network_params().set(n, "widths", "16 x"); }),
+            "option 'widths' = x: expected an integer >= 1");
+  EXPECT_EQ(message_of([&] { network_params().set(n, "widths", ""); }),
+            "option 'widths' = '': must list at least one integer >= 1");
+  EXPECT_EQ(n.widths, (std::vector<int>{4, 2}));  // a refused value changes nothing
+  EXPECT_EQ(params::to_text(network_params().find("widths")->get(n)), "4 2");
+  n.widths.clear();
+  EXPECT_EQ(message_of([&] { network_params().validate(n); }),
+            "option 'widths' = : must list at least one integer >= 1");
+}
+
+TEST(Params, OptionalRowsAreUnsetByDefaultAndRecordedOnlyWhenSet) {
+  Network n;
+  EXPECT_NO_THROW(network_params().validate(n));  // unset is valid
+  const auto* rate = network_params().find("rate-end");
+  ASSERT_NE(rate, nullptr);
+  EXPECT_TRUE(std::holds_alternative<std::monostate>(rate->get(n)));
+  EXPECT_EQ(params::to_text(rate->get(n)), "");
+  auto keys = [](const auto& identity) {
+    std::vector<std::string> out;
+    for (const auto& [key, value] : identity)
+      out.push_back(key);
+    return out;
+  };
+  EXPECT_THAT(keys(network_params().identity(n)), ElementsAre("widths", "set", "prior"));
+  network_params().set(n, "rate-end", "0.001");
+  network_params().set(n, "rule", "team");
+  ASSERT_TRUE(n.rate_end.has_value());
+  EXPECT_DOUBLE_EQ(*n.rate_end, 0.001);
+  EXPECT_EQ(n.rule, "team");
+  EXPECT_THAT(keys(network_params().identity(n)),
+              ElementsAre("widths", "rate_end", "rule", "set", "prior"));
+  EXPECT_EQ(message_of([&] { network_params().set(n, "rate-end", "0"); }),
+            "option 'rate_end' = 0: must be finite and > 0");
+  EXPECT_EQ(message_of([&] { network_params().set(n, "rule", "alone"); }),
+            "option 'rule' = alone: must be one of joint, team");
+  rate->put(n, params::Value{std::monostate{}});
+  EXPECT_FALSE(n.rate_end.has_value());
+  n.rule = "alone";
+  EXPECT_EQ(message_of([&] { network_params().validate(n); }),
+            "option 'rule' = alone: must be one of joint, team");
+}
+
+TEST(Params, ARowSetsItsDependentFieldsAndChecksItsConstraint) {
+  Network n;
+  network_params().set(n, "set", "large");
+  EXPECT_EQ(n.inputs, 8);
+  network_params().set(n, "prior", "1");
+  EXPECT_NO_THROW(network_params().validate(n));
+  network_params().set(n, "set", "small");
+  EXPECT_EQ(n.inputs, 4);
+  EXPECT_EQ(message_of([&] { network_params().validate(n); }),
+            "option 'prior' = 1: needs the large set, not small");
 }
 
 }  // namespace

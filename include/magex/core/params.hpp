@@ -22,14 +22,20 @@
 
 namespace magex::params {
 
-/// The value of one option: an integer, a real number, a flag or a word (or free text).
-using Value = std::variant<std::int64_t, double, bool, std::string>;
+/// A list of integers (layer widths).
+using Integers = std::vector<std::int64_t>;
 
-/// A value as help texts and error messages show it (numbers as magex::format_number does).
+/// The value of one option: an integer, a real number, a flag, a word (or free text), a list of
+/// integers, or nothing (std::monostate: an optional setting that is unset, its default).
+using Value = std::variant<std::int64_t, double, bool, std::string, Integers, std::monostate>;
+
+/// A value as help texts and error messages show it (numbers as magex::format_number does, a
+/// list as its items separated by spaces, as typed; unset as "").
 std::string to_text(const Value& value);
 
-/// What an option holds; decides how its text is parsed.
-enum class Kind { kInteger, kReal, kFlag, kWord, kText };
+/// What an option holds; decides how its text is parsed. An optional row (Param::optional) holds
+/// a value of its kind or nothing.
+enum class Kind { kInteger, kReal, kFlag, kWord, kText, kIntegers };
 
 /// The allowed interval of a number; unbounded by default.
 struct Range {
@@ -92,6 +98,12 @@ struct Param {
   std::function<void(C&, const Value&)> put;
   /// kFlag: the value that giving the flag sets.
   bool flag_sets = true;
+  /// The field may be unset (std::optional, an empty word): `get` then gives std::monostate,
+  /// which is valid and the default.
+  bool optional = false;
+  /// A constraint between this field and others (a distance prior needs a feature set with the
+  /// distance column): the expectation when `config` breaks it, else nullopt. May be empty.
+  std::function<std::optional<std::string>(const C&)> check;
 };
 
 /// Throws ConfigError(field, text, expectation) unless `text` is a valid value of `spec` of kind
@@ -101,6 +113,9 @@ Value parse_value(const Spec& spec, Kind kind, const std::string& text);
 std::optional<std::string> check_value(const Spec& spec, Kind kind, const Value& value);
 /// Throws ConfigError naming spec.field when `value` is not valid.
 void require_valid(const Spec& spec, Kind kind, const Value& value);
+/// Throws ConfigError(spec.field, to_text(value), expectation).
+[[noreturn]] void throw_invalid(const Spec& spec, const Value& value,
+                                const std::string& expectation);
 
 /// The option table of one config type. Build it once (a function-local static beside the
 /// config) with the add functions; then it validates configs, sets fields from text, lists the
@@ -160,6 +175,108 @@ class Table {
     return *this;
   }
 
+  /// A number that may be unset (its default): `access(c)` returns a reference to a
+  /// std::optional of an arithmetic type.
+  template <class F>
+  Table& optional_number(Spec spec, F access) {
+    using O = std::remove_cvref_t<decltype(access(std::declval<C&>()))>;
+    using T = typename O::value_type;
+    static_assert(std::is_arithmetic_v<T> && !std::is_same_v<T, bool>);
+    Param<C> p;
+    p.spec = std::move(spec);
+    p.kind = std::is_integral_v<T> ? Kind::kInteger : Kind::kReal;
+    p.optional = true;
+    p.get = [access](const C& c) -> Value {
+      const O& o = access(const_cast<C&>(c));
+      if (!o)
+        return std::monostate{};
+      if constexpr (std::is_integral_v<T>) {
+        return static_cast<std::int64_t>(*o);
+      } else {
+        return static_cast<double>(*o);
+      }
+    };
+    p.put = [access](C& c, const Value& v) {
+      if (std::holds_alternative<std::monostate>(v)) {
+        access(c).reset();
+      } else if constexpr (std::is_integral_v<T>) {
+        access(c) = static_cast<T>(std::get<std::int64_t>(v));
+      } else {
+        access(c) = static_cast<T>(std::get<double>(v));
+      }
+    };
+    params_.push_back(std::move(p));
+    return *this;
+  }
+
+  /// A list of integers, each in spec.range: `access(c)` returns a std::vector reference of an
+  /// integral type. Typed as several values (`--widths 16 16`) or one with commas ("16,16").
+  template <class F>
+  Table& integers(Spec spec, F access) {
+    using V = std::remove_cvref_t<decltype(access(std::declval<C&>()))>;
+    using T = typename V::value_type;
+    static_assert(std::is_integral_v<T> && !std::is_same_v<T, bool>);
+    Param<C> p;
+    p.spec = std::move(spec);
+    p.kind = Kind::kIntegers;
+    p.get = [access](const C& c) -> Value {
+      const V& list = access(const_cast<C&>(c));
+      return Integers(list.begin(), list.end());
+    };
+    p.put = [access](C& c, const Value& v) {
+      const Integers& list = std::get<Integers>(v);
+      V& out = access(c);
+      out.clear();
+      for (const std::int64_t x : list)
+        out.push_back(static_cast<T>(x));
+    };
+    params_.push_back(std::move(p));
+    return *this;
+  }
+
+  /// A word from spec.words that may be unset: `access(c)` returns a std::string reference,
+  /// empty when unset (the default).
+  template <class F>
+  Table& optional_word(Spec spec, F access) {
+    Param<C> p;
+    p.spec = std::move(spec);
+    p.kind = Kind::kWord;
+    p.optional = true;
+    p.get = [access](const C& c) -> Value {
+      const std::string& w = access(const_cast<C&>(c));
+      if (w.empty())
+        return std::monostate{};
+      return w;
+    };
+    p.put = [access](C& c, const Value& v) {
+      if (std::holds_alternative<std::monostate>(v)) {
+        access(c).clear();
+      } else {
+        access(c) = std::get<std::string>(v);
+      }
+    };
+    params_.push_back(std::move(p));
+    return *this;
+  }
+
+  /// Makes the last row also set the fields that follow from its own (a feature set's input
+  /// count): `derive(c)` runs after each time the row sets its field.
+  Table& then(std::function<void(C&)> derive) {
+    Param<C>& p = params_.back();
+    p.put = [put = std::move(p.put), derive = std::move(derive)](C& c, const Value& v) {
+      put(c, v);
+      derive(c);
+    };
+    return *this;
+  }
+
+  /// Adds a constraint between the last row's field and others (Param::check): validate()
+  /// refuses a config that breaks it, naming the last row's field.
+  Table& check(std::function<std::optional<std::string>(const C&)> constraint) {
+    params_.back().check = std::move(constraint);
+    return *this;
+  }
+
   /// Free text (a path): `access(c)` returns a std::string reference.
   template <class F>
   Table& text(Spec spec, F access) {
@@ -196,10 +313,17 @@ class Table {
     return nullptr;
   }
 
-  /// Throws ConfigError naming the field of the first option whose value is out of range.
+  /// Throws ConfigError naming the field of the first option whose value is out of range (or
+  /// breaks its row's constraint with other fields).
   void validate(const C& config) const {
-    for (const auto& p : params_)
-      require_valid(p.spec, p.kind, p.get(config));
+    for (const auto& p : params_) {
+      const Value v = p.get(config);
+      require_valid(p.spec, p.kind, v);
+      if (p.check) {
+        if (auto why = p.check(config))
+          throw_invalid(p.spec, v, *why);
+      }
+    }
   }
 
   /// Sets `option` from its text as typed; throws ConfigError naming the field when the text is

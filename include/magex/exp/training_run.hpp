@@ -23,6 +23,9 @@ namespace magex::exp {
 struct TrainingRunConfig {
   learn::TrainConfig train;
   std::vector<MapSource> maps;         ///< files and generated plans, in training order
+  /// Generated office plans trained on after `maps` (generated_training_maps of train.seed;
+  /// `train --generated`), >= 0; recorded as "generated" when not 0.
+  int generated = 0;
   SegmentationSettings segmentation;
   std::int64_t checkpoint_every = 50;  ///< episodes between checkpoints (>= 1)
   std::int64_t eval_every = 0;         ///< episodes between greedy evaluations; 0 = none
@@ -35,8 +38,15 @@ struct TrainingRunConfig {
   bool resume = false;          ///< continue from DIR/checkpoint.bin when it exists
   std::optional<std::filesystem::path> initial_model;  ///< fine-tune this model
   nlohmann::json manifest_config;  ///< the settings recorded in manifest.json, as the caller names them
+  /// `maps`, then the `generated` plans: the maps the run trains on, in order.
+  std::vector<MapSource> training_maps() const;
   void validate() const;
 };
+
+/// The option table of a training run's own settings that are part of its identity: --generated
+/// (docs/cli.md). The run's other settings (checkpoints, evaluation, --stop-after) are the
+/// command's and do not change what is learned.
+const params::Table<TrainingRunConfig>& training_run_params();
 
 /// The training maps `count` generated office plans add: seeds from (root seed, "floorplan", g),
 /// 50-120 cells a side (map::random_floorplan_config).
@@ -49,11 +59,11 @@ struct TrainingRunResult {
   double wall_s = 0.0;
 };
 
-/// The option table of a training's plain settings (docs/cli.md): --episodes, the network's
-/// order and state value, the reward weights, the DQN's (--gamma, --lr, --batch, --target-sync,
-/// --replay, --double-dqn, --no-mask), exploration, the caps, --n-step, --min-agents-per-node and
-/// --seed. The options that name a feature set, reward, discount mode, loss, layer widths or
-/// decision rule are parsed by the CLI (apps/cli/learning_options.cpp).
+/// The option table of a training's settings (docs/cli.md): --episodes, the network (--features
+/// with --distance-prior, which also set the input count and the prior; --widths, the order, the
+/// state value, --decision, --train-decision), the reward and its weights, the discount, the
+/// DQN's (--gamma, --lr, --lr-end, --batch, --target-sync, --replay, --loss, --double-dqn,
+/// --no-mask), exploration, the caps, --n-step, --min-agents-per-node and --seed.
 const params::Table<learn::TrainConfig>& training_params();
 
 /// A training config as JSON (the manifest's record and reproduce's identity): every setting that

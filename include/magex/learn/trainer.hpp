@@ -81,6 +81,10 @@ struct TrainConfig {
   /// model file records network.decision, the rule the trained policy acts with (and the
   /// periodic greedy evaluation uses), so a policy can be trained under "joint" and act "team".
   std::string train_decision;
+  /// W of the distance prior network.input_prior holds (learn::distance_prior of the feature
+  /// set and W; 0 = none), kept so that the prior can be made again when the feature set
+  /// changes. exp::training_params()' --features and --distance-prior rows set both.
+  double distance_prior = 0.0;
   std::uint64_t seed = 1;
   /// Every episode starts here when set (tests, demonstrations); else a uniformly drawn cell
   /// inside some segment of the drawn map. Must then be such a cell on every map.
