@@ -19,74 +19,6 @@
 
 namespace magex::cli {
 
-/// Adds the segmenter parameters that add_segmentation_options does not (doors, assignment,
-/// centres, the distance segmenter); with `with_common`, also the ones it does, under the same
-/// names, for commands that take no --segmenter (segment-eval).
-void add_segmenter_parameter_options(CLI::App& app, seg::SegmenterConfig& config,
-                                     seg::GraphConfig& graph, bool with_common);
-/// Every segmenter and graph parameter as JSON, for manifests.
-nlohmann::json segmenter_json(const seg::SegmenterConfig& c, const seg::GraphConfig& g);
-
-void add_segmenter_parameter_options(CLI::App& app, seg::SegmenterConfig& c, seg::GraphConfig& g,
-                                     bool with_common) {
-  if (with_common) {
-    app.add_option("--seg-density", c.sampling_density,
-                   "sigma: share of free cells sampled as dots, (0, 1]")
-        ->capture_default_str();
-    app.add_option("--seg-lower-vigilance", c.lower_vigilance,
-                   "lambda: lower ART vigilance, (0, 1)")
-        ->capture_default_str();
-    app.add_option("--seg-upper-vigilance", c.upper_vigilance,
-                   "gamma: upper ART vigilance, (0, 1)")
-        ->capture_default_str();
-    app.add_option("--seg-scale", c.vigilance_scale_cells,
-                   "distance at which an ART match value reaches 0, cells")
-        ->capture_default_str();
-    app.add_option("--seg-seed", c.seed, "seed of the dot sampling")->capture_default_str();
-    app.add_option("--graph-threshold", g.distance_threshold,
-                   "edge sparsity threshold on the normalised centre distance, >= 0")
-        ->capture_default_str();
-  }
-  app.add_flag("!--seg-lower-euclidean-only", c.lower_needs_line_of_sight,
-               "lower ART layer matches on distance alone (the paper's Cri1), without the clear "
-               "line check");
-  app.add_flag("!--seg-no-doors", c.door.enabled, "skip door detection");
-  app.add_option("--seg-door-max-width", c.door.max_door_width_cells,
-                 "widest doorway, free cells across")
-      ->capture_default_str();
-  app.add_option("--seg-door-min-widening", c.door.min_widening_cells,
-                 "clearance rise needed on both sides of a doorway, cells")
-      ->capture_default_str();
-  app.add_flag("!--seg-assign-ignores-doors", c.assign_respects_doors,
-               "grow segments through doors in one pass");
-  app.add_option("--seg-sensor-range", c.sensor_range_cells,
-                 "lidar range for re-splitting and the visible fraction, cells")
-      ->capture_default_str();
-  app.add_flag("--seg-centre-at-mean", c.centre_at_segment_mean,
-               "centre = the segment's mean snapped into it (default: the ART centroid)");
-  app.add_option("--seg-room-min-area", c.room_min_area_cells,
-                 "distance segmenter: least room seed area, cells")
-      ->capture_default_str();
-  app.add_option("--seg-room-max-area", c.room_max_area_cells,
-                 "distance segmenter: largest counted room seed area, cells")
-      ->capture_default_str();
-}
-
-nlohmann::json segmenter_json(const seg::SegmenterConfig& c, const seg::GraphConfig& g) {
-  exp::SegmentationSettings settings;
-  settings.segmenter_config = c;
-  settings.graph = g;
-  nlohmann::json j = settings.to_json();
-  j.erase("segmenter");
-  j["door_enabled"] = c.door.enabled;
-  j["door_max_width_cells"] = c.door.max_door_width_cells;
-  j["door_min_widening_cells"] = c.door.min_widening_cells;
-  j["door_widening_search_cells"] = c.door.widening_search_cells;
-  j["door_neighbourhood_cells"] = c.door.neighbourhood_cells;
-  j["door_min_site_angle_deg"] = c.door.min_site_angle_deg;
-  return j;
-}
-
 namespace {
 
 struct SegmentOptions {
@@ -130,7 +62,7 @@ void run(const SegmentOptions& o) {
   std::printf("output     %s/{labels.png,graph.json,map.pgm,segments.png,manifest.json}\n",
               out_dir.string().c_str());
 
-  manifest.config = segmenter_json(config, o.settings.graph);
+  manifest.config = o.settings.segmenter_json();
   manifest.config["segmenter"] = segmenter->name();
   manifest.config["map"] = o.source.path ? o.source.path->string() : std::string("(generated)");
   manifest.config["map_name"] = loaded.name;
@@ -156,8 +88,6 @@ void add_segment_command(CLI::App& parent) {
       "segment a map into regions and write labels.png, graph.json, map.pgm and a picture");
   add_map_options(*app, options->source);
   add_segmentation_options(*app, options->settings);
-  add_segmenter_parameter_options(*app, options->settings.segmenter_config,
-                                  options->settings.graph, false);
   app->add_option("--out", options->out, "output folder (default runs/segment-<utc time>)")
       ->type_name("DIR");
   app->callback([options] { run(*options); });

@@ -14,20 +14,18 @@
 
 #include "commands.hpp"
 #include "magex/core/error.hpp"
-#include "magex/core/version.hpp"
 #include "magex/core/files.hpp"
+#include "magex/core/version.hpp"
 #include "magex/exp/manifest.hpp"
+#include "magex/exp/segmentation_settings.hpp"
 #include "magex/map/map_io.hpp"
 #include "magex/map/map_ops.hpp"
 #include "magex/seg/evaluation.hpp"
 #include "magex/seg/region_graph_builder.hpp"
 #include "magex/seg/segmenter.hpp"
+#include "params_cli.hpp"
 
 namespace magex::cli {
-
-void add_segmenter_parameter_options(CLI::App& app, seg::SegmenterConfig& config,
-                                     seg::GraphConfig& graph, bool with_common);
-nlohmann::json segmenter_json(const seg::SegmenterConfig& c, const seg::GraphConfig& g);
 
 namespace {
 
@@ -40,8 +38,7 @@ struct EvalOptions {
   std::vector<std::string> segmenters = {"art", "art-resplit", "distance"};
   double resplit_fraction = 0.9;
   int repeats = 3;
-  seg::SegmenterConfig config;
-  seg::GraphConfig graph;
+  exp::SegmentationSettings settings;  ///< the segmenter's and the graph's rows (not the name)
   std::string out;
 };
 
@@ -61,7 +58,7 @@ struct Row {
 
 // "art-resplit" is the ART segmenter with re-splitting by visibility.
 std::unique_ptr<seg::Segmenter> make(const std::string& name, const EvalOptions& o) {
-  seg::SegmenterConfig c = o.config;
+  seg::SegmenterConfig c = o.settings.segmenter_config;
   if (name == "art-resplit") {
     c.resplit_min_visible_fraction = o.resplit_fraction;
     return seg::make_segmenter("art", c);
@@ -118,8 +115,7 @@ void run(const EvalOptions& o) {
   manifest.command = "segment-eval";
   manifest.command_line = command_line();
   manifest.started_utc = exp::utc_now_iso8601();
-  o.config.validate();
-  o.graph.validate();
+  o.settings.validate();
   if (o.repeats < 1) throw ConfigError("repeats", std::to_string(o.repeats), "must be >= 1");
   for (const std::string& s : o.segmenters) make(s, o);  // unknown names fail before any work
   const fs::path maps_dir = fs::path(o.maps_dir);
@@ -172,7 +168,7 @@ void run(const EvalOptions& o) {
         const auto t0 = std::chrono::steady_clock::now();
         segmentation = segmenter->segment(working);
         const auto t1 = std::chrono::steady_clock::now();
-        const seg::RegionGraph g = seg::build_region_graph(working, segmentation, o.graph);
+        const seg::RegionGraph g = seg::build_region_graph(working, segmentation, o.settings.graph);
         const auto t2 = std::chrono::steady_clock::now();
         seg_times.push_back(std::chrono::duration<double, std::milli>(t1 - t0).count());
         graph_times.push_back(std::chrono::duration<double, std::milli>(t2 - t1).count());
@@ -185,8 +181,8 @@ void run(const EvalOptions& o) {
       row.free_cells = working.count_free();
       row.score = seg::score_segmentation(segmentation.labels, rooms);
       row.segments = segmentation.num_segments();
-      const seg::SegmentVisibility v =
-          seg::segment_visibility(working, segmentation, o.config.sensor_range_cells);
+      const seg::SegmentVisibility v = seg::segment_visibility(
+          working, segmentation, o.settings.segmenter_config.sensor_range_cells);
       row.visible_mean = v.mean;
       row.visible_worst = v.worst;
       row.seg_ms = median(seg_times);
@@ -207,7 +203,7 @@ void run(const EvalOptions& o) {
   write_file_atomic(out_dir / "results.md",
                     "Produced by: `" + command_line() + "`\n\nHost: " + host_description() +
                         "\n\n" + md);
-  manifest.config = segmenter_json(o.config, o.graph);
+  manifest.config = o.settings.segmenter_json();
   manifest.config["maps_dir"] = maps_dir.string();
   manifest.config["maps"] = names;
   manifest.config["segmenters"] = o.segmenters;
@@ -246,7 +242,10 @@ void add_segment_eval_command(CLI::App& parent) {
   app->add_option("--repeats", options->repeats, "timing repeats (median reported)")
       ->check(CLI::Range(1, 100))
       ->capture_default_str();
-  add_segmenter_parameter_options(*app, options->config, options->graph, true);
+  // The segmentation table's rows but the segmenter's name (--segmenters names them) and
+  // --seg-resplit (--resplit-fraction sets it for art-resplit).
+  add_params(*app, exp::segmentation_params(), options->settings,
+             ParamFilter{.reader = "", .only = {}, .except = {"segmenter", "seg-resplit"}});
   app->add_option("--out", options->out, "output folder (default runs/segment-eval-<utc time>)")
       ->type_name("DIR");
   app->callback([options] { run(*options); });

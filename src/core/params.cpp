@@ -138,7 +138,8 @@ void require_valid(const Spec& spec, Kind kind, const Value& value) {
 }
 
 void throw_invalid(const Spec& spec, const Value& value, const std::string& expectation) {
-  throw ConfigError(spec.field, to_text(value), expectation);
+  const std::string text = to_text(value);
+  throw ConfigError(spec.field, text.empty() ? "''" : text, expectation);
 }
 
 Value parse_value(const Spec& spec, Kind kind, const std::string& text) {
@@ -202,7 +203,7 @@ Value parse_value(const Spec& spec, Kind kind, const std::string& text) {
       break;
   }
   if (auto why = check_value(spec, kind, value))
-    throw ConfigError(spec.field, text, *why);
+    throw ConfigError(spec.field, text.empty() ? "''" : text, *why);
   return value;
 }
 

@@ -79,46 +79,50 @@ const params::Table<SegmentationSettings>& segmentation_params() {
          .example = "0.3",
          .key = "graph_distance_threshold"},
         [](auto& c) -> auto& { return c.graph.distance_threshold; });
-    // Library-only rows (magex segment sets some of them): recorded, checked by the segmenter.
+    // The segmenter's tuning: recorded always (the door rows only when not the default, as
+    // they were added later), checked here and by the segmenter.
     t.flag(
-        {.option = "seg-lower-needs-line-of-sight",
+        {.option = "seg-lower-euclidean-only",
          .field = "lower_needs_line_of_sight",
-         .help = "the lower ART layer also needs a clear line",
-         .cli = false},
-        [](auto& c) -> auto& { return c.segmenter_config.lower_needs_line_of_sight; });
+         .help = "lower ART layer matches on distance alone (the paper's Cri1), without the clear "
+                 "line check"},
+        [](auto& c) -> auto& { return c.segmenter_config.lower_needs_line_of_sight; },
+        /*sets=*/false);
     t.flag(
-        {.option = "seg-assign-respects-doors",
+        {.option = "seg-assign-ignores-doors",
          .field = "assign_respects_doors",
-         .help = "grow segments with door cells closed first",
-         .cli = false},
-        [](auto& c) -> auto& { return c.segmenter_config.assign_respects_doors; });
+         .help = "grow segments through doors in one pass"},
+        [](auto& c) -> auto& { return c.segmenter_config.assign_respects_doors; },
+        /*sets=*/false);
     t.number(
         {.option = "seg-sensor-range",
          .field = "segmenter_sensor_range_cells",
-         .help = "lidar range of re-splitting",
+         .help = "lidar range for re-splitting and the visible fraction",
          .unit = "cells",
-         .key = "sensor_range_cells",
-         .cli = false},
+         .range = Range::at_least(1),
+         .example = "12",
+         .key = "sensor_range_cells"},
         [](auto& c) -> auto& { return c.segmenter_config.sensor_range_cells; });
     t.flag(
         {.option = "seg-centre-at-mean",
          .field = "centre_at_segment_mean",
-         .help = "centre = the segment's mean snapped into it",
-         .cli = false},
+         .help = "centre = the segment's mean snapped into it (default: the ART centroid)"},
         [](auto& c) -> auto& { return c.segmenter_config.centre_at_segment_mean; });
     t.number(
         {.option = "seg-room-min-area",
          .field = "room_min_area_cells",
          .help = "distance segmenter: least room seed area",
          .unit = "cells",
-         .cli = false},
+         .range = Range::at_least(1),
+         .example = "8"},
         [](auto& c) -> auto& { return c.segmenter_config.room_min_area_cells; });
     t.number(
         {.option = "seg-room-max-area",
          .field = "room_max_area_cells",
-         .help = "distance segmenter: largest counted room seed area",
+         .help = "distance segmenter: largest counted room seed area (>= --seg-room-min-area)",
          .unit = "cells",
-         .cli = false},
+         .range = Range::at_least(1),
+         .example = "900"},
         [](auto& c) -> auto& { return c.segmenter_config.room_max_area_cells; });
     t.number(
         {.option = "seg-distance-step",
@@ -134,6 +138,63 @@ const params::Table<SegmentationSettings>& segmentation_params() {
          .key = "graph_min_rejoin_weight",
          .cli = false},
         [](auto& c) -> auto& { return c.graph.min_rejoin_weight; });
+    // Door detection (seg::DoorConfig).
+    t.flag(
+        {.option = "seg-no-doors",
+         .field = "door_enabled",
+         .help = "skip door detection",
+         .recorded_when_default = false},
+        [](auto& c) -> auto& { return c.segmenter_config.door.enabled; }, /*sets=*/false);
+    t.number(
+        {.option = "seg-door-max-width",
+         .field = "door.max_door_width_cells",
+         .help = "widest doorway, free cells across",
+         .unit = "cells",
+         .range = Range::at_least(1),
+         .example = "6",
+         .key = "door_max_width_cells",
+         .recorded_when_default = false},
+        [](auto& c) -> auto& { return c.segmenter_config.door.max_door_width_cells; });
+    t.number(
+        {.option = "seg-door-min-widening",
+         .field = "door.min_widening_cells",
+         .help = "clearance rise needed on both sides of a doorway",
+         .unit = "cells",
+         .range = Range::above(0),
+         .example = "2",
+         .key = "door_min_widening_cells",
+         .recorded_when_default = false},
+        [](auto& c) -> auto& { return c.segmenter_config.door.min_widening_cells; });
+    t.number(
+        {.option = "seg-door-widening-search",
+         .field = "door.widening_search_cells",
+         .help = "how far along a doorway's axis its widening is looked for",
+         .unit = "cells",
+         .range = Range::at_least(1),
+         .key = "door_widening_search_cells",
+         .recorded_when_default = false,
+         .cli = false},
+        [](auto& c) -> auto& { return c.segmenter_config.door.widening_search_cells; });
+    t.number(
+        {.option = "seg-door-neighbourhood",
+         .field = "door.neighbourhood_cells",
+         .help = "radius of a door site's neighbourhood",
+         .unit = "cells",
+         .range = Range::at_least(1),
+         .key = "door_neighbourhood_cells",
+         .recorded_when_default = false,
+         .cli = false},
+        [](auto& c) -> auto& { return c.segmenter_config.door.neighbourhood_cells; });
+    t.number(
+        {.option = "seg-door-min-site-angle",
+         .field = "door.min_site_angle_deg",
+         .help = "least angle between a door site's two wall points",
+         .unit = "degrees",
+         .range = Range::open_closed(0, 180),
+         .key = "door_min_site_angle_deg",
+         .recorded_when_default = false,
+         .cli = false},
+        [](auto& c) -> auto& { return c.segmenter_config.door.min_site_angle_deg; });
     return t;
   }();
   return table;
@@ -148,8 +209,17 @@ void SegmentationSettings::validate() const {
 
 nlohmann::json SegmentationSettings::to_json() const {
   nlohmann::json out = nlohmann::json::object();
-  add_settings(out, segmentation_params().values(*this));
+  // The identity: every row, less the door rows at their default (added after results were
+  // recorded with this object).
+  add_settings(out, segmentation_params().identity(*this));
   out["seed"] = segmenter_config.seed;  // the number, not the text of its row
+  return out;
+}
+
+nlohmann::json SegmentationSettings::segmenter_json() const {
+  nlohmann::json out = to_json();
+  add_settings(out, segmentation_params().values(*this), /*if_absent=*/true);
+  out.erase("segmenter");
   return out;
 }
 

@@ -628,12 +628,21 @@ TrainingRunResult run_training(const TrainingRunConfig& config, const fs::path& 
     // option (a network of another shape would otherwise fail on the checkpoint's sizes). The
     // checkpoint then checks the seed, features, mode and maps (by name). How the run is spread
     // over processes ("dispatch", with what a distributed run adds at its end) may change.
-    // --generated is compared always; a manifest without it holds the count its map names show.
-    nlohmann::json compared = options;
-    compared["generated"] = config.generated;
-    nlohmann::json defaults = training_identity_defaults();
-    defaults["generated"] = recorded_generated(dir / "manifest.json");
-    check_resumed_config(dir / "manifest.json", compared, {"dispatch", "maps"}, defaults);
+    // --generated first: without --map its plans replace the generated default, whose map
+    // settings would otherwise be named. A manifest without it holds the count its map names
+    // show (runs recorded before it was).
+    const fs::path manifest_path = dir / "manifest.json";
+    if (fs::exists(manifest_path)) {
+      const int before = recorded_generated(manifest_path);
+      if (before != config.generated) {
+        throw InputError(manifest_path.string(),
+                         "the run was started with --generated " + std::to_string(before) +
+                             ", the options give " + std::to_string(config.generated) +
+                             "; resume with the options it started with");
+      }
+    }
+    check_resumed_config(manifest_path, options, {"dispatch", "maps", "generated"},
+                         training_identity_defaults());
     trainer.load_checkpoint(checkpoint);
     log_info("resuming at episode " + std::to_string(trainer.episode()));
   }

@@ -3,6 +3,7 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
+#include <nlohmann/json.hpp>
 #include <string>
 
 #include "magex/core/files.hpp"
@@ -14,6 +15,7 @@ namespace magex {
 namespace {
 
 using ::testing::HasSubstr;
+using ::testing::Not;
 using ::testing::StartsWith;
 
 using Outcome = testing::CliOutcome;
@@ -61,6 +63,10 @@ TEST(Segment, ParametersOutOfRangeAreRefused) {
       {"--seg-density 1.5", "'--seg-density' = 1.5: must be in (0, 1]"},
       {"--graph-threshold -0.1", "'--graph-threshold' = -0.1: must be finite and >= 0"},
       {"--segmenter nope", "unknown segmenter 'nope'; known: art, distance"},
+      {"--seg-door-max-width 0", "'--seg-door-max-width' = 0: must be >= 1"},
+      {"--seg-door-min-widening 0", "'--seg-door-min-widening' = 0: must be finite and > 0"},
+      {"--seg-room-min-area 0", "'--seg-room-min-area' = 0: must be >= 1"},
+      {"--seg-sensor-range x", "'--seg-sensor-range' = x: expected an integer >= 1"},
   };
   for (const auto& c : cases) {
     SCOPED_TRACE(c.args);
@@ -68,6 +74,39 @@ TEST(Segment, ParametersOutOfRangeAreRefused) {
         magex_segment_cli("segment " + c.args + " --out " + testing::make_temp_dir("seg").string()),
         2, c.message);
   }
+}
+
+// The tuning and door options come from the segmentation table: `segment` records every one of
+// them (the doors at their default too), and `eval` takes them as well and records a door
+// setting only when it is not the default.
+TEST(Segment, TheManifestRecordsTheTuningAndDoorSettings) {
+  const auto dir = testing::make_temp_dir("seg");
+  const auto plain = magex_segment_cli("segment --out " + (dir / "a").string());
+  ASSERT_EQ(plain.code, 0) << plain.output;
+  const auto a = nlohmann::json::parse(read_file(dir / "a" / "manifest.json")).at("config");
+  EXPECT_EQ(a.at("door_enabled"), true);
+  EXPECT_EQ(a.at("door_max_width_cells"), 4);
+  EXPECT_EQ(a.at("door_min_site_angle_deg"), 120.0);
+  EXPECT_EQ(a.at("lower_needs_line_of_sight"), true);
+  const auto tuned = magex_segment_cli(
+      "segment --seg-no-doors --seg-door-max-width 6 --seg-lower-euclidean-only "
+      "--seg-centre-at-mean --out " +
+      (dir / "b").string());
+  ASSERT_EQ(tuned.code, 0) << tuned.output;
+  const auto b = nlohmann::json::parse(read_file(dir / "b" / "manifest.json")).at("config");
+  EXPECT_EQ(b.at("door_enabled"), false);
+  EXPECT_EQ(b.at("door_max_width_cells"), 6);
+  EXPECT_EQ(b.at("lower_needs_line_of_sight"), false);
+  EXPECT_EQ(b.at("centre_at_segment_mean"), true);
+  const auto eval = testing::run_cli(
+      "eval --map-size 40x40 --agents 1 --trials 1 --planners graph-frontier --seg-no-doors -q "
+      "--out " +
+      (dir / "e").string());
+  ASSERT_EQ(eval.code, 0) << eval.output;
+  const auto e = nlohmann::json::parse(read_file(dir / "e" / "eval_config.json"));
+  const std::string text = e.dump();
+  EXPECT_THAT(text, HasSubstr("\"door_enabled\":false"));
+  EXPECT_THAT(text, Not(HasSubstr("door_max_width_cells")));
 }
 
 TEST(Segment, MapTooSmallToHoldASegmentIsRefused) {

@@ -210,7 +210,7 @@ TEST(Params, ListsParseEachItemInRangeFromSpacesOrCommas) {
   EXPECT_EQ(params::to_text(network_params().find("widths")->get(n)), "4 2");
   n.widths.clear();
   EXPECT_EQ(message_of([&] { network_params().validate(n); }),
-            "option 'widths' = : must list at least one integer >= 1");
+            "option 'widths' = '': must list at least one integer >= 1");
 }
 
 TEST(Params, OptionalRowsAreUnsetByDefaultAndRecordedOnlyWhenSet) {

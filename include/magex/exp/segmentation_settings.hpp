@@ -21,16 +21,23 @@ struct SegmentationSettings {
   /// Throws ConfigError: parameters out of range (segmentation_params() rows, then the
   /// segmenter's and the graph's own checks), unknown segmenter.
   void validate() const;
-  /// Every setting, for manifests and resume checks: segmentation_params().values().
+  /// The settings, for manifests and resume checks: segmentation_params().identity() (every
+  /// row; the door rows only when not the default).
   nlohmann::json to_json() const;
+  /// Every segmenter and graph setting, the door rows at their default too, without the
+  /// segmenter's name: the manifest of `magex segment` and `segment-eval`.
+  nlohmann::json segmenter_json() const;
   /// Records the segmenter's name and parameters in the graph (they go into graph.json).
   void annotate(seg::RegionGraph& region_graph, const std::string& segmenter_name) const;
 };
 
 /// The option table of the segmentation (magex/core/params.hpp, docs/cli.md): --segmenter,
 /// --seg-density, --seg-lower-vigilance, --seg-upper-vigilance, --seg-scale, --seg-seed,
-/// --seg-resplit and --graph-threshold, and library-only rows for the other fields that the
-/// manifests record (their checks are the segmenter's, seg::SegmenterConfig::validate).
+/// --seg-resplit, --graph-threshold, the tuning (--seg-lower-euclidean-only,
+/// --seg-assign-ignores-doors, --seg-sensor-range, --seg-centre-at-mean, --seg-room-min-area,
+/// --seg-room-max-area) and the doors (--seg-no-doors, --seg-door-max-width,
+/// --seg-door-min-widening), and library-only rows for the other fields that the manifests
+/// record (seg::SegmenterConfig::validate and DoorConfig::validate check them too).
 const params::Table<SegmentationSettings>& segmentation_params();
 
 /// Writes a segmentation's files into `dir`: labels.png, graph.json, map.pgm and segments.png
