@@ -99,6 +99,7 @@ void LearningCurvesConfig::validate() const {
   learn::TrainConfig t = train;
   t.agents_min = agents_min;
   t.agents_max = agents_max;
+  training_params().validate(t);  // the rows' constraints (a distance prior's feature set)
   t.validate();
   segmentation.validate();
   map.validate();
