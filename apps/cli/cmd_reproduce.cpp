@@ -81,6 +81,7 @@ void run(ReproduceOptions& o) {
   train.network.feature_set = learn::feature_set_name(features);
   train.network.input_features = learn::feature_count(features);
   train.network.input_prior = learn::distance_prior(features, o.distance_prior);
+  train.distance_prior = o.distance_prior;  // the weight of the prior, as training's row keeps it
   // --model (a planner option) names the model of Table I's magdqn row; without it the run's
   // own centralised model, or with --quick the committed one when run from the repository.
   o.config.table_model = o.config.eval.planner.model_path;
