@@ -29,18 +29,18 @@ CommandRegistrar::CommandRegistrar(std::string name, std::function<void(CLI::App
 void add_map_options(CLI::App& app, exp::MapSource& source,
                      std::vector<std::filesystem::path>* many) {
   if (many != nullptr) {
+    // Several files, each its own MapSource sharing the other rows (map_sources).
     app.add_option("--map", *many,
                    "map files: PNG, PGM or ROS map_server YAML (default: a generated office floor "
                    "plan)")
         ->type_name("PATH...");
-  } else {
-    app.add_option_function<std::string>(
-           "--map", [&source](const std::string& path) { source.path = path; },
-           "map file: PNG, PGM or ROS map_server YAML (default: a generated office floor plan)")
-        ->type_name("PATH");
+    add_params(app, exp::map_params(), source,
+               ParamFilter{.reader = "", .only = {}, .except = {"map"}});
+    return;
   }
-  // --downsample, --crop, --free-threshold, --map-seed, --map-size (exp::map_params()).
+  // --map, --downsample, --crop, --free-threshold, --map-seed, --map-size (exp::map_params()).
   add_params(app, exp::map_params(), source);
+  app.get_option("--map")->type_name("PATH");
 }
 
 void add_sim_options(CLI::App& app, sim::SimConfig& config) {

@@ -24,6 +24,21 @@ const params::Table<MapSource>& map_params() {
   using params::Range;
   static const params::Table<MapSource> table = [] {
     params::Table<MapSource> t;
+    // The file (empty: generated). Not an identity row: eval records it as each map's "path"
+    // (with "(generated)"), a training by the map's name; commands that take several files
+    // declare their own list (add_map_options).
+    t.text(
+        {.option = "map",
+         .field = "path",
+         .help = "map file: PNG, PGM or ROS map_server YAML (default: a generated office floor "
+                 "plan)",
+         .identity = false},
+        [](const MapSource& c) { return c.path ? c.path->string() : std::string(); },
+        [](MapSource& c, const std::string& text) {
+          if (text.empty())
+            throw ConfigError("path", "''", "expected a map file (PNG, PGM or ROS YAML)");
+          c.path = text;
+        });
     t.number(
         {.option = "downsample",
          .field = "downsample",

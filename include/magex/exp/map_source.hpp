@@ -31,9 +31,10 @@ struct MapSource {
 /// throws ConfigError(field, text, "expected a seed, a whole number in [0, 2^64)") otherwise.
 std::uint64_t parse_seed(const std::string& field, const std::string& text);
 
-/// The option table of a map source (magex/core/params.hpp, docs/cli.md): --downsample, --crop,
-/// --free-threshold, --map-seed and --map-size (WIDTHxHEIGHT, recorded as "floorplan_size").
-/// The path (--map, one or several files) is each command's own option.
+/// The option table of a map source (magex/core/params.hpp, docs/cli.md): --map (the file, not
+/// an identity row: its users record it), --downsample, --crop, --free-threshold, --map-seed and
+/// --map-size (WIDTHxHEIGHT, recorded as "floorplan_size"). Commands that take several files
+/// declare --map themselves, as a list of paths.
 const params::Table<MapSource>& map_params();
 
 /// A working map and the name it is reported under (file stem, or `generated-<seed>-WxH`).
