@@ -5,16 +5,22 @@
 #include <array>
 
 #include "magex/core/check.hpp"
+#include "magex/core/error.hpp"
 #include "magex/sim/nearest_controller.hpp"
 
 namespace magex::env {
 
 void NodeDecisions::reset(const map::GridMap& map, const seg::RegionGraph& graph, int num_agents) {
+  if (planner_.explored_rule == plan::ExploredRule::kCellsDetected && !frontier_targets()) {
+    throw ConfigError("explored_rule", "'cells'", "needs --graph-target frontier or view");
+  }
   tracker_.reset(map, graph, planner_.explored_rule, planner_.explored_fraction);
   in_cleanup_.assign(static_cast<std::size_t>(std::max(num_agents, 0)), 0);
   marked_.assign(static_cast<std::size_t>(std::max(num_agents, 0)), -1);
   agent_node_.assign(static_cast<std::size_t>(std::max(num_agents, 0)), -1);
   undetected_.reset(graph);
+  if (view_targets())
+    view_.reset(graph);
 }
 
 int NodeDecisions::target_node(const sim::World& world, int agent) const {
@@ -42,6 +48,10 @@ bool NodeDecisions::on_agent_step(const sim::World& world, int agent) {
     const int node = agent_node_[static_cast<std::size_t>(agent)];
     if (node < 0)
       return false;
+    if (view_targets()) {
+      view_.update(world);
+      return tracker_.is_explored(node) || view_.gain(world.map().index(*a.target)) == 0;
+    }
     return tracker_.is_explored(node) || world.is_detected(world.map().index(*a.target));
   }
   const int node = tracker_.node_at_centre(*a.target);
@@ -63,6 +73,8 @@ bool NodeDecisions::begin_event(const sim::World& world, std::span<const int> id
     if (agent_node_.size() != agents)
       agent_node_.assign(agents, -1);
     undetected_.update(world);
+    if (view_targets())
+      view_.update(world);
     std::erase_if(unexplored, [this](int k) { return undetected_.count(k) == 0; });
     // An idle agent has no node from here on; kExplored keeps the one it had when it can.
     std::vector<int> previous(agents, -1);
@@ -136,7 +148,10 @@ void NodeDecisions::assign_frontier(const sim::World& world, int agent, int node
   // cache keeps for the simulator's path (GraphPlanner::assign).
   const Cell from = world.agent(agent).planning_cell();
   const std::array<int, 1> one{node};
-  undetected_.nearest(world.distances().field(from), one, nearest_);
+  if (view_targets())
+    view_.best(world.distances().field(from), one, nearest_);
+  else
+    undetected_.nearest(world.distances().field(from), one, nearest_);
   const plan::UndetectedCells::Nearest& n = nearest_[static_cast<std::size_t>(node)];
   MAGEX_CHECK(n.cell != plan::UndetectedCells::kNone);
   in_cleanup_[static_cast<std::size_t>(agent)] = 0;

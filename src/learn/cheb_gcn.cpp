@@ -43,8 +43,8 @@ void ChebGcnConfig::validate() const {
   if (!is_decision_rule(decision)) {
     throw ConfigError("decision", decision, "must be 'sequential', 'joint' or 'team'");
   }
-  if (graph_target != "centre" && graph_target != "frontier")
-    throw ConfigError("graph_target", graph_target, "must be 'centre' or 'frontier'");
+  if (graph_target != "centre" && graph_target != "frontier" && graph_target != "view")
+    throw ConfigError("graph_target", graph_target, "must be 'centre', 'frontier' or 'view'");
   if (graph_redecide != "seen" && graph_redecide != "explored")
     throw ConfigError("graph_redecide", graph_redecide, "must be 'seen' or 'explored'");
   if (graph_target == "centre" && graph_redecide != "seen") {

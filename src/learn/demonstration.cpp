@@ -148,7 +148,7 @@ DemoHeader parse_header(std::string bytes, const std::string& source) {
   if (!r.at_end()) {  // the target semantics, recorded when not centre
     h.graph_target = r.get_string(64);
     h.graph_redecide = r.get_string(64);
-    if ((h.graph_target != "centre" && h.graph_target != "frontier") ||
+    if ((h.graph_target != "centre" && h.graph_target != "frontier" && h.graph_target != "view") ||
         (h.graph_redecide != "seen" && h.graph_redecide != "explored"))
       r.fail("unknown target semantics '" + h.graph_target + "/" + h.graph_redecide + "'");
   }
@@ -301,7 +301,7 @@ Demonstrations read_demonstrations(const std::filesystem::path& path) {
 PlannerTeacher::PlannerTeacher(const std::string& planner, const plan::PlannerConfig& config)
     : name_(planner),
       planner_(plan::PlannerRegistry::instance().create(planner, config)),
-      plan_for_all_idle_(config.graph_target == plan::GraphTarget::kFrontier &&
+      plan_for_all_idle_(config.graph_target != plan::GraphTarget::kCentre &&
                          config.graph_redecide == plan::GraphRedecide::kExplored) {
   controller_ = std::make_unique<plan::PlannerController>(*planner_);
 }

@@ -55,7 +55,7 @@ plan::PlannerConfig with_model_semantics(const plan::PlannerConfig& config,
     refuse(true);
   plan::PlannerConfig out = config;
   out.graph_target = target;
-  if (target == plan::GraphTarget::kFrontier) {
+  if (target != plan::GraphTarget::kCentre) {
     if (config.graph_redecide_given && config.graph_redecide != redecide)
       refuse(false);
     out.graph_redecide = redecide;
@@ -65,7 +65,7 @@ plan::PlannerConfig with_model_semantics(const plan::PlannerConfig& config,
 
 ChebGcnConfig with_planner_semantics(ChebGcnConfig network, const plan::PlannerConfig& config) {
   network.graph_target = plan::to_string(config.graph_target);
-  network.graph_redecide = config.graph_target == plan::GraphTarget::kFrontier
+  network.graph_redecide = config.graph_target != plan::GraphTarget::kCentre
                                ? plan::to_string(config.graph_redecide)
                                : std::string("seen");
   return network;

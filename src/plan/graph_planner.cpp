@@ -16,7 +16,8 @@ GraphPlanner::GraphPlanner(const GraphPlanner& other)
       in_cleanup_(other.in_cleanup_),
       targetable_(other.targetable_),
       agent_node_(other.agent_node_),
-      undetected_(other.undetected_) {}
+      undetected_(other.undetected_),
+      view_(other.view_) {}
 
 Capabilities GraphPlanner::capabilities() const {
   Capabilities c;
@@ -30,6 +31,9 @@ void GraphPlanner::reset(const Problem& problem) {
   if (problem.graph == nullptr) {
     throw PlanningError("planner '" + name() + "' needs a region graph, none was given");
   }
+  if (config_.explored_rule == ExploredRule::kCellsDetected && !frontier_targets()) {
+    throw ConfigError("explored_rule", "'cells'", "needs --graph-target frontier or view");
+  }
   try {
     tracker_.reset(*problem.map, *problem.graph, config_.explored_rule, config_.explored_fraction);
   } catch (const PlanningError& e) {
@@ -40,6 +44,8 @@ void GraphPlanner::reset(const Problem& problem) {
   in_cleanup_.assign(static_cast<std::size_t>(std::max(problem.num_agents, 0)), 0);
   agent_node_.assign(static_cast<std::size_t>(std::max(problem.num_agents, 0)), -1);
   undetected_.reset(*problem.graph);
+  if (view_targets())
+    view_.reset(*problem.graph);
   targetable_.clear();
   nearest_used_ = 0;
 }
@@ -85,7 +91,10 @@ const std::vector<UndetectedCells::Nearest>& GraphPlanner::nearest_from(const si
   out.assign(static_cast<std::size_t>(tracker_.num_nodes()), UndetectedCells::Nearest{});
   // One field from the planning cell serves every node; the distance cache keeps it for the
   // simulator, which walks the path to the chosen cell along it.
-  undetected_.nearest(world.distances().field(from), targetable_, out);
+  if (view_targets())
+    view_.best(world.distances().field(from), targetable_, out);
+  else
+    undetected_.nearest(world.distances().field(from), targetable_, out);
   return out;
 }
 
@@ -137,6 +146,8 @@ PlanResult GraphPlanner::plan_frontier(const sim::World& world, std::span<const 
   if (agent_node_.size() != agents)
     agent_node_.assign(agents, -1);
   undetected_.update(world);
+  if (view_targets())
+    view_.update(world);
   nearest_used_ = 0;
   world_ = &world;
   targetable_.clear();
@@ -222,6 +233,10 @@ bool GraphPlanner::on_agent_step(const sim::World& world, int agent) {
     const int node = agent_node_[static_cast<std::size_t>(agent)];
     if (node < 0)
       return false;
+    if (view_targets()) {
+      view_.update(world);
+      return tracker_.is_explored(node) || view_.gain(world.map().index(*a.target)) == 0;
+    }
     return tracker_.is_explored(node) || world.is_detected(world.map().index(*a.target));
   }
   const int node = tracker_.node_at_centre(*a.target);

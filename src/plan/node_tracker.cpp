@@ -85,8 +85,8 @@ void NodeTracker::refresh(int node) {
     return;  // explored never reverts: detection and visits only accumulate
   const Cell c = graph_->nodes[k].centre;
   const bool usable = map_->is_free(c) && (*centre_node_)[map_->index(c)] >= 0;
-  bool done = !usable || visited_[k] != 0;
-  if (!done && rule_ == ExploredRule::kSegmentDetected) {
+  bool done = !usable || (rule_ != ExploredRule::kCellsDetected && visited_[k] != 0);
+  if (!done && rule_ != ExploredRule::kCentreVisited) {
     done = static_cast<double>(detected_[k]) >= fraction_ * static_cast<double>(total_[k]);
   }
   if (done) {

@@ -22,6 +22,8 @@ std::string to_string(ExploredRule rule) {
       return "centre";
     case ExploredRule::kSegmentDetected:
       return "segment";
+    case ExploredRule::kCellsDetected:
+      return "cells";
   }
   return "unknown";
 }
@@ -31,11 +33,21 @@ ExploredRule parse_explored_rule(const std::string& text) {
     return ExploredRule::kCentreVisited;
   if (text == "segment")
     return ExploredRule::kSegmentDetected;
-  throw ConfigError("explored_rule", "'" + text + "'", "expected 'centre' or 'segment'");
+  if (text == "cells")
+    return ExploredRule::kCellsDetected;
+  throw ConfigError("explored_rule", "'" + text + "'", "expected 'centre', 'segment' or 'cells'");
 }
 
 std::string to_string(GraphTarget target) {
-  return target == GraphTarget::kFrontier ? "frontier" : "centre";
+  switch (target) {
+    case GraphTarget::kFrontier:
+      return "frontier";
+    case GraphTarget::kView:
+      return "view";
+    case GraphTarget::kCentre:
+      break;
+  }
+  return "centre";
 }
 
 GraphTarget parse_graph_target(const std::string& text) {
@@ -43,7 +55,9 @@ GraphTarget parse_graph_target(const std::string& text) {
     return GraphTarget::kCentre;
   if (text == "frontier")
     return GraphTarget::kFrontier;
-  throw ConfigError("graph_target", "'" + text + "'", "expected 'centre' or 'frontier'");
+  if (text == "view")
+    return GraphTarget::kView;
+  throw ConfigError("graph_target", "'" + text + "'", "expected 'centre', 'frontier' or 'view'");
 }
 
 std::string to_string(GraphRedecide redecide) {
@@ -68,10 +82,11 @@ const params::Table<PlannerConfig>& planner_params() {
     t.word(
         {.option = "explored-rule",
          .field = "explored_rule",
-         .help = "when a node counts as explored: centre (an agent entered its centre) or "
+         .help = "when a node counts as explored: centre (an agent entered its centre), "
                  "segment (its centre was entered or --explored-fraction of its cells were "
-                 "detected)",
-         .words = {"centre", "segment"},
+                 "detected) or cells (--explored-fraction of its cells were detected; needs "
+                 "--graph-target frontier or view)",
+         .words = {"centre", "segment", "cells"},
          .example = "centre"},
         [](const PlannerConfig& c) { return to_string(c.explored_rule); },
         [](PlannerConfig& c, const std::string& w) { c.explored_rule = parse_explored_rule(w); });
@@ -125,8 +140,10 @@ const params::Table<PlannerConfig>& planner_params() {
         {.option = "graph-target",
          .field = "graph_target",
          .help = "graph planners: what an assigned node means, centre (walk to its centre, the "
-                 "paper's) or frontier (its nearest undetected cell, retargeted when seen)",
-         .words = {"centre", "frontier"},
+                 "paper's), frontier (its nearest undetected cell, retargeted when seen) or view "
+                 "(its cell seeing the most undetected cells per unit of path distance, "
+                 "retargeted when that cell sees none)",
+         .words = {"centre", "frontier", "view"},
          .example = "frontier",
          .recorded_when_default = false,
          .readers = {"graph-frontier", "hungarian", "mtsp", "rollout", "magdqn"}},
@@ -138,8 +155,9 @@ const params::Table<PlannerConfig>& planner_params() {
     t.word(
         {.option = "graph-redecide",
          .field = "graph_redecide",
-         .help = "graph planners under --graph-target frontier: seen (decide again whenever a "
-                 "target cell is seen) or explored (keep the region until it counts explored)",
+         .help = "graph planners under --graph-target frontier or view: seen (decide again "
+                 "whenever a target cell is seen, or sees nothing new) or explored (keep the "
+                 "region until it counts explored)",
          .words = {"seen", "explored"},
          .example = "explored",
          .recorded_when_default = false,
@@ -190,6 +208,11 @@ const params::Table<PlannerConfig>& planner_params() {
 
 void PlannerConfig::validate() const {
   planner_params().validate(*this);
+  if (explored_rule == ExploredRule::kCellsDetected && graph_target == GraphTarget::kCentre) {
+    // Under centre targets an agent standing on a centre whose cells are not all detected would
+    // be sent to it again.
+    throw ConfigError("explored_rule", "'cells'", "needs --graph-target frontier or view");
+  }
   if (rollout_base.empty() || rollout_base == "rollout") {
     throw ConfigError("rollout_base", "'" + rollout_base + "'",
                       "must name a registered planner other than rollout");

@@ -291,8 +291,9 @@ TEST(ModelFile, TargetSemanticsRoundTripAndAMismatchIsOneClearError) {
   std::string odd = text;
   odd.replace(odd.find("\"frontier\""), 10, "\"frontear\"");
   write_file_atomic(dir / "odd.json", odd);
-  EXPECT_THAT([&] { load_model(dir / "odd.json"); },
-              ::testing::ThrowsMessage<InputError>(HasSubstr("must be 'centre' or 'frontier'")));
+  EXPECT_THAT(
+      [&] { load_model(dir / "odd.json"); },
+      ::testing::ThrowsMessage<InputError>(HasSubstr("must be 'centre', 'frontier' or 'view'")));
   // Halves of a switched model trained under different semantics are refused.
   SwitchedModel two{ChebGcn(centre, 1), ChebGcn(frontier, 2), 0.2};
   EXPECT_THAT([&] { save_switched_model(dir / "switch.json", two); },

@@ -66,7 +66,7 @@ TEST(GraphTarget, ParsesAndNamesItsValues) {
     FAIL() << "no error";
   } catch (const ConfigError& e) {
     EXPECT_EQ(std::string(e.what()),
-              "option 'graph_target' = 'door': expected 'centre' or 'frontier'");
+              "option 'graph_target' = 'door': expected 'centre', 'frontier' or 'view'");
   }
   EXPECT_THROW(parse_graph_redecide("never"), ConfigError);
   EXPECT_EQ(PlannerConfig{}.graph_target, GraphTarget::kCentre);  // the paper's, by default

@@ -53,6 +53,32 @@ TEST(NodeTracker, CentreRuleNeedsAVisit) {
   EXPECT_EQ(t.node_at_centre(Cell{0, 0}), -1);
 }
 
+TEST(NodeTracker, CellsRuleIgnoresCentreVisits) {
+  const map::GridMap m = map::GridMap::from_ascii(kTwoRooms);
+  const seg::RegionGraph g = two_room_graph(m);
+  const sim::Lidar lidar(1);
+  sim::World world(m, lidar, Cell{1, 1}, 1);
+  NodeTracker segment;
+  NodeTracker cells;
+  segment.reset(m, g, ExploredRule::kSegmentDetected, 1.0);
+  cells.reset(m, g, ExploredRule::kCellsDetected, 1.0);
+  // Standing on the left centre with a one-cell lidar sees only part of the left room.
+  world.mutable_agent(0).position = g.nodes[0].centre;
+  world.sense_from(g.nodes[0].centre);
+  segment.update(world);
+  cells.update(world);
+  ASSERT_LT(cells.detected_cells(0), cells.segment_cells(0));
+  EXPECT_TRUE(segment.is_explored(0));  // the visit counts
+  EXPECT_FALSE(cells.is_explored(0));   // the undetected cells keep it unexplored
+  for (std::size_t i = 0; i < m.size(); ++i) {
+    if (m.is_free(i) && m.cell(i).x < 5)
+      world.sense_from(m.cell(i));
+  }
+  cells.update(world);
+  EXPECT_EQ(cells.detected_cells(0), cells.segment_cells(0));
+  EXPECT_TRUE(cells.is_explored(0));
+}
+
 TEST(NodeTracker, SegmentRuleCountsDetectedCells) {
   const map::GridMap m = map::GridMap::from_ascii(kTwoRooms);
   const seg::RegionGraph g = two_room_graph(m);

@@ -40,7 +40,7 @@ TEST(ExploredRule, ParseRejectsUnknownNames) {
   const std::string msg = config_error([] { parse_explored_rule("center"); });
   EXPECT_THAT(msg, HasSubstr("explored_rule"));
   EXPECT_THAT(msg, HasSubstr("'center'"));
-  EXPECT_THAT(msg, HasSubstr("'centre' or 'segment'"));
+  EXPECT_THAT(msg, HasSubstr("'centre', 'segment' or 'cells'"));
 }
 
 TEST(PlannerConfig, DefaultsAreValid) {

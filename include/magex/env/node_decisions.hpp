@@ -10,6 +10,7 @@
 #include "magex/plan/node_tracker.hpp"
 #include "magex/plan/planner.hpp"
 #include "magex/plan/undetected_cells.hpp"
+#include "magex/plan/view_gain.hpp"
 #include "magex/seg/region_graph.hpp"
 #include "magex/sim/episode.hpp"
 #include "magex/sim/world.hpp"
@@ -28,6 +29,9 @@ namespace magex::env {
 ///   row-major index) and is asked again when v counts explored or that cell is detected. Under
 ///   plan::GraphRedecide::kExplored an agent whose cell was seen keeps v, retargeted to v's next
 ///   nearest undetected cell without a turn, until v counts explored;
+/// - under plan::GraphTarget::kView as under kFrontier, except that the agent heads for v's cell
+///   with the most view gain per unit of path distance (plan::ViewGain::best) and is asked again
+///   when v counts explored or that cell sees no undetected cell any more;
 /// - once every node counts explored but coverage is short of the target, idle agents follow the
 ///   simulator's built-in rule (sim::NearestUndetectedController) and are asked again when
 ///   their cell is detected.
@@ -72,7 +76,9 @@ class NodeDecisions {
   /// The node `agent` heads for (its centre, or under kFrontier one of its undetected cells), or
   /// -1 (idle, or in clean-up).
   int target_node(const sim::World& world, int agent) const;
-  bool frontier_targets() const { return planner_.graph_target == plan::GraphTarget::kFrontier; }
+  /// True under kFrontier and kView (targets among a node's cells).
+  bool frontier_targets() const { return planner_.graph_target != plan::GraphTarget::kCentre; }
+  bool view_targets() const { return planner_.graph_target == plan::GraphTarget::kView; }
 
  private:
   plan::PlannerConfig planner_;
@@ -84,6 +90,7 @@ class NodeDecisions {
   std::vector<std::pair<int, int>> assigned_;
   // The frontier target semantics.
   plan::UndetectedCells undetected_;
+  plan::ViewGain view_;          ///< kView only
   std::vector<int> agent_node_;  ///< kFrontier: per agent, the node of its target, or -1
   std::vector<plan::UndetectedCells::Nearest> nearest_;
   void assign_frontier(const sim::World& world, int agent, int node,

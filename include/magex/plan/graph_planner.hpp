@@ -8,6 +8,7 @@
 #include "magex/plan/node_tracker.hpp"
 #include "magex/plan/planner.hpp"
 #include "magex/plan/undetected_cells.hpp"
+#include "magex/plan/view_gain.hpp"
 #include "magex/sim/nearest_controller.hpp"
 
 namespace magex::plan {
@@ -30,6 +31,11 @@ namespace magex::plan {
 ///   decides only for the agents whose node counts explored (or that were idle already).
 ///   Distances come from one field per distinct planning cell and decision event (the World's
 ///   distance cache), scanned over the per-node undetected cells (UndetectedCells).
+/// - kView: as kFrontier (the same targetable nodes, re-decide rules and costs), except that an
+///   agent assigned to node v heads for v's reachable cell c that maximises gain(c) / (1 + d(c)),
+///   gain the number of undetected cells c sees and d the path distance from the agent's
+///   planning cell (ViewGain::best), and that its target counts as seen once it sees no
+///   undetected cell any more.
 ///
 /// Clean-up: when every node counts explored but coverage is still below the target (possible
 /// under kSegmentDetected with explored_fraction < 1, or when a centre's view misses cells of its
@@ -84,7 +90,9 @@ class GraphPlanner : public Planner {
   /// kFrontier to its nearest undetected cell (kUnreachable when it holds none). During
   /// assign_nodes only.
   double node_distance(const sim::World& world, Cell from, int node);
-  bool frontier_targets() const { return config_.graph_target == GraphTarget::kFrontier; }
+  /// True under kFrontier and kView (targets among a region's cells, re-decided when seen).
+  bool frontier_targets() const { return config_.graph_target != GraphTarget::kCentre; }
+  bool view_targets() const { return config_.graph_target == GraphTarget::kView; }
   const PlannerConfig& config() const { return config_; }
   const Problem& problem() const { return problem_; }
   /// For clone() in implementations: copies the per-episode state (tracker, clean-up flags).
@@ -103,6 +111,7 @@ class GraphPlanner : public Planner {
   std::vector<int> targetable_;
   std::vector<int> agent_node_;  // kFrontier: per agent, the node of its target, or -1
   UndetectedCells undetected_;
+  ViewGain view_;                      // kView only
   const sim::World* world_ = nullptr;  // the world of the decision in progress
   // Per decision event: the nearest undetected cell of every targetable node from a few cells.
   std::vector<Cell> nearest_source_;

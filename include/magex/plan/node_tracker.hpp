@@ -16,8 +16,9 @@ namespace magex::plan {
 /// Tracks which region-graph nodes count as explored under the shared ExploredRule, for every
 /// graph planner (and MAG-DQN). A node is explored when an agent has entered its centre, or, under
 /// kSegmentDetected, when at least `explored_fraction` of its segment's reachable cells have been
-/// detected. A node whose centre is not a reachable free cell cannot be targeted and counts as
-/// explored from the start (a warning names it).
+/// detected; under kCellsDetected only the latter counts (entering the centre does not). A node
+/// whose centre is not a reachable free cell cannot be targeted and counts as explored from the
+/// start (a warning names it).
 ///
 /// Detected counts per segment are kept incrementally from the World's detection log: update()
 /// reads only the cells detected since its last call. Centre visits are taken from the agents'

@@ -25,10 +25,13 @@ namespace magex::plan {
 enum class ExploredRule {
   kCentreVisited,    ///< an agent has entered the node's centre cell
   kSegmentDetected,  ///< the centre was visited, or >= explored_fraction of its cells detected
+  kCellsDetected,    ///< >= explored_fraction of its cells detected, whoever entered the centre
+                     ///< (for GraphTarget::kFrontier and kView: a centre that misses cells behind
+                     ///< furniture leaves its node targetable)
 };
-/// "centre" or "segment".
+/// "centre", "segment" or "cells".
 std::string to_string(ExploredRule rule);
-/// Parses "centre" or "segment"; throws ConfigError otherwise.
+/// Parses "centre", "segment" or "cells"; throws ConfigError otherwise.
 ExploredRule parse_explored_rule(const std::string& text);
 
 /// What a graph planner's agent heads for once it is assigned a region-graph node; one rule for
@@ -37,15 +40,18 @@ enum class GraphTarget {
   kCentre,    ///< the node's centre cell (Luo et al. 2019; the default)
   kFrontier,  ///< the region's nearest undetected reachable cell from the agent, retargeted when
               ///< seen
+  kView,      ///< the region's cell that sees the most undetected cells per unit of path distance
+              ///< from the agent (ViewGain), retargeted when it sees none any more
 };
-/// "centre" or "frontier".
+/// "centre", "frontier" or "view".
 std::string to_string(GraphTarget target);
-/// Parses "centre" or "frontier"; throws ConfigError otherwise.
+/// Parses "centre", "frontier" or "view"; throws ConfigError otherwise.
 GraphTarget parse_graph_target(const std::string& text);
 
-/// Under GraphTarget::kFrontier, which event re-decides an agent's node.
+/// Under GraphTarget::kFrontier and kView, which event re-decides an agent's node.
 enum class GraphRedecide {
-  kSeen,      ///< a new decision whenever the agent's target cell is seen (the default)
+  kSeen,      ///< a new decision whenever the agent's target cell is seen (under kView: sees no
+              ///< undetected cell any more; the default)
   kExplored,  ///< the agent keeps its region (next nearest undetected cell) until it is explored
 };
 /// "seen" or "explored".
