@@ -381,73 +381,81 @@ TEST(Environment, FrontierTargetsHeadForTheNearestUndetectedCellAndAreAskedAgain
 // The Hungarian planner under frontier targets as a teacher (each target cell labelled with
 // the node whose segment holds it): its labels replay its own episode, under the team rule
 // (--graph-redecide seen, the whole team re-solved) and the joint rule (explored: idle agents
-// only, each kept on its region until it counts explored).
+// only, each kept on its region until it counts explored); under frontier targets with the
+// segment and cells explored rules, and under view targets with the cells rule.
 TEST(Environment, AFrontierTargetHungarianTeacherReplaysItsEpisode) {
-  for (const plan::GraphRedecide redecide :
-       {plan::GraphRedecide::kSeen, plan::GraphRedecide::kExplored}) {
-    plan::PlannerConfig pc;
-    pc.graph_target = plan::GraphTarget::kFrontier;
-    pc.graph_redecide = redecide;
-    for (std::uint64_t seed = 1; seed <= 3; ++seed) {
-      const map::GridMap m = plan::testutil::random_connected_map(36, 24, 0.25, seed);
-      const seg::RegionGraph g = plan::testutil::tile_region_graph(m, 6);
-      const Cell start = plan::testutil::random_free_cell(m, seed + 10);
-      for (int agents : {1, 3, 5}) {
-        SCOPED_TRACE(plan::testutil::describe(seed, m, start, agents) + " " +
-                     plan::to_string(redecide));
-        plan::Problem p;
-        p.map = &m;
-        p.graph = &g;
-        p.start = start;
-        p.num_agents = agents;
-        plan::HungarianPlanner reference{pc};
-        reference.reset(p);
-        plan::PlannerController reference_controller(reference);
-        const sim::EpisodeResult expected =
-            sim::run_episode(m, start, agents, reference_controller, sim::SimConfig{});
+  const std::vector<std::pair<plan::GraphTarget, plan::ExploredRule>> semantics = {
+      {plan::GraphTarget::kFrontier, plan::ExploredRule::kSegmentDetected},
+      {plan::GraphTarget::kFrontier, plan::ExploredRule::kCellsDetected},
+      {plan::GraphTarget::kView, plan::ExploredRule::kCellsDetected}};
+  for (const auto& [target, rule] : semantics)
+    for (const plan::GraphRedecide redecide :
+         {plan::GraphRedecide::kSeen, plan::GraphRedecide::kExplored}) {
+      plan::PlannerConfig pc;
+      pc.graph_target = target;
+      pc.graph_redecide = redecide;
+      pc.explored_rule = rule;
+      for (std::uint64_t seed = 1; seed <= 3; ++seed) {
+        const map::GridMap m = plan::testutil::random_connected_map(36, 24, 0.25, seed);
+        const seg::RegionGraph g = plan::testutil::tile_region_graph(m, 6);
+        const Cell start = plan::testutil::random_free_cell(m, seed + 10);
+        for (int agents : {1, 3, 5}) {
+          SCOPED_TRACE(plan::testutil::describe(seed, m, start, agents) + " " +
+                       plan::to_string(target) + " " + plan::to_string(rule) + " " +
+                       plan::to_string(redecide));
+          plan::Problem p;
+          p.map = &m;
+          p.graph = &g;
+          p.start = start;
+          p.num_agents = agents;
+          plan::HungarianPlanner reference{pc};
+          reference.reset(p);
+          plan::PlannerController reference_controller(reference);
+          const sim::EpisodeResult expected =
+              sim::run_episode(m, start, agents, reference_controller, sim::SimConfig{});
 
-        EnvConfig c;
-        c.planner = pc;
-        c.decision =
-            redecide == plan::GraphRedecide::kSeen ? DecisionRule::kTeam : DecisionRule::kJoint;
-        Environment env(c);
-        plan::HungarianPlanner teacher{pc};
-        teacher.reset(p);
-        plan::PlannerController watcher(teacher);
-        env.set_watcher(&watcher);
-        env.reset({"random", &m, &g}, agents, start);
-        int labelled_turns = 0;
-        while (!env.done()) {
-          const Turn& turn = env.turn();
-          // The teacher plans for every idle agent of the event, as the simulator asks it (those
-          // kept on their region get no turn).
-          std::vector<int> idle;
-          for (int j = 0; j < env.world().num_agents(); ++j) {
-            if (!env.world().agent(j).target)
-              idle.push_back(j);
+          EnvConfig c;
+          c.planner = pc;
+          c.decision =
+              redecide == plan::GraphRedecide::kSeen ? DecisionRule::kTeam : DecisionRule::kJoint;
+          Environment env(c);
+          plan::HungarianPlanner teacher{pc};
+          teacher.reset(p);
+          plan::PlannerController watcher(teacher);
+          env.set_watcher(&watcher);
+          env.reset({"random", &m, &g}, agents, start);
+          int labelled_turns = 0;
+          while (!env.done()) {
+            const Turn& turn = env.turn();
+            // The teacher plans for every idle agent of the event, as the simulator asks it (those
+            // kept on their region get no turn).
+            std::vector<int> idle;
+            for (int j = 0; j < env.world().num_agents(); ++j) {
+              if (!env.world().agent(j).target)
+                idle.push_back(j);
+            }
+            const plan::PlanResult targets = teacher.plan(env.world(), idle);
+            std::vector<int> labels(turn.agents.size(), -1);
+            for (const sim::Assignment& a : targets.assignments) {
+              const auto row = std::find(turn.agents.begin(), turn.agents.end(), a.agent);
+              if (row != turn.agents.end())
+                labels[static_cast<std::size_t>(row - turn.agents.begin())] = g.label(a.target);
+            }
+            ++labelled_turns;
+            env.step(labels);
           }
-          const plan::PlanResult targets = teacher.plan(env.world(), idle);
-          std::vector<int> labels(turn.agents.size(), -1);
-          for (const sim::Assignment& a : targets.assignments) {
-            const auto row = std::find(turn.agents.begin(), turn.agents.end(), a.agent);
-            if (row != turn.agents.end())
-              labels[static_cast<std::size_t>(row - turn.agents.begin())] = g.label(a.target);
+          EXPECT_GT(labelled_turns, 0);
+          const sim::EpisodeResult& got = env.result();
+          ASSERT_EQ(got.decision_log.size(), expected.decision_log.size());
+          for (std::size_t i = 0; i < got.decision_log.size(); ++i) {
+            EXPECT_EQ(got.decision_log[i].agent, expected.decision_log[i].agent) << i;
+            EXPECT_EQ(got.decision_log[i].target, expected.decision_log[i].target) << i;
+            EXPECT_EQ(got.decision_log[i].t, expected.decision_log[i].t) << i;
           }
-          ++labelled_turns;
-          env.step(labels);
+          EXPECT_EQ(got.mean_distance, expected.mean_distance);
         }
-        EXPECT_GT(labelled_turns, 0);
-        const sim::EpisodeResult& got = env.result();
-        ASSERT_EQ(got.decision_log.size(), expected.decision_log.size());
-        for (std::size_t i = 0; i < got.decision_log.size(); ++i) {
-          EXPECT_EQ(got.decision_log[i].agent, expected.decision_log[i].agent) << i;
-          EXPECT_EQ(got.decision_log[i].target, expected.decision_log[i].target) << i;
-          EXPECT_EQ(got.decision_log[i].t, expected.decision_log[i].t) << i;
-        }
-        EXPECT_EQ(got.mean_distance, expected.mean_distance);
       }
     }
-  }
 }
 
 }  // namespace
