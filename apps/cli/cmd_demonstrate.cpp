@@ -127,6 +127,7 @@ void run(const DemonstrateOptions& o) {
       learn::with_planner_semantics({}, config.environment.planner);
   header.graph_target = semantics.graph_target;
   header.graph_redecide = semantics.graph_redecide;
+  header.explored_rule = semantics.explored_rule;
   for (const exp::MapSource& s : sources) {
     prepared.push_back(exp::prepare(s, o.segmentation, o.sim.sensor_range_cells));
     const exp::PreparedMap& p = prepared.back();

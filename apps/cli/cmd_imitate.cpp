@@ -69,6 +69,7 @@ void run(ImitateOptions& o) {
   c.network.decision = o.decision.empty() ? demos->header.decision : o.decision;
   c.network.graph_target = demos->header.graph_target;  // what the teacher's episodes played
   c.network.graph_redecide = demos->header.graph_redecide;
+  c.network.explored_rule = demos->header.explored_rule;
   c.value_loss = learn::parse_value_loss(o.value_loss);
   c.validate();
   if (o.checkpoint_every < 1)

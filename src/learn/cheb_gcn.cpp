@@ -47,6 +47,10 @@ void ChebGcnConfig::validate() const {
     throw ConfigError("graph_target", graph_target, "must be 'centre', 'frontier' or 'view'");
   if (graph_redecide != "seen" && graph_redecide != "explored")
     throw ConfigError("graph_redecide", graph_redecide, "must be 'seen' or 'explored'");
+  if (!explored_rule.empty() && explored_rule != "cells")
+    throw ConfigError("explored_rule", explored_rule, "must be 'cells' or absent");
+  if (explored_rule == "cells" && graph_target == "centre")
+    throw ConfigError("explored_rule", explored_rule, "needs graph_target 'frontier' or 'view'");
   if (graph_target == "centre" && graph_redecide != "seen") {
     throw ConfigError("graph_redecide", graph_redecide,
                       "must be 'seen' under graph_target 'centre' (it plays no part there)");

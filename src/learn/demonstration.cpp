@@ -47,10 +47,12 @@ std::string header_bytes(const DemoHeader& h) {
     w.put_span(m.graph->columns());
     w.put_span(m.graph->values());
   }
-  if (h.graph_target != "centre" || h.graph_redecide != "seen") {
+  if (h.graph_target != "centre" || h.graph_redecide != "seen" || !h.explored_rule.empty()) {
     w.put_string(h.graph_target);
     w.put_string(h.graph_redecide);
   }
+  if (!h.explored_rule.empty())
+    w.put_string(h.explored_rule);
   return w.take();
 }
 
@@ -151,6 +153,11 @@ DemoHeader parse_header(std::string bytes, const std::string& source) {
     if ((h.graph_target != "centre" && h.graph_target != "frontier" && h.graph_target != "view") ||
         (h.graph_redecide != "seen" && h.graph_redecide != "explored"))
       r.fail("unknown target semantics '" + h.graph_target + "/" + h.graph_redecide + "'");
+  }
+  if (!r.at_end()) {  // the explored rule, recorded when cells
+    h.explored_rule = r.get_string(64);
+    if (h.explored_rule != "cells")
+      r.fail("unknown explored rule '" + h.explored_rule + "'");
   }
   if (!r.at_end())
     r.fail("bytes left over after the header");
@@ -263,7 +270,8 @@ DemoWriter::DemoWriter(const std::filesystem::path& path, const DemoHeader& head
         else if (old.teacher != header.teacher)
           field = "teacher ('" + old.teacher + "' and '" + header.teacher + "')";
         else if (old.graph_target != header.graph_target ||
-                 old.graph_redecide != header.graph_redecide)
+                 old.graph_redecide != header.graph_redecide ||
+                 old.explored_rule != header.explored_rule)
           field = "target semantics ('" + old.graph_target + "/" + old.graph_redecide + "' and '" +
                   header.graph_target + "/" + header.graph_redecide + "')";
         throw InputError(path_.string(), "was recorded with another " + field +

@@ -27,6 +27,7 @@ ChebGcnConfig with_demo_semantics(ChebGcnConfig network,
   MAGEX_CHECK(demos != nullptr);
   network.graph_target = demos->header.graph_target;
   network.graph_redecide = demos->header.graph_redecide;
+  network.explored_rule = demos->header.explored_rule;
   return network;
 }
 
@@ -169,7 +170,8 @@ std::pair<Demonstrations, std::vector<bool>> merge_demonstrations(Demonstrations
                                                                   Demonstrations b,
                                                                   const std::string& b_source) {
   if (a.header.graph_target != b.header.graph_target ||
-      a.header.graph_redecide != b.header.graph_redecide) {
+      a.header.graph_redecide != b.header.graph_redecide ||
+      a.header.explored_rule != b.header.explored_rule) {
     throw InputError(b_source, "recorded under target semantics '" + b.header.graph_target + "/" +
                                    b.header.graph_redecide +
                                    "', the training demonstrations under '" +
@@ -209,7 +211,8 @@ ImitationTrainer::ImitationTrainer(const ImitationConfig& config,
   // The model records the target semantics the teacher's episodes were played under.
   config_.network = with_demo_semantics(config_.network, demos_);
   if (network_.config().graph_target != h.graph_target ||
-      network_.config().graph_redecide != h.graph_redecide) {
+      network_.config().graph_redecide != h.graph_redecide ||
+      network_.config().explored_rule != h.explored_rule) {
     throw ConfigError("graph_target",
                       network_.config().graph_target + "/" + network_.config().graph_redecide,
                       "the initial network must be trained under the demonstrations' target "

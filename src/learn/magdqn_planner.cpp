@@ -60,6 +60,16 @@ plan::PlannerConfig with_model_semantics(const plan::PlannerConfig& config,
       refuse(false);
     out.graph_redecide = redecide;
   }
+  if (!model.explored_rule.empty()) {
+    const plan::ExploredRule rule = plan::parse_explored_rule(model.explored_rule);
+    if (config.explored_rule_given && config.explored_rule != rule) {
+      throw InputError(where, "trained under " + semantics_text(model) +
+                                  ", the options ask for --explored-rule " +
+                                  plan::to_string(config.explored_rule) +
+                                  " (drop the option to run the model as trained)");
+    }
+    out.explored_rule = rule;
+  }
   return out;
 }
 
@@ -68,6 +78,9 @@ ChebGcnConfig with_planner_semantics(ChebGcnConfig network, const plan::PlannerC
   network.graph_redecide = config.graph_target != plan::GraphTarget::kCentre
                                ? plan::to_string(config.graph_redecide)
                                : std::string("seen");
+  // Only the cells rule is recorded, so files trained under the others stay as they were.
+  network.explored_rule =
+      config.explored_rule == plan::ExploredRule::kCellsDetected ? std::string("cells") : "";
   return network;
 }
 

@@ -122,6 +122,8 @@ nlohmann::json network_json(const ChebGcn& network) {
     doc["graph_target"] = config.graph_target;
     doc["graph_redecide"] = config.graph_redecide;
   }
+  if (!config.explored_rule.empty())
+    doc["explored_rule"] = config.explored_rule;
   doc["parameter_count"] = network.parameter_count();
   nlohmann::json params = nlohmann::json::array();
   for (float p : network.parameters()) params.push_back(p);
@@ -169,6 +171,8 @@ ChebGcn network_from_json(const nlohmann::json& doc, const std::string& where,
     config.graph_target = field<std::string>(doc, where, "graph_target");
   if (doc.contains("graph_redecide"))
     config.graph_redecide = field<std::string>(doc, where, "graph_redecide");
+  if (doc.contains("explored_rule"))
+    config.explored_rule = field<std::string>(doc, where, "explored_rule");
   try {
     config.validate();
   } catch (const ConfigError& e) {
@@ -219,7 +223,8 @@ ChebGcn network_from_json(const nlohmann::json& doc, const std::string& where,
                                   "' (--decision)");
     }
     if (config.graph_target != expected->graph_target ||
-        config.graph_redecide != expected->graph_redecide) {
+        config.graph_redecide != expected->graph_redecide ||
+        config.explored_rule != expected->explored_rule) {
       throw InputError(where, "trained under " + semantics_text(config) + ", the options ask for " +
                                   semantics_text(*expected));
     }
@@ -275,6 +280,8 @@ std::string semantics_text(const ChebGcnConfig& config) {
   std::string text = "--graph-target " + config.graph_target;
   if (config.graph_target != "centre")
     text += " --graph-redecide " + config.graph_redecide;
+  if (!config.explored_rule.empty())
+    text += " --explored-rule " + config.explored_rule;
   return text;
 }
 
@@ -341,6 +348,8 @@ void check_switched_model(const SwitchedModel& model, const std::string& where) 
     differ("graph target", a.graph_target, b.graph_target);
   if (a.graph_redecide != b.graph_redecide)
     differ("graph redecide", a.graph_redecide, b.graph_redecide);
+  if (a.explored_rule != b.explored_rule)
+    differ("explored rule", a.explored_rule, b.explored_rule);
 }
 
 }  // namespace magex::learn

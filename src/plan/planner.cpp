@@ -89,7 +89,10 @@ const params::Table<PlannerConfig>& planner_params() {
          .words = {"centre", "segment", "cells"},
          .example = "centre"},
         [](const PlannerConfig& c) { return to_string(c.explored_rule); },
-        [](PlannerConfig& c, const std::string& w) { c.explored_rule = parse_explored_rule(w); });
+        [](PlannerConfig& c, const std::string& w) {
+          c.explored_rule = parse_explored_rule(w);
+          c.explored_rule_given = true;
+        });
     t.number(
         {.option = "explored-fraction",
          .field = "explored_fraction",

@@ -501,6 +501,28 @@ TEST(Demonstrations, RecordTheirTargetSemanticsAndTheStudentInheritsThem) {
   ChebGcn centre_network(tiny_config().network, 1);
   EXPECT_THAT([&] { ImitationTrainer(tiny_config(), recorded, centre_network); },
               ::testing::ThrowsMessage<ConfigError>(HasSubstr("target semantics")));
+
+  // The cells explored rule rides after the target semantics, reads back, refuses a resume
+  // without it, and the student records it.
+  const std::filesystem::path cells_dir = magex::testing::make_temp_dir("demo_cells");
+  DemoHeader cells = frontier;
+  cells.explored_rule = "cells";
+  {
+    DemoWriter w(cells_dir, cells, false);
+    w.append(demos->episodes[0]);
+  }
+  EXPECT_EQ(frontier_bytes.find("cells"), std::string::npos);
+  const Demonstrations cells_back = read_demonstrations(cells_dir);
+  EXPECT_EQ(cells_back.header.explored_rule, "cells");
+  EXPECT_EQ(back.header.explored_rule, "");
+  EXPECT_THAT([&] { DemoWriter(cells_dir, frontier, true); },
+              ::testing::ThrowsMessage<InputError>(HasSubstr("target semantics")));
+  auto with_cells = std::make_shared<Demonstrations>(*demos);
+  with_cells->header.graph_target = "frontier";
+  with_cells->header.explored_rule = "cells";
+  EXPECT_EQ(ImitationTrainer(tiny_config(), with_cells).network().config().explored_rule, "cells");
+  EXPECT_THAT([&] { ImitationTrainer(tiny_config(), with_cells, student.network()); },
+              ::testing::ThrowsMessage<ConfigError>(HasSubstr("target semantics")));
 }
 
 // ---------------------------------------------------------------------------------------------

@@ -819,6 +819,65 @@ TEST(MagDqnPlanner, FollowsTheModelFilesTargetSemanticsUnlessTheOptionsGiveAnoth
                             "--graph-target frontier")));
 }
 
+// A model file trained under the cells explored rule records it; the planner follows it where
+// the options give no explored rule, accepts it given, and refuses another one given. Files
+// without it leave the options' rule in force.
+TEST(MagDqnPlanner, FollowsTheModelFilesExploredRuleUnlessTheOptionsGiveAnother) {
+  const auto dir = magex::testing::make_temp_dir("magdqn_explored_rule");
+  ChebGcn net = frontier_distance_network(true);
+  ChebGcnConfig cells_config = net.config();
+  cells_config.explored_rule = "cells";
+  ChebGcn cells_net(cells_config, 1);
+  std::copy(net.parameters().begin(), net.parameters().end(), cells_net.parameters().begin());
+  const auto file = dir / "cells.json";
+  save_model(file, cells_net);
+  EXPECT_NE(read_file(file).find("\"explored_rule\":\"cells\""), std::string::npos);
+
+  plan::PlannerConfig none;
+  none.model_path = file.string();
+  const MagDqnPlanner followed(none);
+  EXPECT_EQ(followed.config().explored_rule, plan::ExploredRule::kCellsDetected);
+  EXPECT_EQ(followed.config().graph_target, plan::GraphTarget::kFrontier);
+
+  plan::PlannerConfig same = none;
+  plan::planner_params().set(same, "graph-target", "frontier");
+  plan::planner_params().set(same, "explored-rule", "cells");
+  EXPECT_TRUE(same.explored_rule_given);
+  EXPECT_NO_THROW(MagDqnPlanner planner(same));
+
+  plan::PlannerConfig segment = none;
+  plan::planner_params().set(segment, "explored-rule", "segment");
+  EXPECT_THAT([&] { MagDqnPlanner planner(segment); },
+              ::testing::ThrowsMessage<InputError>(
+                  HasSubstr("cells.json: trained under --graph-target frontier --graph-redecide "
+                            "seen --explored-rule cells, the options ask for --explored-rule "
+                            "segment")));
+
+  // A file without the field: the options' rule, whichever it is.
+  const auto plain = dir / "plain.json";
+  save_model(plain, frontier_distance_network(true));
+  EXPECT_EQ(read_file(plain).find("explored_rule"), std::string::npos);
+  plan::PlannerConfig plain_centre;
+  plain_centre.model_path = plain.string();
+  plan::planner_params().set(plain_centre, "explored-rule", "centre");
+  EXPECT_EQ(MagDqnPlanner(plain_centre).config().explored_rule, plan::ExploredRule::kCentreVisited);
+
+  // The recorded rule is checked on load: only cells, and not under centre targets.
+  ChebGcnConfig bad = cells_config;
+  bad.explored_rule = "segment";
+  EXPECT_THROW(bad.validate(), ConfigError);
+  bad.explored_rule = "cells";
+  bad.graph_target = "centre";
+  EXPECT_THROW(bad.validate(), ConfigError);
+  // with_planner_semantics records cells and nothing for the other rules.
+  plan::PlannerConfig pc;
+  pc.graph_target = plan::GraphTarget::kFrontier;
+  pc.explored_rule = plan::ExploredRule::kCellsDetected;
+  EXPECT_EQ(with_planner_semantics({}, pc).explored_rule, "cells");
+  pc.explored_rule = plan::ExploredRule::kCentreVisited;
+  EXPECT_EQ(with_planner_semantics({}, pc).explored_rule, "");
+}
+
 // The trainer records what it trained under: the network and its file carry frontier targets
 // (and the redecide rule) when the episodes used them, and nothing under centre.
 TEST(Trainer, RecordsTheTargetSemanticsOfItsEpisodes) {

@@ -66,6 +66,10 @@ struct ChebGcnConfig {
   /// "seen" or "explored"); recorded with graph_target, "seen" under "centre" (where it plays no
   /// part).
   std::string graph_redecide = "seen";
+  /// The explored rule the network was trained under when it is "cells"
+  /// (plan::ExploredRule::kCellsDetected, recorded in model files); empty when not recorded (the
+  /// other rules: the options' rule applies, as for files written before the field existed).
+  std::string explored_rule;
   /// Throws ConfigError for a count below 1 or unlike the named feature set's, an unknown set, an
   /// order below 1, an empty or non-positive width, a prior of the wrong size, an unknown
   /// decision rule or target semantics.

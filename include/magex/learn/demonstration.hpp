@@ -69,6 +69,9 @@ struct DemoHeader {
   /// recorded after the maps only when not centre, so centre-target files are as they were.
   std::string graph_target = "centre";
   std::string graph_redecide = "seen";
+  /// ChebGcnConfig::explored_rule: "cells" or empty, recorded after the target semantics only
+  /// when not empty.
+  std::string explored_rule;
 };
 
 /// A demonstration file: DIR/demos.bin, in magex's binary serialiser (core/binary_io.hpp). A

@@ -62,6 +62,9 @@ GraphRedecide parse_graph_redecide(const std::string& text);
 /// Settings of the planners; each planner reads the fields it needs.
 struct PlannerConfig {
   ExploredRule explored_rule = ExploredRule::kSegmentDetected;
+  /// Set when explored_rule was given (by the option table): a learned planner whose model file
+  /// records the cells rule follows it where it was not given and refuses another rule given.
+  bool explored_rule_given = false;
   double explored_fraction = 1.0;  ///< (0, 1], for kSegmentDetected
   double frontier_beta = 1.0;      ///< Burgard's trade-off of utility against normalised cost, >= 0
   double frontier_discount_radius_cells =
