@@ -1,6 +1,7 @@
 // SPDX-License-Identifier: MIT
 // The shipped frontier-target model, models/magdqn-frontier.json: its shape, and its first
-// decisions on a generated floor plan under --graph-target frontier against its own Q-values and
+// decisions on a generated floor plan under --graph-target frontier --explored-rule cells (the
+// semantics its file records) against its own Q-values and
 // an independent shortest-path search for the cells the chosen regions send the agents to.
 #include <gtest/gtest.h>
 
@@ -42,6 +43,7 @@ TEST(FrontierModel, FirstDecisionsAreTheRegionsOfLargestQAndTheirNearestUndetect
   ASSERT_EQ(net.config().decision, "team");
   ASSERT_EQ(net.config().graph_target, "frontier") << "the file records what it was trained under";
   ASSERT_EQ(net.config().graph_redecide, "seen");
+  ASSERT_EQ(net.config().explored_rule, "cells");
 
   exp::MapSource source;
   source.floorplan_seed = 11;
@@ -58,6 +60,7 @@ TEST(FrontierModel, FirstDecisionsAreTheRegionsOfLargestQAndTheirNearestUndetect
   ec.features = env::FeatureSet::kPaperTerritoryFrontier;
   ec.decision = env::DecisionRule::kTeam;
   ec.planner.graph_target = plan::GraphTarget::kFrontier;
+  ec.planner.explored_rule = plan::ExploredRule::kCellsDetected;  // as the file records
   env::Environment environment(ec);
   environment.reset({"floorplan", &m, &g}, agents, start);
   ASSERT_FALSE(environment.done());
