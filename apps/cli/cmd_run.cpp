@@ -101,20 +101,21 @@ void run(RunOptions& o, const CLI::App& app) {
 
   const auto t0 = std::chrono::steady_clock::now();
   sim::EpisodeResult result;
+  plan::ExploredRule explored_rule = plan::PlannerConfig{}.explored_rule;
   if (nearest) {
     sim::NearestUndetectedController controller;
     result = sim::run_episode(loaded.map, start, o.agents, controller, o.sim);
   } else {
-    result = exp::run_trial(prepared, o.planner, o.planner_config, o.sim, start, o.agents,
-                            exp::trial_seed(prepared.name, o.seed, 0))
-                 .episode;
+    exp::TrialOutcome outcome = exp::run_trial(prepared, o.planner, o.planner_config, o.sim, start,
+                                               o.agents, exp::trial_seed(prepared.name, o.seed, 0));
+    result = std::move(outcome.episode);
+    explored_rule = outcome.explored_rule;
   }
   const double episode_s =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
 
-  exp::TrialRow row = exp::make_trial_row(
-      loaded.name, o.planner, o.agents, 0, o.seed, start, result,
-      nearest ? plan::PlannerConfig{}.explored_rule : o.planner_config.explored_rule);
+  exp::TrialRow row = exp::make_trial_row(loaded.name, o.planner, o.agents, 0, o.seed, start,
+                                          result, explored_rule);
   row.wall_s = episode_s;
   exp::TrialsCsvWriter(out_dir / "trials.csv").append(row);
   exp::write_trace_csv(out_dir / "trace.csv", result.trace);

@@ -89,9 +89,9 @@ TraceRun run_traces(const TraceOptions& o, const std::string& command, const CLI
       prepared, run.planners, o.planner, o.sim, run.start, o.agents,
       exp::trial_seed(prepared.name, o.seed, o.trial), run.dir / "traces.png",
       [&run](const std::string& name) { return run.dir / ("trace_" + name + ".csv"); },
-      [&](const std::string& name, const sim::EpisodeResult& episode) {
+      [&](const std::string& name, const sim::EpisodeResult& episode, plan::ExploredRule rule) {
         exp::TrialRow row = exp::make_trial_row(prepared.name, name, o.agents, o.trial, o.seed,
-                                                run.start, episode, o.planner.explored_rule);
+                                                run.start, episode, rule);
         row.lower_bound = bound;
         writer.append(row);
         std::printf("%-16s distance per agent %8.2f  makespan %8.2f  (lower bound %.2f)  %s\n",

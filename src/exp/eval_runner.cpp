@@ -206,7 +206,7 @@ TrialRow EvalSweep::run(std::size_t j) const {
     const auto result = run_trial(pm, job.planner, config_.planner, sim_config, si.start,
                                   job.agents, trial_seed(pm.name, config_.seed, job.trial));
     row = make_trial_row(pm.name, job.planner, job.agents, job.trial, config_.seed, si.start,
-                         result.episode, config_.planner.explored_rule);
+                         result.episode, result.explored_rule);
   } catch (const std::exception& e) {
     row = make_trial_row(pm.name, job.planner, job.agents, job.trial, config_.seed, si.start,
                          sim::EpisodeResult{}, config_.planner.explored_rule);

@@ -13,13 +13,16 @@ std::vector<sim::EpisodeResult> render_trace_figure(
     const plan::PlannerConfig& planner_config, const sim::SimConfig& sim_config, Cell start,
     int agents, std::uint64_t trial_seed, const std::filesystem::path& png,
     const std::function<std::filesystem::path(const std::string&)>& trace_path,
-    const std::function<void(const std::string&, const sim::EpisodeResult&)>& on_episode) {
+    const std::function<void(const std::string&, const sim::EpisodeResult&, plan::ExploredRule)>&
+        on_episode) {
   std::vector<sim::EpisodeResult> results;
   for (const auto& name : planners) {
-    results.push_back(
-        run_trial(prepared, name, planner_config, sim_config, start, agents, trial_seed).episode);
+    TrialOutcome outcome =
+        run_trial(prepared, name, planner_config, sim_config, start, agents, trial_seed);
+    results.push_back(std::move(outcome.episode));
     write_trace_csv(trace_path(name), results.back().trace);
-    if (on_episode) on_episode(name, results.back());
+    if (on_episode)
+      on_episode(name, results.back(), outcome.explored_rule);
   }
   std::vector<viz::TracePanel> panels;
   char title[128];

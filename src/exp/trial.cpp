@@ -82,6 +82,7 @@ TrialOutcome run_trial(const PreparedMap& prepared, const std::string& planner_n
   plan::PlannerController controller(*planner);
   TrialOutcome out;
   out.start = start;
+  out.explored_rule = planner->acting_explored_rule().value_or(planner_config.explored_rule);
   if (prepared.context != nullptr &&
       prepared.context->sensor_range_cells() == sim_config.sensor_range_cells) {
     out.episode = sim::run_episode(prepared.context, start, agents, controller, sim_config);

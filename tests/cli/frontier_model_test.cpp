@@ -126,5 +126,29 @@ TEST(FrontierModel, FirstDecisionsAreTheRegionsOfLargestQAndTheirNearestUndetect
   EXPECT_EQ(got, expected);
 }
 
+// trials.csv records the explored rule each planner acted under: the model file's for magdqn run
+// without --explored-rule, the options' for a classical planner.
+TEST(FrontierModel, ATrialRecordsTheExploredRuleTheModelFileActsUnder) {
+  exp::MapSource source;
+  source.floorplan_seed = 11;
+  source.floorplan.width_cells = 60;
+  source.floorplan.height_cells = 50;
+  const exp::PreparedMap prepared = exp::prepare(source, exp::SegmentationSettings{}, 10);
+  plan::PlannerConfig config;
+  config.model_path = (kSource / "models" / "magdqn-frontier.json").string();
+  ASSERT_FALSE(config.explored_rule_given);
+  const Cell start = prepared.graph.nodes[0].centre;
+  const exp::TrialOutcome learned =
+      exp::run_trial(prepared, "magdqn", config, sim::SimConfig{}, start, 2, 7);
+  EXPECT_EQ(learned.explored_rule, plan::ExploredRule::kCellsDetected);
+  EXPECT_EQ(exp::make_trial_row("floorplan", "magdqn", 2, 0, 7, start, learned.episode,
+                                learned.explored_rule)
+                .explored_rule,
+            "cells");
+  const exp::TrialOutcome classical =
+      exp::run_trial(prepared, "hungarian", config, sim::SimConfig{}, start, 2, 7);
+  EXPECT_EQ(classical.explored_rule, config.explored_rule);
+}
+
 }  // namespace
 }  // namespace magex

@@ -16,7 +16,8 @@
 namespace magex::exp {
 
 /// The paper's Figure 4: runs each planner with `agents` agents from `start` on the prepared map,
-/// writes each trace to trace_path(planner), calls on_episode(planner, result) as each finishes,
+/// writes each trace to trace_path(planner), calls on_episode(planner, result, rule) as each
+/// finishes (rule: the explored rule the planner acted under, TrialOutcome::explored_rule),
 /// and renders one panel per planner ("<planner>: <distance> per agent") into `png`; wide maps
 /// get one panel a row, others two. Returns the episodes in planner order.
 std::vector<sim::EpisodeResult> render_trace_figure(
@@ -24,6 +25,7 @@ std::vector<sim::EpisodeResult> render_trace_figure(
     const plan::PlannerConfig& planner_config, const sim::SimConfig& sim_config, Cell start,
     int agents, std::uint64_t trial_seed, const std::filesystem::path& png,
     const std::function<std::filesystem::path(const std::string&)>& trace_path,
-    const std::function<void(const std::string&, const sim::EpisodeResult&)>& on_episode = {});
+    const std::function<void(const std::string&, const sim::EpisodeResult&, plan::ExploredRule)>&
+        on_episode = {});
 
 }  // namespace magex::exp

@@ -45,6 +45,8 @@ PreparedMap prepare(const MapSource& source, const SegmentationSettings& segment
 struct TrialOutcome {
   sim::EpisodeResult episode;
   Cell start;
+  /// The rule the planner acted under: the options', or a learned planner's model file's.
+  plan::ExploredRule explored_rule = plan::ExploredRule::kSegmentDetected;
 };
 
 /// A trials.csv row for a finished episode: the identity fields, then mean distance, makespan,

@@ -85,6 +85,9 @@ class MagDqnPlanner final : public plan::Planner {
   const Policy& policy() const { return policy_; }
   /// The settings it acts under: the given ones, with a model file's target semantics.
   const plan::PlannerConfig& config() const { return config_; }
+  std::optional<plan::ExploredRule> acting_explored_rule() const override {
+    return config_.explored_rule;
+  }
   const ChebGcn& network() const { return policy_.network(); }
   /// See Policy::network_for.
   const ChebGcn& network_for(int agent) const { return policy_.network_for(agent); }

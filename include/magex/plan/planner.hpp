@@ -5,6 +5,7 @@
 #include <functional>
 #include <memory>
 #include <mutex>
+#include <optional>
 #include <span>
 #include <string>
 #include <vector>
@@ -153,6 +154,9 @@ class Planner {
   /// Called after an agent entered a cell (the place to track visited centres); true makes the
   /// agent idle so that it is planned for again.
   virtual bool on_agent_step(const sim::World& /*world*/, int /*agent*/) { return false; }
+  /// The explored rule it acts under when that is not the options' (a learned planner following
+  /// its model file's rule); empty: the options' rule. What trials.csv records.
+  virtual std::optional<ExploredRule> acting_explored_rule() const { return std::nullopt; }
 
  protected:
   /// For clone() in implementations.
