@@ -25,8 +25,6 @@ struct TrainOptions {
   exp::MapSource shared;
   exp::SegmentationSettings segmentation;
   std::vector<std::filesystem::path> maps;
-  std::string agents = "1-10";
-  std::string mode = "centralised";
   std::int64_t checkpoint_every = 50;
   std::int64_t eval_every = 0;
   std::int64_t snapshot_every = 0;
@@ -65,15 +63,6 @@ void run(TrainOptions& o) {
   check_training_maps(o);
   exp::TrainingRunConfig run = o.run;
   learn::TrainConfig& c = o.config;
-  const TeamSizes teams = parse_team_sizes(o.agents);
-  if (!teams.list.empty()) {
-    throw ConfigError("agents", o.agents,
-                      "training draws each episode's team from one range; expected N or MIN-MAX "
-                      "(lists are for --eval-agents and eval)");
-  }
-  c.agents_min = teams.min;
-  c.agents_max = teams.max;
-  c.mode = learn::parse_train_mode(o.mode);
   run.eval_agents.clear();
   for (const std::string& s : split_list(o.eval_agents)) {
     const auto [a, b] = parse_agent_range(s);
@@ -127,12 +116,10 @@ void add_train_command(CLI::App& parent) {
   add_planner_options(*app, o->config.planner,
                       ParamFilter{.reader = "magdqn", .only = {}, .except = {}});
   add_params(*app, exp::training_run_params(), o->run);
-  app->add_option("--agents", o->agents, "team sizes drawn per episode, N or MIN-MAX")
-      ->capture_default_str();
-  app->add_option("--mode", o->mode, "centralised (one shared network) or decentralised")
-      ->capture_default_str();
   add_params(*app, exp::training_params(), o->config,
-             ParamFilter{.reader = "", .only = {"episodes", "min-agents-per-node"}, .except = {}});
+             ParamFilter{.reader = "",
+                         .only = {"agents", "mode", "episodes", "min-agents-per-node"},
+                         .except = {}});
   add_learning_options(*app, o->config);
   app->add_option("--checkpoint-every", o->checkpoint_every, "episodes between checkpoints")
       ->capture_default_str();

@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
+#include <regex>
 #include <string>
 #include <string_view>
 #include <utility>
@@ -207,6 +208,35 @@ const params::Table<learn::TrainConfig>& training_params() {
   using params::Range;
   static const params::Table<TrainConfig> table = [] {
     params::Table<TrainConfig> t;
+    // The team sizes each episode draws from and the mode; their CLI is `train`'s alone
+    // (learning-curves sets them per curve).
+    t.text(
+        {.option = "agents",
+         .field = "agents",
+         .help = "team sizes drawn per episode, N or MIN-MAX",
+         .example = "2-3"},
+        [](const TrainConfig& c) {
+          return std::to_string(c.agents_min) + "-" + std::to_string(c.agents_max);
+        },
+        [](TrainConfig& c, const std::string& text) {
+          static const std::regex pattern(R"((\d{1,3})(?:-(\d{1,3}))?)");
+          std::smatch m;
+          if (!std::regex_match(text, m, pattern)) {
+            throw ConfigError("agents", text,
+                              "training draws each episode's team from one range; expected N or "
+                              "MIN-MAX (lists are for --eval-agents and eval)");
+          }
+          c.agents_min = std::stoi(m[1]);
+          c.agents_max = m[2].matched ? std::stoi(m[2]) : c.agents_min;
+        });
+    t.word(
+        {.option = "mode",
+         .field = "mode",
+         .help = "centralised (one shared network) or decentralised (a network per agent)",
+         .words = {"centralised", "decentralised"},
+         .example = "decentralised"},
+        [](const TrainConfig& c) { return learn::to_string(c.mode); },
+        [](TrainConfig& c, const std::string& w) { c.mode = learn::parse_train_mode(w); });
     t.number(
         {.option = "episodes",
          .field = "episodes",
@@ -472,11 +502,9 @@ const params::Table<TrainingRunConfig>& training_run_params() {
 #pragma GCC diagnostic pop
 
 nlohmann::json training_identity(const learn::TrainConfig& c) {
-  // The team sizes and the mode (the command's own --agents and --mode), the prior, the
-  // simulator's and planner's rows training always recorded, then the table's rows.
+  // The prior, the simulator's and planner's rows training always recorded, then the table's
+  // rows (the team sizes and the mode among them).
   nlohmann::json identity = {
-      {"agents", std::to_string(c.agents_min) + "-" + std::to_string(c.agents_max)},
-      {"mode", learn::to_string(c.mode)},
       // The prior --features and --distance-prior make (the weight is not an identity row).
       {"input_prior", c.network.input_prior},
       {"sensor_range_cells", c.sim.sensor_range_cells},
