@@ -3,9 +3,11 @@
 
 #include <algorithm>
 #include <limits>
+#include <string>
 #include <utility>
 
 #include "magex/core/check.hpp"
+#include "magex/core/error.hpp"
 
 namespace magex::plan {
 namespace {
@@ -191,6 +193,56 @@ Routes construct_routes(const RoutingProblem& problem) {
         route_cost(problem, a, r.routes[static_cast<std::size_t>(a)]);
   }
   summarise(r);
+  return r;
+}
+
+Routes extend_routes(const RoutingProblem& problem, std::vector<std::vector<int>> routes) {
+  const int m = problem.num_agents;
+  const int n = problem.num_nodes;
+  if (routes.size() != static_cast<std::size_t>(m))
+    throw PlanningError("warm-start routes: " + std::to_string(routes.size()) + " routes for " +
+                        std::to_string(m) + " agents");
+  std::vector<char> routed(static_cast<std::size_t>(n), 0);
+  for (const std::vector<int>& route : routes) {
+    for (int v : route) {
+      if (v < 0 || v >= n || routed[static_cast<std::size_t>(v)])
+        throw PlanningError("warm-start routes: node " + std::to_string(v) +
+                            " is out of range or repeated");
+      routed[static_cast<std::size_t>(v)] = 1;
+    }
+  }
+  Routes r;
+  r.routes = std::move(routes);
+  r.cost.resize(static_cast<std::size_t>(m));
+  for (int a = 0; a < m; ++a)
+    r.cost[static_cast<std::size_t>(a)] =
+        route_cost(problem, a, r.routes[static_cast<std::size_t>(a)]);
+  summarise(r);
+  for (int v = 0; v < n; ++v) {
+    if (routed[static_cast<std::size_t>(v)])
+      continue;
+    MAGEX_CHECK(m >= 1);
+    double best_key = std::numeric_limits<double>::infinity();
+    double best_delta = std::numeric_limits<double>::infinity();
+    int best_agent = -1;
+    std::size_t best_pos = 0;
+    for (int a = 0; a < m; ++a) {
+      for_each_insertion(
+          problem, a, r.routes[static_cast<std::size_t>(a)], v, [&](std::size_t pos, double delta) {
+            const double key = std::max(r.makespan, r.cost[static_cast<std::size_t>(a)] + delta);
+            if (key < best_key || (key == best_key && delta < best_delta)) {
+              best_key = key;
+              best_delta = delta;
+              best_agent = a;
+              best_pos = pos;
+            }
+          });
+    }
+    std::vector<int>& route = r.routes[static_cast<std::size_t>(best_agent)];
+    route.insert(route.begin() + static_cast<std::ptrdiff_t>(best_pos), v);
+    r.cost[static_cast<std::size_t>(best_agent)] = route_cost(problem, best_agent, route);
+    summarise(r);
+  }
   return r;
 }
 

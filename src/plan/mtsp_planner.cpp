@@ -18,6 +18,7 @@ void MtspPlanner::reset(const Problem& problem) {
   GraphPlanner::reset(problem);
   events_ = 0;
   last_routes_ = {};
+  previous_nodes_.clear();
 }
 
 void MtspPlanner::assign_nodes(const sim::World& world, std::span<const int> idle_agents,
@@ -62,7 +63,37 @@ void MtspPlanner::assign_nodes(const sim::World& world, std::span<const int> idl
     }
   }
   const std::uint64_t seed = mix_seed(problem().seed, {events_++});
-  last_routes_ = solve_min_max_routes(rp, config().mtsp_iterations, seed);
+  if (!config().mtsp_warm_start || previous_nodes_.size() != static_cast<std::size_t>(m)) {
+    last_routes_ = solve_min_max_routes(rp, config().mtsp_iterations, seed);
+  } else {
+    // The previous routes over the nodes still in the instance, in their order.
+    std::vector<int> index(static_cast<std::size_t>(graph.num_nodes()), -1);
+    for (int v = 0; v < n; ++v)
+      index[static_cast<std::size_t>(available[static_cast<std::size_t>(v)])] = v;
+    std::vector<std::vector<int>> start(static_cast<std::size_t>(m));
+    for (int a = 0; a < m; ++a) {
+      for (int node : previous_nodes_[static_cast<std::size_t>(a)]) {
+        int& v = index[static_cast<std::size_t>(node)];
+        if (v >= 0)
+          start[static_cast<std::size_t>(a)].push_back(v);
+        v = -1;  // at most once
+      }
+    }
+    Rng rng(seed);
+    last_routes_ =
+        improve_routes(rp, extend_routes(rp, std::move(start)), config().mtsp_iterations, rng);
+  }
+  if (config().mtsp_warm_start) {
+    previous_nodes_.assign(static_cast<std::size_t>(m), {});
+    for (int a = 0; a < m; ++a) {
+      std::vector<int>& nodes = previous_nodes_[static_cast<std::size_t>(a)];
+      const int own = is_idle[static_cast<std::size_t>(a)] ? -1 : target_node(world, a);
+      if (own >= 0)
+        nodes.push_back(own);
+      for (int v : last_routes_.routes[static_cast<std::size_t>(a)])
+        nodes.push_back(available[static_cast<std::size_t>(v)]);
+    }
+  }
   std::vector<int> agents(idle_agents.begin(), idle_agents.end());
   std::sort(agents.begin(), agents.end());
   for (int a : agents) {

@@ -132,6 +132,14 @@ const params::Table<PlannerConfig>& planner_params() {
          .example = "50",
          .readers = {"mtsp"}},
         [](auto& c) -> auto& { return c.mtsp_iterations; });
+    t.flag(
+        {.option = "mtsp-warm-start",
+         .field = "mtsp_warm_start",
+         .help = "mtsp: start each replanning from the previous routes (default: a fresh "
+                 "construction)",
+         .recorded_when_default = false,
+         .readers = {"mtsp"}},
+        [](auto& c) -> auto& { return c.mtsp_warm_start; });
     t.text(
         {.option = "model",
          .field = "model_path",

@@ -256,6 +256,36 @@ TEST(GraphTarget, FrontierTargetsWalkLessThanCentresOnFloorPlans) {
   EXPECT_LT(frontier, centre);
 }
 
+TEST(GraphTarget, WarmStartedMtspWalksLessUnderFrontierTargets) {
+  // Re-solved from scratch at every seen cell, balanced min-max routes swap parts of the
+  // building between agents and send them back and forth (docs/planners.md, mtsp); started from
+  // the previous routes they keep a partition. Over these seeded floor plans the team total
+  // must come out lower (off, the option changes nothing and the totals are equal).
+  PlannerConfig cold = frontier_config();
+  cold.explored_rule = ExploredRule::kCellsDetected;
+  cold.mtsp_iterations = 200;
+  PlannerConfig warm = cold;
+  warm.mtsp_warm_start = true;
+  double cold_total = 0.0;
+  double warm_total = 0.0;
+  for (std::uint64_t seed = 0; seed < 4; ++seed) {
+    map::FloorplanConfig fc;
+    fc.width_cells = 60;
+    fc.height_cells = 50;
+    const map::GridMap m = map::generate_floorplan(fc, seed);
+    const seg::RegionGraph g = testutil::tile_region_graph(m, 10);
+    const Cell start = testutil::random_free_cell(m, seed + 7);
+    for (int agents : {2, 3}) {
+      const sim::EpisodeResult c = testutil::run_trial("mtsp", cold, m, &g, start, agents, seed);
+      const sim::EpisodeResult w = testutil::run_trial("mtsp", warm, m, &g, start, agents, seed);
+      EXPECT_DOUBLE_EQ(w.coverage, c.coverage);
+      cold_total += c.mean_distance;
+      warm_total += w.mean_distance;
+    }
+  }
+  EXPECT_LT(warm_total, 0.95 * cold_total);
+}
+
 TEST(GraphTarget, ClonesContinueLikeTheOriginal) {
   for (std::uint64_t seed = 0; seed < 4; ++seed) {
     const map::GridMap m = testutil::random_connected_map(22, 16, 0.15, seed + 40);

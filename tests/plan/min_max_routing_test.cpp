@@ -10,6 +10,7 @@
 #include <string>
 #include <vector>
 
+#include "magex/core/error.hpp"
 #include "magex/core/rng.hpp"
 #include "magex/map/distance_field.hpp"
 #include "reference_min_max_routing.hpp"
@@ -180,6 +181,63 @@ TEST(MinMaxRouting, SplitsTwoClustersBetweenTwoAgents) {
   EXPECT_DOUBLE_EQ(r.makespan, 12.0);
   EXPECT_EQ(r.routes[0].size(), 3u);
   EXPECT_EQ(r.routes[1].size(), 3u);
+}
+
+TEST(MinMaxRouting, ExtendRoutesKeepsTheGivenRoutesAndInsertsTheRest) {
+  for (std::uint64_t seed = 0; seed < 20; ++seed) {
+    const RoutingProblem p = random_problem(3, 8, seed);
+    const std::vector<std::vector<int>> given = {{2, 0}, {5}, {}};
+    const Routes r = extend_routes(p, given);
+    expect_valid(p, r);
+    // The given nodes stay on their agents, in their order.
+    for (std::size_t a = 0; a < given.size(); ++a) {
+      std::vector<int> kept;
+      for (int v : r.routes[a]) {
+        if (v == 0 || v == 2 || v == 5)
+          kept.push_back(v);
+      }
+      EXPECT_EQ(kept, given[a]) << "seed " << seed << " agent " << a;
+    }
+    // The first node left out (1) goes where (makespan, added length) is least: brute force.
+    std::vector<std::vector<int>> one = given;
+    double best_key = std::numeric_limits<double>::infinity();
+    double best_delta = 0.0;
+    std::vector<std::vector<int>> best;
+    for (std::size_t a = 0; a < one.size(); ++a) {
+      for (std::size_t pos = 0; pos <= one[a].size(); ++pos) {
+        std::vector<std::vector<int>> trial = one;
+        trial[a].insert(trial[a].begin() + static_cast<std::ptrdiff_t>(pos), 1);
+        double makespan = 0.0;
+        for (std::size_t b = 0; b < trial.size(); ++b)
+          makespan = std::max(makespan, route_cost(p, static_cast<int>(b), trial[b]));
+        const double delta = route_cost(p, static_cast<int>(a), trial[a]) -
+                             route_cost(p, static_cast<int>(a), one[a]);
+        if (makespan < best_key - 1e-9 ||
+            (std::abs(makespan - best_key) <= 1e-9 && delta < best_delta - 1e-9)) {
+          best_key = makespan;
+          best_delta = delta;
+          best = trial;
+        }
+      }
+    }
+    // The later insertions do not move node 1 relative to 0, 2 and 5: compare restricted routes.
+    for (std::size_t a = 0; a < given.size(); ++a) {
+      std::vector<int> restricted;
+      for (int v : r.routes[a]) {
+        if (v == 0 || v == 1 || v == 2 || v == 5)
+          restricted.push_back(v);
+      }
+      EXPECT_EQ(restricted, best[a]) << "seed " << seed << " agent " << a;
+    }
+  }
+  // Routes that already hold every node come back unchanged, with their costs.
+  const RoutingProblem p = random_problem(2, 3, 5);
+  const Routes full = extend_routes(p, {{2}, {0, 1}});
+  EXPECT_EQ(full.routes, (std::vector<std::vector<int>>{{2}, {0, 1}}));
+  EXPECT_DOUBLE_EQ(full.cost[1], route_cost(p, 1, std::vector<int>{0, 1}));
+  EXPECT_THROW(extend_routes(p, {{2}, {2}}), PlanningError);
+  EXPECT_THROW(extend_routes(p, {{3}, {}}), PlanningError);
+  EXPECT_THROW(extend_routes(p, {{0}}), PlanningError);
 }
 
 TEST(MinMaxRouting, IsDeterministicForASeed) {

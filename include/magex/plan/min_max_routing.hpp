@@ -47,6 +47,14 @@ double route_cost(const RoutingProblem& problem, int agent, std::span<const int>
 /// nodes.
 Routes construct_routes(const RoutingProblem& problem);
 
+/// Routes that keep `routes` (indices into the problem's nodes, each at most once, one list per
+/// agent) in their order and insert every node they leave out, in increasing index order, at its
+/// cheapest position over all agents (least resulting makespan, then least added length, first
+/// such agent and position). A warm start for improve_routes when the instance changed a little
+/// since `routes` were found. Throws PlanningError when `routes` has the wrong size or repeats or
+/// leaves the range of nodes.
+Routes extend_routes(const RoutingProblem& problem, std::vector<std::vector<int>> routes);
+
 /// Local search from `start`: `move_budget` random move attempts (relocate a node to its best
 /// position in some route, exchange two nodes of different routes, reverse a segment of one route
 /// (2-opt on an open path)), each kept only when it lowers (makespan, total) lexicographically.

@@ -25,7 +25,9 @@ namespace magex::plan {
 /// mtsp_iterations moves, seeded by (trial seed, decision event), so a trial is deterministic.
 /// Each idle agent then takes the first node of its route; an idle agent with an empty route
 /// waits (adding it to some route would not shorten the longest). Clean-up and replanning as in
-/// GraphPlanner.
+/// GraphPlanner. With mtsp_warm_start the search starts from the previous event's routes
+/// (extend_routes) instead of construct_routes, so a partition of the building is kept until a
+/// move improves on it.
 class MtspPlanner final : public GraphPlanner {
  public:
   using GraphPlanner::GraphPlanner;
@@ -45,6 +47,9 @@ class MtspPlanner final : public GraphPlanner {
  private:
   std::uint64_t events_ = 0;
   Routes last_routes_;
+  // mtsp_warm_start: per agent, the graph nodes of its last route (a busy agent's own node
+  // first), the start of the next search.
+  std::vector<std::vector<int>> previous_nodes_;
 };
 
 }  // namespace magex::plan

@@ -71,6 +71,9 @@ struct PlannerConfig {
   double frontier_discount_radius_cells =
       10.0;                    ///< utility reduction radius around chosen targets, > 0
   int mtsp_iterations = 2000;  ///< local-search move attempts per replanning, >= 0
+  /// mtsp: start each search from the previous event's routes (nodes no longer in the instance
+  /// dropped, new ones inserted) instead of a fresh construction; off by default.
+  bool mtsp_warm_start = false;
   /// hungarian: at each decision event re-solve for every agent (busy ones may be retargeted)
   /// over every unexplored node, the paper's "in each step" read literally (the default); false
   /// assigns only the idle agents to the nodes no busy agent targets, which in continuous time
