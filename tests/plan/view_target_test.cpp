@@ -264,8 +264,9 @@ TEST(GraphTarget, CellsRuleLeavesNoUndetectedCellToTheCleanUp) {
       bool labelled_left = false;
       for (std::size_t i = 0; i < m.size(); ++i)
         labelled_left |= g.labels[i] >= 0 && w.is_reachable(i) && !w.is_detected(i);
-      if (deciding)
+      if (deciding) {
         EXPECT_EQ(graph_planner->targetable_nodes().empty(), !labelled_left);
+      }
       for (const sim::Assignment& a : out) {
         const map::DistanceField field(m, w.agent(a.agent).planning_cell());
         double nearest = map::kUnreachable;
