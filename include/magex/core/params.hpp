@@ -131,21 +131,9 @@ class Table {
     static_assert(std::is_arithmetic_v<T> && !std::is_same_v<T, bool>);
     Param<C> p;
     p.spec = std::move(spec);
-    p.kind = std::is_integral_v<T> ? Kind::kInteger : Kind::kReal;
-    p.get = [access](const C& c) -> Value {
-      if constexpr (std::is_integral_v<T>) {
-        return static_cast<std::int64_t>(access(const_cast<C&>(c)));
-      } else {
-        return static_cast<double>(access(const_cast<C&>(c)));
-      }
-    };
-    p.put = [access](C& c, const Value& v) {
-      if constexpr (std::is_integral_v<T>) {
-        access(c) = static_cast<T>(std::get<std::int64_t>(v));
-      } else {
-        access(c) = static_cast<T>(std::get<double>(v));
-      }
-    };
+    p.kind = number_kind<T>();
+    p.get = [access](const C& c) -> Value { return number_value(access(const_cast<C&>(c))); };
+    p.put = [access](C& c, const Value& v) { access(c) = number_of<T>(v); };
     params_.push_back(std::move(p));
     return *this;
   }
@@ -166,13 +154,7 @@ class Table {
   /// A word from spec.words (kept as text by `get`/`put`, e.g. an enum's name).
   Table& word(Spec spec, std::function<std::string(const C&)> get,
               std::function<void(C&, const std::string&)> put) {
-    Param<C> p;
-    p.spec = std::move(spec);
-    p.kind = Kind::kWord;
-    p.get = [get = std::move(get)](const C& c) -> Value { return get(c); };
-    p.put = [put = std::move(put)](C& c, const Value& v) { put(c, std::get<std::string>(v)); };
-    params_.push_back(std::move(p));
-    return *this;
+    return text_row(std::move(spec), Kind::kWord, std::move(get), std::move(put));
   }
 
   /// A number that may be unset (its default): `access(c)` returns a reference to a
@@ -184,25 +166,19 @@ class Table {
     static_assert(std::is_arithmetic_v<T> && !std::is_same_v<T, bool>);
     Param<C> p;
     p.spec = std::move(spec);
-    p.kind = std::is_integral_v<T> ? Kind::kInteger : Kind::kReal;
+    p.kind = number_kind<T>();
     p.optional = true;
     p.get = [access](const C& c) -> Value {
       const O& o = access(const_cast<C&>(c));
       if (!o)
         return std::monostate{};
-      if constexpr (std::is_integral_v<T>) {
-        return static_cast<std::int64_t>(*o);
-      } else {
-        return static_cast<double>(*o);
-      }
+      return number_value(*o);
     };
     p.put = [access](C& c, const Value& v) {
       if (std::holds_alternative<std::monostate>(v)) {
         access(c).reset();
-      } else if constexpr (std::is_integral_v<T>) {
-        access(c) = static_cast<T>(std::get<std::int64_t>(v));
       } else {
-        access(c) = static_cast<T>(std::get<double>(v));
+        access(c) = number_of<T>(v);
       }
     };
     params_.push_back(std::move(p));
@@ -293,13 +269,7 @@ class Table {
   /// and refuses with a ConfigError naming spec.field when it is not of the expected form.
   Table& text(Spec spec, std::function<std::string(const C&)> get,
               std::function<void(C&, const std::string&)> put) {
-    Param<C> p;
-    p.spec = std::move(spec);
-    p.kind = Kind::kText;
-    p.get = [get = std::move(get)](const C& c) -> Value { return get(c); };
-    p.put = [put = std::move(put)](C& c, const Value& v) { put(c, std::get<std::string>(v)); };
-    params_.push_back(std::move(p));
-    return *this;
+    return text_row(std::move(spec), Kind::kText, std::move(get), std::move(put));
   }
 
   const std::vector<Param<C>>& params() const { return params_; }
@@ -360,6 +330,39 @@ class Table {
   }
 
  private:
+  // A number field's kind and its Value, both ways: integers as int64, reals as double.
+  template <class T>
+  static constexpr Kind number_kind() {
+    return std::is_integral_v<T> ? Kind::kInteger : Kind::kReal;
+  }
+  template <class T>
+  static Value number_value(T x) {
+    if constexpr (std::is_integral_v<T>) {
+      return static_cast<std::int64_t>(x);
+    } else {
+      return static_cast<double>(x);
+    }
+  }
+  template <class T>
+  static T number_of(const Value& v) {
+    if constexpr (std::is_integral_v<T>) {
+      return static_cast<T>(std::get<std::int64_t>(v));
+    } else {
+      return static_cast<T>(std::get<double>(v));
+    }
+  }
+  // A row whose text `get` and `put` keep (a word or a composite text).
+  Table& text_row(Spec spec, Kind kind, std::function<std::string(const C&)> get,
+                  std::function<void(C&, const std::string&)> put) {
+    Param<C> p;
+    p.spec = std::move(spec);
+    p.kind = kind;
+    p.get = [get = std::move(get)](const C& c) -> Value { return get(c); };
+    p.put = [put = std::move(put)](C& c, const Value& v) { put(c, std::get<std::string>(v)); };
+    params_.push_back(std::move(p));
+    return *this;
+  }
+
   std::vector<Param<C>> params_;
 };
 
