@@ -5,15 +5,12 @@
 #include <array>
 
 #include "magex/core/check.hpp"
-#include "magex/core/error.hpp"
 #include "magex/sim/nearest_controller.hpp"
 
 namespace magex::env {
 
 void NodeDecisions::reset(const map::GridMap& map, const seg::RegionGraph& graph, int num_agents) {
-  if (planner_.explored_rule == plan::ExploredRule::kCellsDetected && !frontier_targets()) {
-    throw ConfigError("explored_rule", "'cells'", "needs --graph-target frontier or view");
-  }
+  planner_.check_semantics();
   tracker_.reset(map, graph, planner_.explored_rule, planner_.explored_fraction);
   in_cleanup_.assign(static_cast<std::size_t>(std::max(num_agents, 0)), 0);
   marked_.assign(static_cast<std::size_t>(std::max(num_agents, 0)), -1);

@@ -31,9 +31,7 @@ void GraphPlanner::reset(const Problem& problem) {
   if (problem.graph == nullptr) {
     throw PlanningError("planner '" + name() + "' needs a region graph, none was given");
   }
-  if (config_.explored_rule == ExploredRule::kCellsDetected && !frontier_targets()) {
-    throw ConfigError("explored_rule", "'cells'", "needs --graph-target frontier or view");
-  }
+  config_.check_semantics();
   try {
     tracker_.reset(*problem.map, *problem.graph, config_.explored_rule, config_.explored_fraction);
   } catch (const PlanningError& e) {

@@ -217,13 +217,17 @@ const params::Table<PlannerConfig>& planner_params() {
 }
 #pragma GCC diagnostic pop
 
-void PlannerConfig::validate() const {
-  planner_params().validate(*this);
+void PlannerConfig::check_semantics() const {
   if (explored_rule == ExploredRule::kCellsDetected && graph_target == GraphTarget::kCentre) {
     // Under centre targets an agent standing on a centre whose cells are not all detected would
     // be sent to it again.
     throw ConfigError("explored_rule", "'cells'", "needs --graph-target frontier or view");
   }
+}
+
+void PlannerConfig::validate() const {
+  planner_params().validate(*this);
+  check_semantics();
   if (rollout_base.empty() || rollout_base == "rollout") {
     throw ConfigError("rollout_base", "'" + rollout_base + "'",
                       "must name a registered planner other than rollout");

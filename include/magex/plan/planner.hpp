@@ -93,6 +93,10 @@ struct PlannerConfig {
   double rollout_makespan_weight = 0.0;    ///< rollout: cost = mean distance + w makespan, >= 0
   /// Throws ConfigError naming the field when out of range (planner_params()).
   void validate() const;
+  /// The part of validate() that a planner or the learning environment also checks at reset,
+  /// where a config can arrive without validate() (a model file's semantics): the cells explored
+  /// rule needs frontier or view targets. Throws ConfigError.
+  void check_semantics() const;
 };
 
 /// The planners' option table. Each row names the planners that read it (Spec::readers; empty:
